@@ -1,0 +1,33 @@
+// Sparse Cholesky factorisation A = L L^T of a symmetric positive definite matrix with
+// CHOLMOD (supernodal), owning the CHOLMOD workspace. Real state, hence a class.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+namespace sloshfem {
+
+class CholmodFactor {
+ public:
+  // Factorises the SPD matrix A (n x n, both triangles or upper triangle stored).
+  // fixed_tail > 0 keeps the last `fixed_tail` unknowns last in the fill-reducing ordering
+  // (the rest is ordered by AMD), so that the trailing block of L is the Cholesky factor of
+  // the Schur complement on those unknowns. Throws NumericalError if A is not SPD.
+  explicit CholmodFactor(const Eigen::SparseMatrix<double>& A, int fixed_tail = 0);
+  ~CholmodFactor();
+  CholmodFactor(const CholmodFactor&) = delete;
+  CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+  int size() const;
+  // Solves A X = B (B n x k dense).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  // Dense trailing block L_TT (fixed_tail x fixed_tail, lower triangular) of the factor in the
+  // ordering above: L_TT L_TT^T = A_TT - A_TR A_RR^-1 A_RT.
+  Eigen::MatrixXd trailing_factor() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sloshfem

@@ -1,0 +1,57 @@
+// Tetrahedral mesh of the frozen liquid domain Omega0 (CGAL Mesh_3), with the
+// free surface Gamma0 exactly planar and every boundary facet tagged.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "fem/geometry.hpp"
+
+namespace sloshfem {
+
+enum class BoundaryTag : int { wall = 1, free_surface = 2 };
+
+struct LiquidMesh {
+  Eigen::MatrixX3d vertices;     // #V x 3 body-frame positions
+  Eigen::MatrixX4i tetrahedra;   // #T x 4, positively oriented (det > 0)
+  Eigen::MatrixX3i facets;       // #B x 3 boundary triangles, counter-clockwise seen from outside
+  Eigen::VectorXi facet_tags;    // #B, BoundaryTag values
+  bool has_free_surface = true;  // false for a completely filled cavity
+  SurfacePlane plane;            // Gamma0 = {up . x = offset}
+};
+
+// Meshing options (defaults in brackets) and what the run reports back.
+struct MeshingOptions {
+  double size = 0.1;                 // target edge length h [from mesh.size]
+  double facet_distance_ratio = 0.02; // surface approximation bound as a fraction of h [0.02]
+  double radius_edge_ratio = 2.0;    // cell shape bound [2]
+  int seed = 0;                      // CGAL random seed, fixed for determinism [0]
+  bool optimise = true;              // perturb + exude [true]
+  std::function<void(const std::string&)> progress;  // stage messages (may be empty)
+};
+
+struct MeshingSummary {
+  double seconds = 0.0;
+  int tetrahedra = 0, vertices = 0, boundary_facets = 0, free_surface_facets = 0;
+  double min_dihedral_deg = 0.0, max_dihedral_deg = 0.0;
+  double max_plane_deviation = 0.0;   // max |up.x - offset| over Gamma0 vertices (after snapping)
+  int connected_components = 0;       // of the liquid volume
+  int boundary_components = 0;
+  int first_betti_number = 0;         // > 0: multiply connected liquid domain (tunnels)
+  bool simply_connected = true;
+};
+
+// Meshes the liquid {x in tank : up . x <= offset} of `geometry`. Throws NumericalError when
+// CGAL fails or a boundary facet cannot be classified.
+LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
+                       const MeshingOptions& options, MeshingSummary& summary);
+
+// Volume moments of the tetrahedral mesh (exact for the straight-sided tets).
+Moments mesh_moments(const LiquidMesh& mesh);
+// Area and centroid of the tagged free-surface facets.
+SectionProperties mesh_free_surface_section(const LiquidMesh& mesh);
+// Min / max dihedral angle over all tetrahedra, in degrees.
+std::pair<double, double> dihedral_angle_range(const LiquidMesh& mesh);
+
+}  // namespace sloshfem

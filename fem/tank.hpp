@@ -1,0 +1,64 @@
+// Plain description of a tank problem (DESIGN.md section 5). io fills it from
+// YAML/STL files; fem and the layers above only read it. SI units, body frame.
+#pragma once
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+namespace sloshfem {
+
+enum class ShapeKind { cylinder, sphere, ellipsoid, box, capsule, surface };
+
+enum class DomeKind { flat, hemispherical, ellipsoidal };
+
+// End of a capsule barrel. height_ratio = dome height / radius (1 for hemispherical, 0 for flat).
+struct Dome {
+  DomeKind kind = DomeKind::flat;
+  double height_ratio = 0.0;
+};
+
+struct TankShape {
+  ShapeKind kind = ShapeKind::cylinder;
+  double radius = 0.0;                          // cylinder, sphere, capsule
+  double length = 0.0;                          // cylinder, capsule: straight barrel length
+  Eigen::Vector3d semi_axes = Eigen::Vector3d::Zero();  // ellipsoid, tank frame x, y, z
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();       // box full edge lengths, tank frame x, y, z
+  Dome bottom, top;                             // capsule
+  // surface: closed, outward-oriented triangle surface, already in the TANK frame
+  // (origin/axis are applied on top, like for the primitives).
+  Eigen::MatrixX3d surface_vertices;            // #V x 3
+  Eigen::MatrixX3i surface_triangles;           // #F x 3, counter-clockwise seen from outside
+  std::string surface_file;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();    // body-frame position of the tank reference point
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();     // body-frame direction of the tank axis (unit)
+};
+
+struct FillSpec {
+  bool by_fraction = false;  // true: value is a volume fraction in (0, 1]; false: a height
+  double value = 0.0;
+};
+
+struct RigidBody {
+  double mass = 0.0;
+  Eigen::Vector3d cg = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about cg, body axes
+};
+
+struct MeshOptions {
+  double size = 0.1;   // target edge length [m]
+  int order = 2;       // 1 or 2
+  bool curved = true;  // P2 isoparametric wall edges
+};
+
+struct TankProblem {
+  std::string source_file;  // for messages
+  TankShape shape;
+  FillSpec fill;
+  double density = 1000.0;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  // apparent acceleration, body frame
+  std::optional<RigidBody> body;
+  MeshOptions mesh;
+  int modes = 10;
+};
+
+}  // namespace sloshfem
