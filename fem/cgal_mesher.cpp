@@ -1,0 +1,160 @@
+// The only translation unit that includes CGAL: clipping and Mesh_3.
+#include "fem/cgal_mesher.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <Eigen/Geometry>
+#include <unordered_map>
+
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+using Domain = CGAL::Polyhedral_mesh_domain_with_features_3<Kernel, SurfaceMesh>;
+using Triangulation = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation, Domain::Corner_index,
+                                                        Domain::Curve_index>;
+using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
+namespace params = CGAL::parameters;
+
+SurfaceMesh to_surface_mesh(const TriangleSurface& s) {
+  SurfaceMesh mesh;
+  std::vector<SurfaceMesh::Vertex_index> index(s.V.rows());
+  for (Eigen::Index i = 0; i < s.V.rows(); ++i) index[i] = mesh.add_vertex(Point(s.V(i, 0), s.V(i, 1), s.V(i, 2)));
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+    if (mesh.add_face(index[s.F(f, 0)], index[s.F(f, 1)], index[s.F(f, 2)]) == SurfaceMesh::null_face())
+      throw NumericalError("tank surface is not an oriented 2-manifold (face " + std::to_string(f) + ")");
+  }
+  return mesh;
+}
+
+TriangleSurface from_surface_mesh(const SurfaceMesh& mesh) {
+  TriangleSurface s;
+  std::unordered_map<std::size_t, int> index;
+  s.V.resize(mesh.number_of_vertices(), 3);
+  int n = 0;
+  for (auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    s.V.row(n) << p.x(), p.y(), p.z();
+    index[std::size_t(v)] = n++;
+  }
+  s.F.resize(mesh.number_of_faces(), 3);
+  int f = 0;
+  for (auto face : mesh.faces()) {
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) {
+      if (k == 3) throw NumericalError("clipped surface has a non-triangular face");
+      s.F(f, k++) = index.at(std::size_t(v));
+    }
+    ++f;
+  }
+  return s;
+}
+
+}  // namespace
+
+TriangleSurface clip_below_plane(const TriangleSurface& surface, const SurfacePlane& plane) {
+  SurfaceMesh mesh = to_surface_mesh(surface);
+  // CGAL keeps the negative side of the plane a x + b y + c z + d = 0, i.e. up . x < offset.
+  const Kernel::Plane_3 cut(plane.up.x(), plane.up.y(), plane.up.z(), -plane.offset);
+  if (!CGAL::Polygon_mesh_processing::clip(mesh, cut, params::clip_volume(true)))
+    throw NumericalError("clipping the tank surface by the free-surface plane failed");
+  mesh.collect_garbage();
+  CGAL::Polygon_mesh_processing::triangulate_faces(mesh);
+  if (mesh.number_of_faces() == 0 || !CGAL::is_closed(mesh))
+    throw NumericalError("the liquid region below the free surface is empty or not closed");
+  return from_surface_mesh(mesh);
+}
+
+RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
+                                  const std::vector<std::vector<Eigen::Vector3d>>& features,
+                                  const MeshingOptions& options) {
+  SurfaceMesh mesh = to_surface_mesh(surface);
+  Domain domain(mesh);
+  std::vector<std::vector<Point>> polylines;
+  for (const auto& line : features) {
+    std::vector<Point> points;
+    for (const auto& x : line) points.emplace_back(x.x(), x.y(), x.z());
+    polylines.push_back(std::move(points));
+  }
+  domain.add_features(polylines.begin(), polylines.end());
+
+  const double h = options.size;
+  Criteria criteria(params::edge_size = h, params::facet_angle = 25.0, params::facet_size = h,
+                    params::facet_distance = options.facet_distance_ratio * h,
+                    params::cell_radius_edge_ratio = options.radius_edge_ratio, params::cell_size = h);
+  CGAL::get_default_random() = CGAL::Random(options.seed);
+  // No time limits on the optimisers: a time limit would make the output machine-dependent.
+  Complex c3t3 = options.optimise
+                     ? CGAL::make_mesh_3<Complex>(domain, criteria, params::perturb(params::sliver_bound = 12),
+                                                  params::exude(params::sliver_bound = 12), params::no_lloyd(),
+                                                  params::no_odt())
+                     : CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude());
+
+  RawTetMesh out;
+  std::unordered_map<Triangulation::Vertex_handle, int> index;
+  std::vector<Eigen::Vector3d> points;
+  auto vertex_id = [&](Triangulation::Vertex_handle v) {
+    auto [it, inserted] = index.try_emplace(v, int(points.size()));
+    if (inserted) {
+      const auto& p = v->point();
+      points.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    }
+    return it->second;
+  };
+  std::vector<Eigen::Vector4i> tets;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
+    tets.emplace_back(vertex_id(c->vertex(0)), vertex_id(c->vertex(1)), vertex_id(c->vertex(2)),
+                      vertex_id(c->vertex(3)));
+  std::vector<Eigen::Vector3i> facets;
+  std::vector<Eigen::Vector3d> opposite;
+  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
+    auto cell = f->first;
+    int i = f->second;
+    if (!c3t3.is_in_complex(cell)) {
+      auto mirror = c3t3.triangulation().mirror_facet(*f);
+      cell = mirror.first;
+      i = mirror.second;
+    }
+    Eigen::Vector3i tri(vertex_id(cell->vertex((i + 1) & 3)), vertex_id(cell->vertex((i + 2) & 3)),
+                        vertex_id(cell->vertex((i + 3) & 3)));
+    facets.push_back(tri);
+    opposite.push_back(Eigen::Vector3d(CGAL::to_double(cell->vertex(i)->point().x()),
+                                       CGAL::to_double(cell->vertex(i)->point().y()),
+                                       CGAL::to_double(cell->vertex(i)->point().z())));
+  }
+  out.V.resize(Eigen::Index(points.size()), 3);
+  for (std::size_t k = 0; k < points.size(); ++k) out.V.row(Eigen::Index(k)) = points[k];
+  out.T.resize(Eigen::Index(tets.size()), 4);
+  for (std::size_t k = 0; k < tets.size(); ++k) {
+    Eigen::Vector4i t = tets[k];
+    const Eigen::Vector3d a = out.V.row(t[0]), b = out.V.row(t[1]), c = out.V.row(t[2]), d = out.V.row(t[3]);
+    if ((b - a).cross(c - a).dot(d - a) < 0) std::swap(t[2], t[3]);
+    out.T.row(Eigen::Index(k)) = t.transpose();
+  }
+  out.F.resize(Eigen::Index(facets.size()), 3);
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    Eigen::Vector3i tri = facets[k];
+    const Eigen::Vector3d a = out.V.row(tri[0]), b = out.V.row(tri[1]), c = out.V.row(tri[2]);
+    // Outward means pointing away from the vertex of the liquid cell opposite the facet.
+    if ((b - a).cross(c - a).dot(a - opposite[k]) < 0) std::swap(tri[1], tri[2]);
+    out.F.row(Eigen::Index(k)) = tri.transpose();
+  }
+  if (out.T.rows() == 0) throw NumericalError("CGAL Mesh_3 produced no tetrahedra (mesh.size too large?)");
+  return out;
+}
+
+}  // namespace sloshfem

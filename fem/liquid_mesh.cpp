@@ -1,0 +1,295 @@
+#include "fem/liquid_mesh.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "fem/cgal_mesher.hpp"
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+namespace {
+
+// Union-find over integer ids, for connected components.
+struct DisjointSets {
+  std::vector<int> parent;
+  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+double plane_distance(const SurfacePlane& plane, const Eigen::Vector3d& x) { return plane.up.dot(x) - plane.offset; }
+
+Eigen::Vector3d snap_to_plane(const SurfacePlane& plane, const Eigen::Vector3d& x) {
+  return x - plane_distance(plane, x) * plane.up;
+}
+
+Eigen::Vector3d unit_normal(const Eigen::MatrixX3d& V, const Eigen::Vector3i& t) {
+  const Eigen::Vector3d a = V.row(t[0]), b = V.row(t[1]), c = V.row(t[2]);
+  return (b - a).cross(c - a).normalized();
+}
+
+// A triangle belongs to the free surface when it lies in the plane with the plane's normal.
+bool on_free_surface(const Eigen::MatrixX3d& V, const Eigen::Vector3i& t, const SurfacePlane& plane, double tol) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(plane_distance(plane, V.row(t[k]))) > tol) return false;
+  return unit_normal(V, t).dot(plane.up) > 0.99;
+}
+
+// Chains feature edges (vertex pairs) into polylines, splitting at vertices where the number
+// of incident feature edges is not 2; loops come back closed (first point repeated).
+std::vector<std::vector<Eigen::Vector3d>> chain_polylines(const Eigen::MatrixX3d& V,
+                                                          const std::set<std::pair<int, int>>& edges) {
+  std::map<int, std::vector<int>> adjacent;
+  for (auto [a, b] : edges) {
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  std::set<std::pair<int, int>> used;
+  auto key = [](int a, int b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+  auto walk = [&](int start, int next) {
+    std::vector<Eigen::Vector3d> line{V.row(start)};
+    int previous = start, current = next;
+    used.insert(key(start, next));
+    while (true) {
+      line.emplace_back(V.row(current));
+      if (current == start || adjacent[current].size() != 2) break;
+      const int following = adjacent[current][0] == previous ? adjacent[current][1] : adjacent[current][0];
+      if (used.count(key(current, following))) break;
+      used.insert(key(current, following));
+      previous = current;
+      current = following;
+    }
+    lines.push_back(std::move(line));
+  };
+  for (auto& [v, list] : adjacent)
+    if (list.size() != 2)
+      for (int w : list)
+        if (!used.count(key(v, w))) walk(v, w);
+  for (auto& [v, list] : adjacent)
+    for (int w : list)
+      if (!used.count(key(v, w))) walk(v, w);
+  return lines;
+}
+
+// Rim of the free surface and sharp edges (normals more than 60 degrees apart) of the
+// closed liquid boundary: the curves Mesh_3 must keep as mesh edges.
+std::vector<std::vector<Eigen::Vector3d>> feature_polylines(const TriangleSurface& s, const SurfacePlane& plane,
+                                                            bool has_free_surface, double tol) {
+  const Eigen::Index nf = s.F.rows();
+  std::vector<Eigen::Vector3d> normal(nf);
+  std::vector<bool> cap(nf);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    normal[f] = unit_normal(s.V, s.F.row(f));
+    cap[f] = has_free_surface && on_free_surface(s.V, s.F.row(f), plane, tol);
+  }
+  std::map<std::pair<int, int>, std::vector<Eigen::Index>> edge_faces;
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  std::set<std::pair<int, int>> features;
+  for (const auto& [edge, faces] : edge_faces) {
+    if (faces.size() != 2) throw NumericalError("liquid boundary surface is not a closed 2-manifold");
+    const bool rim = cap[faces[0]] != cap[faces[1]];
+    const bool sharp = normal[faces[0]].dot(normal[faces[1]]) < 0.5;
+    if (rim || sharp) features.insert(edge);
+  }
+  return chain_polylines(s.V, features);
+}
+
+// Vertices of the tagged boundary go onto the exact wall and the plane; rim vertices (both)
+// alternate between the two projections, ending on the plane so that Gamma0 is exactly flat.
+void snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
+  const Eigen::Index nv = mesh.vertices.rows();
+  std::vector<bool> wall(nv, false), surface(nv, false);
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      (mesh.facet_tags[f] == int(BoundaryTag::free_surface) ? surface : wall)[mesh.facets(f, k)] = true;
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    Eigen::Vector3d x = mesh.vertices.row(v);
+    if (wall[v] && surface[v]) {
+      for (int it = 0; it < 8; ++it) x = snap_to_plane(mesh.plane, geometry.project_to_wall(x));
+    } else if (wall[v]) {
+      x = geometry.project_to_wall(x);
+    } else if (surface[v]) {
+      x = snap_to_plane(mesh.plane, x);
+    }
+    mesh.vertices.row(v) = x;
+  }
+}
+
+double tet_volume6(const Eigen::MatrixX3d& V, const Eigen::Vector4i& t) {
+  const Eigen::Vector3d a = V.row(t[0]);
+  return (Eigen::Vector3d(V.row(t[1])) - a).cross(Eigen::Vector3d(V.row(t[2])) - a).dot(Eigen::Vector3d(V.row(t[3])) - a);
+}
+
+void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
+  const int nv = int(mesh.vertices.rows());
+  DisjointSets volume(nv), boundary(nv);
+  std::set<std::pair<int, int>> edges;
+  std::set<std::array<int, 3>> faces;
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t) {
+    std::array<int, 4> v{mesh.tetrahedra(t, 0), mesh.tetrahedra(t, 1), mesh.tetrahedra(t, 2), mesh.tetrahedra(t, 3)};
+    std::sort(v.begin(), v.end());
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        edges.insert({v[i], v[j]});
+        volume.unite(v[i], v[j]);
+      }
+    faces.insert({v[0], v[1], v[2]});
+    faces.insert({v[0], v[1], v[3]});
+    faces.insert({v[0], v[2], v[3]});
+    faces.insert({v[1], v[2], v[3]});
+  }
+  std::set<int> boundary_vertices;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    boundary.unite(mesh.facets(f, 0), mesh.facets(f, 1));
+    boundary.unite(mesh.facets(f, 0), mesh.facets(f, 2));
+    for (int k = 0; k < 3; ++k) boundary_vertices.insert(mesh.facets(f, k));
+  }
+  std::set<int> volume_roots, boundary_roots;
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t) volume_roots.insert(volume.find(mesh.tetrahedra(t, 0)));
+  for (int v : boundary_vertices) boundary_roots.insert(boundary.find(v));
+  // Euler characteristic of the tetrahedral complex: chi = b0 - b1 + b2 with b2 = number of
+  // boundary components minus b0 (inner cavities), hence b1 = (#boundary components) - chi.
+  const long chi = long(nv) - long(edges.size()) + long(faces.size()) - long(mesh.tetrahedra.rows());
+  summary.connected_components = int(volume_roots.size());
+  summary.boundary_components = int(boundary_roots.size());
+  summary.first_betti_number = int(long(boundary_roots.size()) - chi);
+  summary.simply_connected = summary.first_betti_number == 0;
+}
+
+}  // namespace
+
+Eigen::Matrix3d Moments::inertia_about(const Eigen::Vector3d& p) const {
+  // int (x-p)(x-p)^T = second - p first^T - first p^T + volume p p^T
+  const Eigen::Matrix3d c = second - p * first.transpose() - first * p.transpose() + volume * p * p.transpose();
+  return c.trace() * Eigen::Matrix3d::Identity() - c;
+}
+
+LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
+                       const MeshingOptions& options, MeshingSummary& summary) {
+  const auto start = std::chrono::steady_clock::now();
+  auto report = [&](const std::string& message) {
+    if (options.progress) options.progress(message);
+  };
+  if (!(options.size > 0)) throw InputError("mesh.size must be positive");
+  const double tol = 1e-9 * geometry.size_scale();
+
+  report("tessellating the tank wall");
+  TriangleSurface wall;
+  geometry.tessellate(0.5 * options.size, wall.V, wall.F);
+  report("clipping by the free-surface plane");
+  const TriangleSurface liquid_boundary = has_free_surface ? clip_below_plane(wall, plane) : wall;
+  const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
+
+  report("meshing the liquid volume (CGAL Mesh_3)");
+  RawTetMesh raw = mesh_polyhedral_volume(liquid_boundary, features, options);
+
+  report("tagging and snapping the boundary");
+  LiquidMesh mesh;
+  mesh.vertices = std::move(raw.V);
+  mesh.tetrahedra = std::move(raw.T);
+  mesh.facets = std::move(raw.F);
+  mesh.plane = plane;
+  mesh.has_free_surface = has_free_surface;
+  mesh.facet_tags.resize(mesh.facets.rows());
+  int surface_facets = 0;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    const bool surface = has_free_surface && on_free_surface(mesh.vertices, mesh.facets.row(f), plane, tol);
+    mesh.facet_tags[f] = int(surface ? BoundaryTag::free_surface : BoundaryTag::wall);
+    surface_facets += surface;
+  }
+  if (has_free_surface && surface_facets == 0)
+    throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
+  snap_boundary(mesh, geometry);
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
+    if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))
+      throw NumericalError("tetrahedron " + std::to_string(t) + " is inverted after projection onto the wall");
+
+  summary.tetrahedra = int(mesh.tetrahedra.rows());
+  summary.vertices = int(mesh.vertices.rows());
+  summary.boundary_facets = int(mesh.facets.rows());
+  summary.free_surface_facets = surface_facets;
+  std::tie(summary.min_dihedral_deg, summary.max_dihedral_deg) = dihedral_angle_range(mesh);
+  summary.max_plane_deviation = 0.0;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
+    if (mesh.facet_tags[f] == int(BoundaryTag::free_surface))
+      for (int k = 0; k < 3; ++k)
+        summary.max_plane_deviation =
+            std::max(summary.max_plane_deviation, std::abs(plane_distance(plane, mesh.vertices.row(mesh.facets(f, k)))));
+  compute_topology(mesh, summary);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return mesh;
+}
+
+Moments mesh_moments(const LiquidMesh& mesh) {
+  Moments m;
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t) {
+    const Eigen::Vector4i tet = mesh.tetrahedra.row(t);
+    const double volume = tet_volume6(mesh.vertices, tet) / 6.0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d x = mesh.vertices.row(tet[i]);
+      sum += x;
+      outer += x * x.transpose();
+    }
+    // Exact for linear tets: int x x^T = V/20 (sum_i x_i x_i^T + s s^T), s = sum_i x_i.
+    m.volume += volume;
+    m.first += volume * sum / 4.0;
+    m.second += volume / 20.0 * (outer + sum * sum.transpose());
+  }
+  return m;
+}
+
+SectionProperties mesh_free_surface_section(const LiquidMesh& mesh) {
+  SectionProperties s;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    if (mesh.facet_tags[f] != int(BoundaryTag::free_surface)) continue;
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.facets(f, 0)), b = mesh.vertices.row(mesh.facets(f, 1)),
+                          c = mesh.vertices.row(mesh.facets(f, 2));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    s.area += area;
+    first += area * (a + b + c) / 3.0;
+  }
+  if (s.area > 0) s.centroid = first / s.area;
+  return s;
+}
+
+std::pair<double, double> dihedral_angle_range(const LiquidMesh& mesh) {
+  constexpr int pairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  double lo = 180.0, hi = 0.0;
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t) {
+    std::array<Eigen::Vector3d, 4> x;
+    for (int i = 0; i < 4; ++i) x[i] = mesh.vertices.row(mesh.tetrahedra(t, i));
+    for (const auto& e : pairs) {
+      // Dihedral angle at edge (i, j): angle between the two faces containing it.
+      int others[2], n = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != e[0] && k != e[1]) others[n++] = k;
+      const Eigen::Vector3d axis = (x[e[1]] - x[e[0]]).normalized();
+      Eigen::Vector3d u = x[others[0]] - x[e[0]], w = x[others[1]] - x[e[0]];
+      u -= u.dot(axis) * axis;
+      w -= w.dot(axis) * axis;
+      const double angle = std::acos(std::clamp(u.normalized().dot(w.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+      lo = std::min(lo, angle);
+      hi = std::max(hi, angle);
+    }
+  }
+  return {lo, hi};
+}
+
+}  // namespace sloshfem

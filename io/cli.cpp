@@ -1,0 +1,190 @@
+#include "io/cli.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fem/errors.hpp"
+#include "fem/geometry.hpp"
+#include "fem/liquid_mesh.hpp"
+#include "io/output_files.hpp"
+#include "io/results_json.hpp"
+#include "io/tank_file.hpp"
+#include "io/vtu_writer.hpp"
+
+namespace sloshfem {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: sloshfem <command> [options]\n"
+    "commands:\n"
+    "  mesh     TANK.yaml [--out DIR]   mesh the liquid, write mesh.vtu and results.json\n"
+    "options (override the tank file):\n"
+    "  --out DIR           output directory (default: out/<tank name>)\n"
+    "  --size H            mesh size [m]\n"
+    "  --order 1|2         finite-element order\n"
+    "  --modes N           number of sloshing modes\n"
+    "  --fill-height H     liquid depth along gravity [m]\n"
+    "  --fill-fraction F   liquid volume fraction in (0, 1]\n"
+    "  --quiet             no progress on stderr\n"
+    "  --help              this text\n";
+
+struct CommandLine {
+  std::string command;
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> options;
+  bool quiet = false;
+  bool help = false;
+};
+
+CommandLine parse_command_line(int argc, char** argv) {
+  static const std::vector<std::string> valued = {"--out", "--size", "--order", "--modes", "--fill-height",
+                                                  "--fill-fraction"};
+  CommandLine cl;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      cl.help = true;
+    } else if (arg == "--quiet" || arg == "-q") {
+      cl.quiet = true;
+    } else if (std::find(valued.begin(), valued.end(), arg) != valued.end()) {
+      if (i + 1 >= argc) throw InputError("command line: " + arg + " needs a value");
+      cl.options[arg] = argv[++i];
+    } else if (arg.rfind("--", 0) == 0) {
+      throw InputError("command line: unknown option " + arg + " (see sloshfem --help)");
+    } else if (cl.command.empty()) {
+      cl.command = arg;
+    } else {
+      cl.positional.push_back(arg);
+    }
+  }
+  return cl;
+}
+
+double parse_number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(value))
+    throw InputError("command line: " + option + ": '" + text + "' is not a number");
+  return value;
+}
+
+int parse_integer(const std::string& option, const std::string& text) {
+  const double value = parse_number(option, text);
+  if (value != std::floor(value)) throw InputError("command line: " + option + ": '" + text + "' is not an integer");
+  return int(value);
+}
+
+// Applies the command-line overrides on top of the tank file.
+void apply_overrides(const CommandLine& cl, TankProblem& problem) {
+  if (auto it = cl.options.find("--size"); it != cl.options.end()) {
+    problem.mesh.size = parse_number("--size", it->second);
+    if (!(problem.mesh.size > 0)) throw InputError("command line: --size: expected a number > 0");
+  }
+  if (auto it = cl.options.find("--order"); it != cl.options.end()) {
+    problem.mesh.order = parse_integer("--order", it->second);
+    if (problem.mesh.order != 1 && problem.mesh.order != 2) throw InputError("command line: --order: expected 1 or 2");
+  }
+  if (auto it = cl.options.find("--modes"); it != cl.options.end()) {
+    problem.modes = parse_integer("--modes", it->second);
+    if (problem.modes < 1) throw InputError("command line: --modes: expected an integer >= 1");
+  }
+  const bool height = cl.options.count("--fill-height"), fraction = cl.options.count("--fill-fraction");
+  if (height && fraction) throw InputError("command line: give --fill-height or --fill-fraction, not both");
+  if (height) problem.fill = {false, parse_number("--fill-height", cl.options.at("--fill-height"))};
+  if (fraction) problem.fill = {true, parse_number("--fill-fraction", cl.options.at("--fill-fraction"))};
+}
+
+std::string output_directory(const CommandLine& cl, const std::string& tank_file) {
+  if (auto it = cl.options.find("--out"); it != cl.options.end()) return it->second;
+  return (std::filesystem::path("out") / std::filesystem::path(tank_file).stem()).string();
+}
+
+// Progress lines go to stderr only when it is a terminal and --quiet is not given.
+std::function<void(const std::string&)> progress_reporter(bool quiet) {
+  if (quiet || !::isatty(STDERR_FILENO)) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [start](const std::string& message) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "[%7.2f s] %s\n", t, message.c_str());
+  };
+}
+
+// Everything the mesh command computes, reused by the commands above it.
+struct MeshedTank {
+  TankProblem problem;
+  std::unique_ptr<TankGeometry> geometry;
+  SurfacePlane plane;
+  bool has_free_surface = true;
+  LiquidMesh mesh;
+  MeshingSummary summary;
+};
+
+MeshedTank mesh_tank(const CommandLine& cl, const std::function<void(const std::string&)>& progress) {
+  if (cl.positional.size() != 1) throw InputError("command line: " + cl.command + " expects one TANK.yaml argument");
+  MeshedTank t;
+  t.problem = read_tank_file(cl.positional[0]);
+  apply_overrides(cl, t.problem);
+  t.geometry = TankGeometry::create(t.problem.shape);
+  t.plane = free_surface_plane(*t.geometry, t.problem.gravity, t.problem.fill, t.problem.source_file);
+  t.has_free_surface = t.plane.offset < t.geometry->support_max(t.plane.up);
+  MeshingOptions options;
+  options.size = t.problem.mesh.size;
+  options.progress = progress;
+  t.mesh = mesh_liquid(*t.geometry, t.plane, t.has_free_surface, options, t.summary);
+  return t;
+}
+
+int run_mesh(const CommandLine& cl) {
+  const auto progress = progress_reporter(cl.quiet);
+  MeshedTank t = mesh_tank(cl, progress);
+  OutputDirectory out(output_directory(cl, cl.positional[0]));
+  out.write("mesh.vtu", mesh_to_vtu(t.mesh));
+  nlohmann::json results = results_header(t.problem);
+  add_liquid_blocks(results, t.problem, *t.geometry, t.plane, t.mesh, t.summary);
+  results["timings"] = {{"mesh", t.summary.seconds}};
+  out.write("results.json", results.dump(2) + "\n");
+  out.commit();
+  if (!cl.quiet)
+    std::cerr << "sloshfem mesh: " << t.summary.tetrahedra << " tetrahedra, min dihedral "
+              << t.summary.min_dihedral_deg << " deg -> " << out.directory() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  try {
+    const CommandLine cl = parse_command_line(argc, argv);
+    if (cl.help || cl.command.empty()) {
+      std::cout << kUsage;
+      return cl.help ? 0 : 2;
+    }
+    if (cl.command == "mesh") return run_mesh(cl);
+    throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const NumericalError& e) {
+    std::cerr << "numerical failure: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace sloshfem

@@ -1,0 +1,119 @@
+#include "io/results_json.hpp"
+
+#include <set>
+
+namespace sloshfem {
+namespace {
+
+const char* shape_name(ShapeKind kind) {
+  switch (kind) {
+    case ShapeKind::cylinder: return "cylinder";
+    case ShapeKind::sphere: return "sphere";
+    case ShapeKind::ellipsoid: return "ellipsoid";
+    case ShapeKind::box: return "box";
+    case ShapeKind::capsule: return "capsule";
+    case ShapeKind::surface: return "surface";
+  }
+  return "unknown";
+}
+
+double relative_error(double computed, double exact) { return std::abs(computed - exact) / std::abs(exact); }
+
+// Number of Lagrange nodes: vertices (P1), plus one per edge (P2); same count on Gamma0.
+std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
+  std::set<std::pair<int, int>> edges, surface_edges;
+  std::set<int> surface_vertices;
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        edges.insert(std::minmax(mesh.tetrahedra(t, i), mesh.tetrahedra(t, j)));
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    if (mesh.facet_tags[f] != int(BoundaryTag::free_surface)) continue;
+    for (int k = 0; k < 3; ++k) {
+      surface_vertices.insert(mesh.facets(f, k));
+      surface_edges.insert(std::minmax(mesh.facets(f, k), mesh.facets(f, (k + 1) % 3)));
+    }
+  }
+  const long nv = long(mesh.vertices.rows());
+  if (order == 1) return {nv, long(surface_vertices.size())};
+  return {nv + long(edges.size()), long(surface_vertices.size() + surface_edges.size())};
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Eigen::MatrixXd& m) {
+  if (m.cols() == 1) return std::vector<double>(m.data(), m.data() + m.rows());
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json results_header(const TankProblem& problem) {
+  nlohmann::json input = {{"file", problem.source_file},
+                          {"shape", shape_name(problem.shape.kind)},
+                          {"origin", to_json(problem.shape.origin)},
+                          {"axis", to_json(problem.shape.axis)},
+                          {"fill", {{problem.fill.by_fraction ? "fraction" : "height", problem.fill.value}}},
+                          {"density", problem.density},
+                          {"gravity", to_json(problem.gravity)},
+                          {"mesh", {{"size", problem.mesh.size}, {"order", problem.mesh.order}, {"curved", problem.mesh.curved}}},
+                          {"modes", problem.modes}};
+  return {{"schema", "sloshfem.results/1"}, {"software", {{"name", "sloshfem"}, {"version", SLOSHFEM_VERSION}}},
+          {"input", input}};
+}
+
+void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, const TankGeometry& geometry,
+                       const SurfacePlane& plane, const LiquidMesh& mesh, const MeshingSummary& summary) {
+  const double rho = problem.density;
+  const Moments discrete = mesh_moments(mesh);
+  const Moments exact = geometry.clipped_moments(plane);
+  const Eigen::Vector3d cg = discrete.centroid(), exact_cg = exact.centroid();
+  results["liquid"] = {
+      {"density", rho},
+      {"volume", discrete.volume},
+      {"mass", rho * discrete.volume},
+      {"cg", to_json(cg)},
+      {"frozen_inertia", to_json(rho * discrete.inertia_about(cg))},
+      {"exact", {{"volume", exact.volume}, {"mass", rho * exact.volume}, {"cg", to_json(exact_cg)},
+                 {"frozen_inertia", to_json(rho * exact.inertia_about(exact_cg))}}},
+      {"volume_relative_error", relative_error(discrete.volume, exact.volume)},
+      {"fill_height", plane.offset - geometry.support_min(plane.up)},
+      {"fill_fraction", exact.volume / geometry.clipped_moments({plane.up, geometry.support_max(plane.up)}).volume}};
+  nlohmann::json surface = {{"present", mesh.has_free_surface}, {"normal", to_json(plane.up)}, {"offset", plane.offset}};
+  if (mesh.has_free_surface) {
+    const SectionProperties s = mesh_free_surface_section(mesh);
+    const SectionProperties e = free_surface_section(geometry, plane);
+    surface["area"] = s.area;
+    surface["centroid"] = to_json(s.centroid);
+    surface["exact"] = {{"area", e.area}, {"centroid", to_json(e.centroid)}};
+    surface["area_relative_error"] = relative_error(s.area, e.area);
+  } else {
+    surface["area"] = 0.0;
+    surface["centroid"] = nullptr;
+  }
+  results["free_surface"] = surface;
+  const auto [dofs, surface_dofs] = dof_counts(mesh, problem.mesh.order);
+  results["mesh"] = {{"size", problem.mesh.size},
+                     {"tetrahedra", summary.tetrahedra},
+                     {"vertices", summary.vertices},
+                     {"boundary_facets", summary.boundary_facets},
+                     {"free_surface_facets", summary.free_surface_facets},
+                     {"order", problem.mesh.order},
+                     {"curved", problem.mesh.order == 2 && problem.mesh.curved},
+                     {"dofs", dofs},
+                     {"free_surface_dofs", surface_dofs},
+                     {"min_dihedral_deg", summary.min_dihedral_deg},
+                     {"max_dihedral_deg", summary.max_dihedral_deg},
+                     {"free_surface_max_plane_deviation", summary.max_plane_deviation},
+                     {"connected_components", summary.connected_components},
+                     {"boundary_components", summary.boundary_components},
+                     {"first_betti_number", summary.first_betti_number},
+                     {"simply_connected", summary.simply_connected},
+                     {"volume_relative_error", relative_error(discrete.volume, exact.volume)}};
+}
+
+}  // namespace sloshfem
