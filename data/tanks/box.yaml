@@ -1,0 +1,11 @@
+# Rectangular box 2 m x 1 m x 1 m with 0.5 m of water: the analytic benchmark of DESIGN.md
+# section 6 (lambda = k tanh(k h), k = pi sqrt((i/a)^2 + (j/b)^2)).
+tank:
+  shape: box
+  size: [2.0, 1.0, 1.0]
+fill:
+  height: 0.5
+liquid: {density: 1000.0}
+gravity: [0, 0, -9.81]
+mesh: {size: 0.1, order: 2}
+analysis: {modes: 10}

@@ -1,0 +1,437 @@
+// Tank-file parser: walks the YAML tree key by key, so every message can name the file, the
+// full key path and what was expected there.
+#include "io/tank_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <set>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "fem/errors.hpp"
+#include "io/surface_file.hpp"
+
+namespace sloshfem {
+namespace {
+
+using Keys = std::vector<std::string_view>;
+
+const Keys kTopKeys = {"tank", "fill", "liquid", "gravity", "body", "mesh", "analysis"};
+const Keys kTankKeys = {"shape", "radius", "length", "semi_axes", "size", "domes", "file", "origin", "axis"};
+
+struct ShapeSpec {
+  std::string_view name;
+  ShapeKind kind;
+  Keys size_keys;  // the keys this shape needs besides shape, origin, axis
+};
+
+const std::array<ShapeSpec, 6> kShapes = {{
+    {"cylinder", ShapeKind::cylinder, {"radius", "length"}},
+    {"sphere", ShapeKind::sphere, {"radius"}},
+    {"ellipsoid", ShapeKind::ellipsoid, {"semi_axes"}},
+    {"box", ShapeKind::box, {"size"}},
+    {"capsule", ShapeKind::capsule, {"radius", "length", "domes"}},
+    {"surface", ShapeKind::surface, {"file"}},
+}};
+
+std::string join(const Keys& keys, std::string_view separator = ", ") {
+  std::string out;
+  for (std::string_view k : keys) out += (out.empty() ? "" : std::string(separator)) + std::string(k);
+  return out;
+}
+
+std::string child(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+bool contains(const Keys& keys, std::string_view key) { return std::ranges::find(keys, key) != keys.end(); }
+
+// Only untagged plain scalars are numbers or booleans: "1.0" in quotes is a string in YAML.
+bool is_plain(const YAML::Node& node) { return node.IsScalar() && node.Tag() == "?"; }
+
+// A value as the user wrote it, kept on one short line for messages.
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: {
+      std::string s = node.Scalar();
+      std::ranges::replace(s, '\n', ' ');
+      if (s.size() > 40) s = s.substr(0, 37) + "...";
+      return is_plain(node) ? s : "\"" + s + "\"";
+    }
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an empty value";
+  }
+}
+
+// A list of scalars written back in flow style, for messages about the whole vector.
+std::string flow(const YAML::Node& list) {
+  std::string out;
+  for (const auto& item : list) out += (out.empty() ? "" : ", ") + describe(item);
+  return "[" + out + "]";
+}
+
+// Parses a YAML 1.2 core-schema float (.inf/.nan included, so the caller can call them non-finite).
+bool parse_double(std::string s, double& x) {
+  if (!s.empty() && s.front() == '+') s.erase(0, 1);
+  const bool negative = !s.empty() && s.front() == '-';
+  const std::string magnitude = negative ? s.substr(1) : s;
+  if (magnitude == ".inf" || magnitude == ".Inf" || magnitude == ".INF") {
+    x = (negative ? -1.0 : 1.0) * std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") {
+    x = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+}
+
+std::string read_text(const std::string& file) {
+  namespace fs = std::filesystem;
+  constexpr std::string_view kExpected = " (expected a readable YAML tank file)";
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (!fs::exists(status))
+    throw InputError(file + ": cannot read tank file: no such file" + std::string(kExpected));
+  if (fs::is_directory(status))
+    throw InputError(file + ": cannot read tank file: it is a directory" + std::string(kExpected));
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open tank file (permissions?)" + std::string(kExpected));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(file + ": read error on tank file" + std::string(kExpected));
+  return text;
+}
+
+class TankParser {
+ public:
+  explicit TankParser(std::string file) : file_(std::move(file)) {}
+
+  // Parses the text of the tank file into a problem, surface file included.
+  TankProblem parse(const std::string& text) const {
+    const YAML::Node root = load(text);
+    const std::string root_expected = "a map with keys " + join(kTopKeys);
+    check_map(root, "", kTopKeys, root_expected);
+    TankProblem problem;
+    problem.source_file = file_;
+    problem.shape = shape(required(root, "", "tank", "a map with shape and its size fields"));
+    problem.fill = fill(required(root, "", "fill", "a map with height or fraction"));
+    const YAML::Node liquid = required(root, "", "liquid", "a map {density: rho}");
+    check_map(liquid, "liquid", {"density"}, "a map {density: rho}");
+    problem.density = positive(required(liquid, "liquid", "density", "a density > 0 in kg/m^3"),
+                               "liquid.density", "a density > 0 in kg/m^3");
+    if (const YAML::Node g = root["gravity"]) {
+      problem.gravity = vector3(g, "gravity");
+      if (problem.gravity.norm() == 0.0)
+        fail("gravity", flow(g) + " has zero length",
+             "a non-zero apparent acceleration [gx, gy, gz] in m/s^2");
+    }
+    if (const YAML::Node b = root["body"]) problem.body = body(b);
+    if (const YAML::Node m = root["mesh"]) problem.mesh = mesh(m);
+    if (const YAML::Node a = root["analysis"]) {
+      check_map(a, "analysis", {"modes"}, "a map {modes: N}");
+      if (const YAML::Node n = a["modes"]) {
+        const long long modes = integer(n, "analysis.modes", "a number of modes >= 1");
+        if (modes < 1 || modes > INT_MAX)
+          fail("analysis.modes", describe(n) + " is out of range", "a number of modes >= 1");
+        problem.modes = static_cast<int>(modes);
+      }
+    }
+    // Last, so that the cheap YAML checks report first.
+    if (problem.shape.kind == ShapeKind::surface) load_surface(problem.shape);
+    return problem;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& path, const std::string& problem,
+                         const std::string& expected) const {
+    throw InputError(file_ + ": " + (path.empty() ? "document" : path) + ": " + problem + " (expected " +
+                     expected + ")");
+  }
+
+  // Exactly one YAML document; yaml-cpp's line/column (0-based) is reported 1-based.
+  YAML::Node load(const std::string& text) const {
+    std::vector<YAML::Node> documents;
+    try {
+      documents = YAML::LoadAll(text);
+    } catch (const YAML::Exception& e) {
+      const std::string where = e.mark.is_null() ? std::string("YAML")
+                                                 : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                       std::to_string(e.mark.column + 1);
+      throw InputError(file_ + ": " + where + ": " + e.msg + " (expected valid YAML)");
+    }
+    if (documents.empty()) fail("", "file is empty", "a map with keys " + join(kTopKeys));
+    if (documents.size() > 1)
+      fail("", "file holds " + std::to_string(documents.size()) + " YAML documents", "exactly one");
+    return documents.front();
+  }
+
+  // Checks that `node` is a map whose keys are names from `allowed`, each given once.
+  void check_map(const YAML::Node& node, const std::string& path, const Keys& allowed,
+                 const std::string& expected) const {
+    if (!node.IsMap()) fail(path, describe(node) + " is not a map", expected);
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar())
+        fail(path, "a key is " + describe(entry.first) + ", not a name", "keys among " + join(allowed));
+      const std::string& key = entry.first.Scalar();
+      if (!seen.insert(key).second) fail(child(path, key), "duplicate key", "each key once");
+      if (!contains(allowed, key)) fail(child(path, key), "unknown key", "one of " + join(allowed));
+    }
+  }
+
+  YAML::Node required(const YAML::Node& map, const std::string& path, std::string_view key,
+                      const std::string& expected) const {
+    const YAML::Node node = map[std::string(key)];
+    if (!node) fail(child(path, key), "missing", expected);
+    return node;
+  }
+
+  double number(const YAML::Node& node, const std::string& path, const std::string& expected) const {
+    if (!node.IsScalar()) fail(path, describe(node) + " is not a number", expected);
+    if (!is_plain(node)) fail(path, describe(node) + " is a string, not a number", expected);
+    double x = 0.0;
+    if (!parse_double(node.Scalar(), x)) fail(path, describe(node) + " is not a number", expected);
+    if (!std::isfinite(x)) fail(path, describe(node) + " is not finite", expected);
+    return x;
+  }
+
+  double positive(const YAML::Node& node, const std::string& path,
+                  const std::string& expected = "a number > 0") const {
+    const double x = number(node, path, expected);
+    if (x <= 0.0) fail(path, describe(node) + " is not positive", expected);
+    return x;
+  }
+
+  long long integer(const YAML::Node& node, const std::string& path, const std::string& expected) const {
+    number(node, path, expected);  // type and finiteness messages
+    long long n = 0;
+    const std::string& s = node.Scalar();
+    const char* begin = s.data() + (s.starts_with('+') ? 1 : 0);
+    const auto [end, ec] = std::from_chars(begin, s.data() + s.size(), n);
+    if (ec == std::errc::result_out_of_range) fail(path, describe(node) + " is out of range", expected);
+    if (ec != std::errc() || end != s.data() + s.size())
+      fail(path, describe(node) + " is not an integer", expected);
+    return n;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& path) const {
+    if (is_plain(node)) {
+      const std::string& s = node.Scalar();
+      if (s == "true" || s == "True" || s == "TRUE") return true;
+      if (s == "false" || s == "False" || s == "FALSE") return false;
+    }
+    fail(path, describe(node) + " is not a boolean", "true or false");
+  }
+
+  std::string name(const YAML::Node& node, const std::string& path, const std::string& expected) const {
+    if (!node.IsScalar() || node.Scalar().empty()) fail(path, describe(node) + " is not a name", expected);
+    return node.Scalar();
+  }
+
+  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& path,
+                          const std::string& expected = "a list of 3 numbers [x, y, z]") const {
+    if (!node.IsSequence()) fail(path, describe(node) + " is not a list", expected);
+    if (node.size() != 3)
+      fail(path, "the list has " + std::to_string(node.size()) + " items, not 3", expected);
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i)
+      v[static_cast<Eigen::Index>(i)] = number(node[i], element(path, i), "a finite number");
+    return v;
+  }
+
+  Eigen::Vector3d positive_vector3(const YAML::Node& node, const std::string& path) const {
+    const std::string expected = "a list of 3 numbers > 0";
+    const Eigen::Vector3d v = vector3(node, path, expected);
+    for (std::size_t i = 0; i < 3; ++i)
+      if (v[static_cast<Eigen::Index>(i)] <= 0.0)
+        fail(element(path, i), describe(node[i]) + " is not positive", "a number > 0");
+    return v;
+  }
+
+  Eigen::Matrix3d matrix3(const YAML::Node& node, const std::string& path,
+                          const std::string& expected) const {
+    if (!node.IsSequence()) fail(path, describe(node) + " is not a list of rows", expected);
+    if (node.size() != 3)
+      fail(path, "the matrix has " + std::to_string(node.size()) + " rows, not 3", expected);
+    Eigen::Matrix3d m;
+    for (std::size_t i = 0; i < 3; ++i)
+      m.row(static_cast<Eigen::Index>(i)) = vector3(node[i], element(path, i), expected).transpose();
+    return m;
+  }
+
+  TankShape shape(const YAML::Node& node) const {
+    TankShape s;
+    const std::string shapes = "one of cylinder, sphere, ellipsoid, box, capsule, surface";
+    if (!node.IsMap()) fail("tank", describe(node) + " is not a map", "a map with shape and its size fields");
+    const std::string kind = name(required(node, "tank", "shape", shapes), "tank.shape", shapes);
+    const auto spec = std::ranges::find(kShapes, kind, &ShapeSpec::name);
+    if (spec == kShapes.end()) fail("tank.shape", "\"" + kind + "\" is not a known shape", shapes);
+    check_map(node, "tank", kTankKeys, "one of " + join(kTankKeys));
+    Keys allowed = {"shape"};
+    allowed.insert(allowed.end(), spec->size_keys.begin(), spec->size_keys.end());
+    allowed.insert(allowed.end(), {"origin", "axis"});
+    for (const auto& entry : node)
+      if (!contains(allowed, entry.first.Scalar()))
+        fail(child("tank", entry.first.Scalar()), "not used by shape " + kind, "only " + join(allowed));
+
+    s.kind = spec->kind;
+    const std::string for_shape = ", for shape " + kind;
+    switch (s.kind) {
+      case ShapeKind::cylinder:
+      case ShapeKind::capsule:
+        s.radius = positive(required(node, "tank", "radius", "a radius > 0 in m" + for_shape), "tank.radius");
+        s.length =
+            positive(required(node, "tank", "length", "a barrel length > 0 in m" + for_shape), "tank.length");
+        if (const YAML::Node domes = node["domes"]) {
+          check_map(domes, "tank.domes", {"bottom", "top"}, "a map {bottom: ..., top: ...}");
+          if (const YAML::Node d = domes["bottom"]) s.bottom = dome(d, "tank.domes.bottom");
+          if (const YAML::Node d = domes["top"]) s.top = dome(d, "tank.domes.top");
+        }
+        break;
+      case ShapeKind::sphere:
+        s.radius = positive(required(node, "tank", "radius", "a radius > 0 in m" + for_shape), "tank.radius");
+        break;
+      case ShapeKind::ellipsoid:
+        s.semi_axes = positive_vector3(
+            required(node, "tank", "semi_axes", "[a, b, c], each > 0 in m" + for_shape), "tank.semi_axes");
+        break;
+      case ShapeKind::box:
+        s.size = positive_vector3(required(node, "tank", "size", "[a, b, c], each > 0 in m" + for_shape),
+                                  "tank.size");
+        break;
+      case ShapeKind::surface:
+        s.surface_file = name(required(node, "tank", "file", "an STL or OFF file name" + for_shape),
+                              "tank.file", "an STL or OFF file name");
+        break;
+    }
+    if (const YAML::Node origin = node["origin"]) s.origin = vector3(origin, "tank.origin");
+    if (const YAML::Node axis = node["axis"]) {
+      const Eigen::Vector3d a = vector3(axis, "tank.axis");
+      if (a.norm() == 0.0)
+        fail("tank.axis", flow(axis) + " has zero length", "a non-zero direction [x, y, z]");
+      s.axis = a.normalized();
+    }
+    return s;
+  }
+
+  Dome dome(const YAML::Node& node, const std::string& path) const {
+    const std::string expected = "flat, hemispherical or {ellipsoidal: k} with k = dome height / radius > 0";
+    if (node.IsScalar()) {
+      const std::string& s = node.Scalar();
+      if (s == "flat") return {DomeKind::flat, 0.0};
+      if (s == "hemispherical") return {DomeKind::hemispherical, 1.0};
+      if (s == "ellipsoidal") fail(path, "ellipsoidal needs its height ratio", expected);
+      fail(path, describe(node) + " is not a dome kind", expected);
+    }
+    check_map(node, path, {"ellipsoidal"}, expected);
+    const std::string k_path = child(path, "ellipsoidal");
+    const double k = positive(required(node, path, "ellipsoidal", expected), k_path,
+                              "a height ratio k = dome height / radius > 0");
+    return {DomeKind::ellipsoidal, k};
+  }
+
+  FillSpec fill(const YAML::Node& node) const {
+    const std::string expected = "exactly one of fill.height (m) and fill.fraction (0, 1]";
+    check_map(node, "fill", {"height", "fraction"}, "a map with " + expected);
+    const YAML::Node height = node["height"], fraction = node["fraction"];
+    if (height && fraction) fail("fill", "both height and fraction are given", expected);
+    if (!height && !fraction) fail("fill", "neither height nor fraction is given", expected);
+    FillSpec f;
+    if (height) {
+      f.value = positive(height, "fill.height", "a liquid depth > 0 in m");
+    } else {
+      f.by_fraction = true;
+      f.value = number(fraction, "fill.fraction", "a volume fraction in (0, 1]");
+      if (f.value <= 0.0 || f.value > 1.0)
+        fail("fill.fraction", describe(fraction) + " is outside (0, 1]", "a volume fraction in (0, 1]");
+    }
+    return f;
+  }
+
+  RigidBody body(const YAML::Node& node) const {
+    const std::string expected = "a map {mass, cg, inertia}";
+    check_map(node, "body", {"mass", "cg", "inertia"}, expected);
+    RigidBody b;
+    b.mass = positive(required(node, "body", "mass", "a mass > 0 in kg"), "body.mass", "a mass > 0 in kg");
+    b.cg = vector3(required(node, "body", "cg", "a list of 3 numbers [x, y, z]"), "body.cg");
+    const std::string spd = "a symmetric positive definite 3x3 matrix [[...], [...], [...]] in kg m^2";
+    const YAML::Node rows = required(node, "body", "inertia", spd);
+    const Eigen::Matrix3d inertia = matrix3(rows, "body.inertia", spd);
+    // Hand-typed tensors repeat the same digits: allow only rounding-level asymmetry.
+    const double scale = inertia.cwiseAbs().maxCoeff();
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        if (std::abs(inertia(i, j) - inertia(j, i)) > 1e-9 * scale)
+          fail("body.inertia",
+               "the matrix is not symmetric: [" + std::to_string(i) + "][" + std::to_string(j) +
+                   "] = " + describe(rows[i][j]) + " but [" + std::to_string(j) + "][" + std::to_string(i) +
+                   "] = " + describe(rows[j][i]),
+               spd);
+    b.inertia = 0.5 * (inertia + inertia.transpose());
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia, Eigen::EigenvaluesOnly)
+                                .eigenvalues()
+                                .minCoeff();
+    if (smallest <= 1e-12 * scale) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.6g", smallest);
+      fail("body.inertia", std::string("the matrix is not positive definite: smallest eigenvalue ") + value,
+           spd);
+    }
+    return b;
+  }
+
+  MeshOptions mesh(const YAML::Node& node) const {
+    check_map(node, "mesh", {"size", "order", "curved"}, "a map {size, order, curved}");
+    MeshOptions m;
+    if (const YAML::Node size = node["size"])
+      m.size = positive(size, "mesh.size", "a target edge length > 0 in m");
+    if (const YAML::Node order = node["order"]) {
+      const long long o = integer(order, "mesh.order", "1 (linear) or 2 (quadratic)");
+      if (o != 1 && o != 2)
+        fail("mesh.order", describe(order) + " is not 1 or 2", "1 (linear) or 2 (quadratic)");
+      m.order = static_cast<int>(o);
+    }
+    if (const YAML::Node curved = node["curved"]) m.curved = boolean(curved, "mesh.curved");
+    return m;
+  }
+
+  // Reads the surface named in tank.file, relative to the tank file's directory.
+  void load_surface(TankShape& s) const {
+    std::filesystem::path surface(s.surface_file);
+    if (surface.is_relative()) surface = std::filesystem::path(file_).parent_path() / surface;
+    s.surface_file = surface.lexically_normal().string();
+    try {
+      read_surface_file(s.surface_file, s.surface_vertices, s.surface_triangles);
+    } catch (const InputError& e) {
+      throw InputError(file_ + ": tank.file: " + e.what());
+    }
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+TankProblem read_tank_file(const std::string& path) { return TankParser(path).parse(read_text(path)); }
+
+}  // namespace sloshfem
