@@ -10,16 +10,22 @@ namespace sloshfem {
 class CholmodFactor {
  public:
   // Factorises the SPD matrix A (n x n, both triangles or upper triangle stored).
-  // fixed_tail > 0 keeps the last `fixed_tail` unknowns last in the fill-reducing ordering
-  // (the rest is ordered by AMD), so that the trailing block of L is the Cholesky factor of
-  // the Schur complement on those unknowns. Throws NumericalError if A is not SPD.
+  // fixed_tail > 0 keeps the last `fixed_tail` unknowns last, in their order, in the
+  // fill-reducing ordering (the rest is ordered by CHOLMOD's default AMD / METIS strategy), so
+  // that the trailing block of L is the Cholesky factor of the Schur complement on those
+  // unknowns. Throws NumericalError if A is not SPD.
   explicit CholmodFactor(const Eigen::SparseMatrix<double>& A, int fixed_tail = 0);
   ~CholmodFactor();
   CholmodFactor(const CholmodFactor&) = delete;
   CholmodFactor& operator=(const CholmodFactor&) = delete;
+  CholmodFactor(CholmodFactor&&) noexcept;
+  CholmodFactor& operator=(CholmodFactor&&) noexcept;
 
   int size() const;
-  // Solves A X = B (B n x k dense).
+  int fixed_tail() const;
+  // nnz(L) of the fundamental supernodes (CHOLMOD's Common.lnz), for summaries.
+  double factor_nonzeros() const;
+  // Solves A X = B (B n x k dense). Not thread-safe: calls share the CHOLMOD workspace.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   // Dense trailing block L_TT (fixed_tail x fixed_tail, lower triangular) of the factor in the
   // ordering above: L_TT L_TT^T = A_TT - A_TR A_RR^-1 A_RT.

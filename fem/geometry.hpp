@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "fem/tank.hpp"
@@ -26,11 +27,15 @@ struct SurfacePlane {
   double offset = 0.0;
 };
 
+struct SectionProperties;  // defined below, returned by TankGeometry::section
+
 class TankGeometry {
  public:
   virtual ~TankGeometry() = default;
   // Builds the exact geometry of a shape placed by its origin/axis (throws InputError on bad data).
   static std::unique_ptr<TankGeometry> create(const TankShape& shape);
+  // Same, with every error message prefixed by `source_file` ("tank.yaml: tank.radius: ...").
+  static std::unique_ptr<TankGeometry> create(const TankShape& shape, const std::string& source_file);
 
   // Signed implicit function in the body frame: < 0 inside, > 0 outside, 0 on the wall
   // (Lipschitz, close to a distance near the wall).
@@ -52,6 +57,9 @@ class TankGeometry {
   virtual bool axisymmetric() const = 0;
   virtual Eigen::Vector3d axis_origin() const = 0;
   virtual Eigen::Vector3d axis_direction() const = 0;
+  // Area and centroid of {x in tank : up . x = offset} (used by free_surface_section). This
+  // default differentiates clipped_moments numerically; the shapes of create() are exact.
+  virtual SectionProperties section(const SurfacePlane& plane) const;
 };
 
 // Free-surface plane for a fill spec: height h above the lowest wetted point along `up`, or

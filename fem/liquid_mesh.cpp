@@ -172,12 +172,6 @@ void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
 
 }  // namespace
 
-Eigen::Matrix3d Moments::inertia_about(const Eigen::Vector3d& p) const {
-  // int (x-p)(x-p)^T = second - p first^T - first p^T + volume p p^T
-  const Eigen::Matrix3d c = second - p * first.transpose() - first * p.transpose() + volume * p * p.transpose();
-  return c.trace() * Eigen::Matrix3d::Identity() - c;
-}
-
 LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                        const MeshingOptions& options, MeshingSummary& summary) {
   const auto start = std::chrono::steady_clock::now();

@@ -138,7 +138,7 @@ MeshedTank mesh_tank(const CommandLine& cl, const std::function<void(const std::
   MeshedTank t;
   t.problem = read_tank_file(cl.positional[0]);
   apply_overrides(cl, t.problem);
-  t.geometry = TankGeometry::create(t.problem.shape);
+  t.geometry = TankGeometry::create(t.problem.shape, t.problem.source_file);
   t.plane = free_surface_plane(*t.geometry, t.problem.gravity, t.problem.fill, t.problem.source_file);
   t.has_free_surface = t.plane.offset < t.geometry->support_max(t.plane.up);
   MeshingOptions options;

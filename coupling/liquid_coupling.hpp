@@ -1,0 +1,30 @@
+// Everything the reduced coupled oscillator needs from the finite-element side: the
+// Stokes-Zhukovsky quantities and the modal coupling vectors (DESIGN.md section 3).
+// All vectors and tensors in body-frame components, SI units.
+#pragma once
+#include <Eigen/Core>
+
+namespace sloshfem {
+
+struct LiquidCoupling {
+  double density = 0.0;                                    // rho_L
+  double g = 0.0;                                          // |apparent acceleration|
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();           // eps3 = -g0 / g
+  double liquid_mass = 0.0;                                // m_L (discrete volume * rho_L)
+  Eigen::Vector3d xi = Eigen::Vector3d::Zero();            // reference point: body cg (or liquid cg without body)
+  Eigen::Vector3d frozen_cg = Eigen::Vector3d::Zero();     // x_F (`f-zero`)
+  Eigen::Vector3d surface_centroid = Eigen::Vector3d::Zero();  // x0
+  Eigen::Vector3d ell0 = Eigen::Vector3d::Zero();          // x_F - xi
+  Eigen::Matrix3d liquid_inertia = Eigen::Matrix3d::Zero();  // I_l about xi (`inertie-liquide`)
+  Eigen::Matrix3d frozen_inertia = Eigen::Matrix3d::Zero();  // rigid liquid about xi
+  // Per sloshing mode n (rows) and axis j (columns), zeta_n M_G-orthonormal:
+  Eigen::VectorXd lambda;   // N, lambda_n = omega_n^2 / g
+  Eigen::MatrixXd c_alpha;  // N x 3, rho_L zeta_n^T M_G alpha_j
+  Eigen::MatrixXd c_beta;   // N x 3, rho_L zeta_n^T M_G beta_j
+  Eigen::MatrixXd c_tilde;  // N x 3, zeta_n^T M_G alpha~_j, alpha~ = (x - x0) x up on Gamma0
+  // Rigid solid S (zero mass and inertia when the tank file has no body).
+  double body_mass = 0.0;
+  Eigen::Matrix3d body_inertia = Eigen::Matrix3d::Zero();  // I_S about xi
+};
+
+}  // namespace sloshfem

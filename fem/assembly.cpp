@@ -1,0 +1,326 @@
+#include "fem/assembly.hpp"
+
+#include <Eigen/Dense>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+
+namespace {
+
+// Reference basis tabulated at the points of a rule, fixed-size so that the element loops
+// run on stack matrices (NL = 4 for P1, 10 for P2 tetrahedra; 3 or 6 for triangles).
+template <int NL, int D>
+struct Table {
+  std::vector<Eigen::Matrix<double, NL, 1>> N;
+  std::vector<Eigen::Matrix<double, NL, D>> dN;
+  std::vector<double> w;
+};
+
+template <int NL>
+using TetTable = Table<NL, 3>;
+template <int NF>
+using TriangleTable = Table<NF, 2>;
+
+template <int NL>
+TetTable<NL> tabulate_tetrahedron(const QuadratureRule& rule) {
+  TetTable<NL> table;
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;
+  for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+    tetrahedron_basis(NL == 4 ? 1 : 2, rule.points.row(q).transpose(), N, dN);
+    table.N.emplace_back(N);
+    table.dN.emplace_back(dN);
+    table.w.push_back(rule.weights(q));
+  }
+  return table;
+}
+
+template <int NF>
+TriangleTable<NF> tabulate_triangle(const QuadratureRule& rule) {
+  TriangleTable<NF> table;
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;
+  for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+    triangle_basis(NF == 3 ? 1 : 2, rule.points.row(q).transpose(), N, dN);
+    table.N.emplace_back(N);
+    table.dN.emplace_back(dN);
+    table.w.push_back(rule.weights(q));
+  }
+  return table;
+}
+
+template <int NL>
+const TetTable<NL>& tetrahedron_table(bool curved) {
+  static const TetTable<NL> straight = tabulate_tetrahedron<NL>(straight_tetrahedron_rule());
+  static const TetTable<NL> high = tabulate_tetrahedron<NL>(curved_tetrahedron_rule());
+  return curved ? high : straight;
+}
+
+template <int NF>
+const TriangleTable<NF>& triangle_table() {
+  static const TriangleTable<NF> table = tabulate_triangle<NF>(facet_rule());
+  return table;
+}
+
+// One element seen at its quadrature points in physical terms.
+template <int NL>
+struct ElementPoints {
+  int element = 0;
+  Eigen::Matrix<int, NL, 1> dofs;
+  const TetTable<NL>* table = nullptr;              // N[q]: basis values
+  std::vector<double> dx;                           // w_q det J(q)
+  std::vector<Eigen::Matrix<double, NL, 3>> grad;   // row i = (J^-T grad^ phi_i)^T at point q
+  std::vector<Eigen::Vector3d> x;                   // physical point q
+  std::size_t count() const { return table->w.size(); }
+};
+
+template <int NL, class Visit>
+void for_each_element(const FeSpace& space, Visit&& visit) {
+  const std::size_t max_points = tetrahedron_table<NL>(true).w.size();
+  ElementPoints<NL> P;
+  P.dx.resize(max_points);
+  P.grad.resize(max_points);
+  P.x.resize(max_points);
+  Eigen::Matrix<double, NL, 3> X;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    P.element = static_cast<int>(t);
+    for (int a = 0; a < NL; ++a) {
+      P.dofs(a) = space.elements(t, a);
+      X.row(a) = space.nodes.row(P.dofs(a));
+    }
+    P.table = &tetrahedron_table<NL>(space.element_curved[t] != 0);
+    for (std::size_t q = 0; q < P.count(); ++q) {
+      const Eigen::Matrix3d J = X.transpose() * P.table->dN[q];
+      const double det = J.determinant();
+      if (!(det > 0.0))
+        throw NumericalError("assembly: element " + std::to_string(t) +
+                             " has a non-positive Jacobian determinant (" + std::to_string(det) +
+                             "); the mesh must be positively oriented");
+      P.grad[q].noalias() = P.table->dN[q] * J.inverse();
+      P.dx[q] = P.table->w[q] * det;
+      P.x[q].noalias() = X.transpose() * P.table->N[q];
+    }
+    visit(P);
+  }
+}
+
+// One boundary facet at its quadrature points: x and the area-weighted normal x_u x x_v.
+template <int NF>
+struct FacetPoints {
+  Eigen::Matrix<int, NF, 1> dofs;
+  const TriangleTable<NF>* table = nullptr;
+  std::vector<Eigen::Vector3d> x, n_dS;
+  std::size_t count() const { return table->w.size(); }
+};
+
+bool selected(FacetSelection selection, int tag) {
+  switch (selection) {
+    case FacetSelection::wall: return tag == static_cast<int>(BoundaryTag::wall);
+    case FacetSelection::free_surface: return tag == static_cast<int>(BoundaryTag::free_surface);
+    case FacetSelection::all: return true;
+  }
+  return false;
+}
+
+template <int NF, class Visit>
+void for_each_facet(const FeSpace& space, FacetSelection selection, Visit&& visit) {
+  FacetPoints<NF> P;
+  P.table = &triangle_table<NF>();
+  P.x.resize(P.count());
+  P.n_dS.resize(P.count());
+  Eigen::Matrix<double, NF, 3> X;
+  for (Eigen::Index f = 0; f < space.boundary_facets.rows(); ++f) {
+    if (!selected(selection, space.facet_tags(f))) continue;
+    for (int a = 0; a < NF; ++a) {
+      P.dofs(a) = space.boundary_facets(f, a);
+      X.row(a) = space.nodes.row(P.dofs(a));
+    }
+    for (std::size_t q = 0; q < P.count(); ++q) {
+      const Eigen::Matrix<double, 3, 2> tangents = X.transpose() * P.table->dN[q];
+      P.x[q].noalias() = X.transpose() * P.table->N[q];
+      P.n_dS[q] = tangents.col(0).cross(tangents.col(1));
+    }
+    visit(P);
+  }
+}
+
+// Runs f(std::integral_constant<int, n_local>) for the tetrahedron / triangle size of the space.
+template <class F>
+void with_element_size(const FeSpace& space, F&& f) {
+  if (space.order == 1)
+    f(std::integral_constant<int, 4>{});
+  else
+    f(std::integral_constant<int, 10>{});
+}
+
+template <class F>
+void with_facet_size(const FeSpace& space, F&& f) {
+  if (space.order == 1)
+    f(std::integral_constant<int, 3>{});
+  else
+    f(std::integral_constant<int, 6>{});
+}
+
+void require_nodal(const FeSpace& space, const Eigen::VectorXd& u, const char* who) {
+  if (u.size() != space.nodes.rows())
+    throw std::invalid_argument(std::string(who) + ": field has " + std::to_string(u.size()) +
+                                " values, the space has " + std::to_string(space.nodes.rows()) + " nodes");
+}
+
+// Triplets of M_G; `position` maps a node to its row (all nodes, or -1 / k on Gamma0).
+std::vector<Eigen::Triplet<double>> surface_mass_triplets(const FeSpace& space, const std::vector<int>& position) {
+  std::vector<Eigen::Triplet<double>> triplets;
+  with_facet_size(space, [&](auto nf) {
+    constexpr int NF = decltype(nf)::value;
+    // (M_G)_ij = sum_{F in Gamma0} sum_q w_q |n_dS(x_q)| phi_i(x_q) phi_j(x_q)
+    for_each_facet<NF>(space, FacetSelection::free_surface, [&](const FacetPoints<NF>& P) {
+      Eigen::Matrix<double, NF, NF> K = Eigen::Matrix<double, NF, NF>::Zero();
+      for (std::size_t q = 0; q < P.count(); ++q)
+        K.noalias() += (P.table->w[q] * P.n_dS[q].norm()) * P.table->N[q] * P.table->N[q].transpose();
+      for (int a = 0; a < NF; ++a)
+        for (int b = 0; b < NF; ++b)
+          triplets.emplace_back(position[P.dofs(a)], position[P.dofs(b)], K(a, b));
+    });
+  });
+  return triplets;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> stiffness_matrix(const FeSpace& space) {
+  const auto n = static_cast<int>(space.nodes.rows());
+  std::vector<Eigen::Triplet<double>> triplets;
+  with_element_size(space, [&](auto nl) {
+    constexpr int NL = decltype(nl)::value;
+    triplets.reserve(static_cast<std::size_t>(NL * NL) * space.elements.rows());
+    // A_ij = sum_T sum_q w_q det J_T(x_q) grad phi_i(x_q) . grad phi_j(x_q)
+    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
+      Eigen::Matrix<double, NL, NL> K = Eigen::Matrix<double, NL, NL>::Zero();
+      for (std::size_t q = 0; q < P.count(); ++q) K.noalias() += P.dx[q] * P.grad[q] * P.grad[q].transpose();
+      // Exact symmetry of A (bitwise) keeps the Schur complement and W symmetric to rounding.
+      const Eigen::Matrix<double, NL, NL> Ks = 0.5 * (K + K.transpose());
+      for (int a = 0; a < NL; ++a)
+        for (int b = 0; b < NL; ++b) triplets.emplace_back(P.dofs(a), P.dofs(b), Ks(a, b));
+    });
+  });
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(triplets.begin(), triplets.end());
+  return A;
+}
+
+Eigen::SparseMatrix<double> free_surface_mass(const FeSpace& space) {
+  const auto n = static_cast<int>(space.nodes.rows());
+  std::vector<int> identity(n);
+  for (int i = 0; i < n; ++i) identity[i] = i;
+  const auto triplets = surface_mass_triplets(space, identity);
+  Eigen::SparseMatrix<double> M(n, n);
+  M.setFromTriplets(triplets.begin(), triplets.end());
+  return M;
+}
+
+Eigen::SparseMatrix<double> free_surface_mass_restricted(const FeSpace& space) {
+  const auto nG = static_cast<int>(space.surface_nodes.size());
+  std::vector<int> position(space.nodes.rows(), -1);
+  for (int k = 0; k < nG; ++k) position[space.surface_nodes(k)] = k;
+  const auto triplets = surface_mass_triplets(space, position);
+  Eigen::SparseMatrix<double> M(nG, nG);
+  M.setFromTriplets(triplets.begin(), triplets.end());
+  return M;
+}
+
+Eigen::VectorXd neumann_load(const FeSpace& space, FacetSelection selection, const NeumannData& g) {
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(space.nodes.rows());
+  with_facet_size(space, [&](auto nf) {
+    constexpr int NF = decltype(nf)::value;
+    // b_i = sum_F sum_q w_q g(x_q, n_dS(x_q)) phi_i(x_q),  n_dS = x_u x x_v (outward)
+    for_each_facet<NF>(space, selection, [&](const FacetPoints<NF>& P) {
+      Eigen::Matrix<double, NF, 1> local = Eigen::Matrix<double, NF, 1>::Zero();
+      for (std::size_t q = 0; q < P.count(); ++q) local += (P.table->w[q] * g(P.x[q], P.n_dS[q])) * P.table->N[q];
+      for (int a = 0; a < NF; ++a) b(P.dofs(a)) += local(a);
+    });
+  });
+  return b;
+}
+
+Moments volume_moments(const FeSpace& space) {
+  Moments m;
+  with_element_size(space, [&](auto nl) {
+    constexpr int NL = decltype(nl)::value;
+    // (|Omega|, int x, int x x^T) = sum_T sum_q w_q det J (1, x_q, x_q x_q^T)
+    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
+      for (std::size_t q = 0; q < P.count(); ++q) {
+        m.volume += P.dx[q];
+        m.first += P.dx[q] * P.x[q];
+        m.second.noalias() += P.dx[q] * P.x[q] * P.x[q].transpose();
+      }
+    });
+  });
+  return m;
+}
+
+Eigen::VectorXd volume_weights(const FeSpace& space) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(space.nodes.rows());
+  with_element_size(space, [&](auto nl) {
+    constexpr int NL = decltype(nl)::value;
+    // w_i = sum_T sum_q w_q det J phi_i(x_q)
+    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
+      Eigen::Matrix<double, NL, 1> local = Eigen::Matrix<double, NL, 1>::Zero();
+      for (std::size_t q = 0; q < P.count(); ++q) local += P.dx[q] * P.table->N[q];
+      for (int a = 0; a < NL; ++a) w(P.dofs(a)) += local(a);
+    });
+  });
+  return w;
+}
+
+Eigen::Vector3d integrate_gradient(const FeSpace& space, const Eigen::VectorXd& u) {
+  require_nodal(space, u, "integrate_gradient");
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  with_element_size(space, [&](auto nl) {
+    constexpr int NL = decltype(nl)::value;
+    // int grad u = sum_T sum_q w_q det J sum_i u_i grad phi_i(x_q)
+    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
+      const Eigen::Matrix<double, NL, 1> ue = u(P.dofs);
+      for (std::size_t q = 0; q < P.count(); ++q) total += P.dx[q] * (P.grad[q].transpose() * ue);
+    });
+  });
+  return total;
+}
+
+Eigen::Vector3d integrate_cross_gradient(const FeSpace& space, const Eigen::VectorXd& u,
+                                         const Eigen::Vector3d& xi) {
+  require_nodal(space, u, "integrate_cross_gradient");
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  with_element_size(space, [&](auto nl) {
+    constexpr int NL = decltype(nl)::value;
+    // int (x - xi) x grad u = sum_T sum_q w_q det J (x_q - xi) x grad u(x_q)
+    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
+      const Eigen::Matrix<double, NL, 1> ue = u(P.dofs);
+      for (std::size_t q = 0; q < P.count(); ++q) {
+        const Eigen::Vector3d grad_u = P.grad[q].transpose() * ue;
+        total += P.dx[q] * (P.x[q] - xi).cross(grad_u);
+      }
+    });
+  });
+  return total;
+}
+
+double surface_integral(const FeSpace& space, const Eigen::VectorXd& u) {
+  require_nodal(space, u, "surface_integral");
+  double total = 0.0;
+  with_facet_size(space, [&](auto nf) {
+    constexpr int NF = decltype(nf)::value;
+    // int_Gamma0 u = sum_{F in Gamma0} sum_q w_q |n_dS(x_q)| sum_i u_i phi_i(x_q)
+    for_each_facet<NF>(space, FacetSelection::free_surface, [&](const FacetPoints<NF>& P) {
+      const Eigen::Matrix<double, NF, 1> ue = u(P.dofs);
+      for (std::size_t q = 0; q < P.count(); ++q) total += P.table->w[q] * P.n_dS[q].norm() * P.table->N[q].dot(ue);
+    });
+  });
+  return total;
+}
+
+}  // namespace sloshfem

@@ -1,0 +1,212 @@
+#include "fem/cholmod_factor.hpp"
+
+#include <cholmod.h>
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+
+namespace {
+
+using Long = SuiteSparse_long;
+
+void check_status(const cholmod_common& common, const char* call) {
+  if (common.status < CHOLMOD_OK)
+    throw NumericalError(std::string("CholmodFactor: CHOLMOD failed in ") + call + " (status " +
+                         std::to_string(common.status) + ")");
+}
+
+// Owns a cholmod_sparse allocated in `common`.
+struct SparseHandle {
+  cholmod_sparse* matrix = nullptr;
+  cholmod_common* common = nullptr;
+  ~SparseHandle() {
+    if (matrix) cholmod_l_free_sparse(&matrix, common);
+  }
+};
+
+// Upper triangle of the leading m x m block of A as a CHOLMOD symmetric matrix (stype = 1), so
+// that a matrix given with both triangles and one given upper-only are read the same way.
+void upper_block(const Eigen::SparseMatrix<double>& A, int m, cholmod_common* common,
+                 SparseHandle& out) {
+  Long nnz = 0;
+  for (int j = 0; j < m; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      if (it.row() <= j) ++nnz;
+  out.common = common;
+  out.matrix = cholmod_l_allocate_sparse(m, m, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1,
+                                         CHOLMOD_REAL, common);
+  check_status(*common, "cholmod_l_allocate_sparse");
+  auto* p = static_cast<Long*>(out.matrix->p);
+  auto* i = static_cast<Long*>(out.matrix->i);
+  auto* x = static_cast<double*>(out.matrix->x);
+  Long k = 0;
+  for (int j = 0; j < m; ++j) {
+    p[j] = k;
+    // Eigen keeps inner indices sorted, hence the CHOLMOD matrix is sorted too.
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      if (it.row() <= j) {
+        i[k] = it.row();
+        x[k] = it.value();
+        ++k;
+      }
+  }
+  p[m] = k;
+}
+
+}  // namespace
+
+struct CholmodFactor::Impl {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  int n = 0;
+  int tail = 0;
+  double lnz = 0.0;
+
+  Impl() {
+    cholmod_l_start(&common);
+    // Failures are reported by exceptions carrying CHOLMOD's status, not by CHOLMOD's printing.
+    common.print = 0;
+    common.supernodal = CHOLMOD_SUPERNODAL;
+    common.quick_return_if_not_posdef = 1;
+  }
+  ~Impl() {
+    if (factor) cholmod_l_free_factor(&factor, &common);
+    cholmod_l_finish(&common);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  // Fill-reducing ordering of the leading block (CHOLMOD's default strategy: AMD, and METIS
+  // when AMD fills badly; on a 98k-node P2 box with its top face as tail, METIS needs 3x fewer
+  // flops than AMD) followed by its elimination-tree postorder, then the tail in its given
+  // order. Postordering the whole matrix instead could interleave leading subtrees with tail
+  // columns and break the Schur-complement property.
+  std::vector<Long> tail_last_ordering(const Eigen::SparseMatrix<double>& A) {
+    const int m = n - tail;
+    std::vector<Long> perm(n);
+    std::iota(perm.begin(), perm.end(), Long{0});
+    if (m > 0) {
+      SparseHandle leading;
+      upper_block(A, m, &common, leading);
+      common.nmethods = 0;
+      common.postorder = 1;
+      // Only the permutation is wanted: a simplicial analysis is the cheap one.
+      common.supernodal = CHOLMOD_SIMPLICIAL;
+      cholmod_factor* symbolic = cholmod_l_analyze(leading.matrix, &common);
+      common.supernodal = CHOLMOD_SUPERNODAL;
+      check_status(common, "cholmod_l_analyze (leading block)");
+      const auto* p = static_cast<const Long*>(symbolic->Perm);
+      std::copy(p, p + m, perm.begin());
+      cholmod_l_free_factor(&symbolic, &common);
+    }
+    return perm;
+  }
+
+  void factorise(const Eigen::SparseMatrix<double>& A) {
+    SparseHandle full;
+    upper_block(A, n, &common, full);
+    if (tail > 0) {
+      std::vector<Long> perm = tail_last_ordering(A);
+      common.nmethods = 1;
+      common.method[0].ordering = CHOLMOD_GIVEN;
+      common.postorder = 0;
+      factor = cholmod_l_analyze_p(full.matrix, perm.data(), nullptr, 0, &common);
+    } else {
+      factor = cholmod_l_analyze(full.matrix, &common);
+    }
+    check_status(common, "cholmod_l_analyze");
+    lnz = common.lnz;
+    if (tail > 0) {
+      const auto* p = static_cast<const Long*>(factor->Perm);
+      for (int k = n - tail; k < n; ++k)
+        if (p[k] != k)
+          throw NumericalError("CholmodFactor: CHOLMOD did not keep the fixed tail last");
+    }
+    cholmod_l_factorize(full.matrix, factor, &common);
+    if (common.status == CHOLMOD_NOT_POSDEF) {
+      const auto column = static_cast<Long>(factor->minor);
+      const Long unknown = static_cast<const Long*>(factor->Perm)[column];
+      throw NumericalError("CholmodFactor: matrix not positive definite at column " +
+                           std::to_string(column) + " of the factor (unknown " +
+                           std::to_string(unknown) + ")");
+    }
+    check_status(common, "cholmod_l_factorize");
+  }
+};
+
+CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, int fixed_tail)
+    : impl_(std::make_unique<Impl>()) {
+  if (A.rows() != A.cols())
+    throw NumericalError("CholmodFactor: matrix is " + std::to_string(A.rows()) + " x " +
+                         std::to_string(A.cols()) + ", not square");
+  if (fixed_tail < 0 || fixed_tail > A.rows())
+    throw NumericalError("CholmodFactor: fixed_tail " + std::to_string(fixed_tail) +
+                         " outside [0, " + std::to_string(A.rows()) + "]");
+  impl_->n = static_cast<int>(A.rows());
+  impl_->tail = fixed_tail;
+  impl_->factorise(A);
+}
+
+CholmodFactor::~CholmodFactor() = default;
+CholmodFactor::CholmodFactor(CholmodFactor&&) noexcept = default;
+CholmodFactor& CholmodFactor::operator=(CholmodFactor&&) noexcept = default;
+
+int CholmodFactor::size() const { return impl_->n; }
+int CholmodFactor::fixed_tail() const { return impl_->tail; }
+double CholmodFactor::factor_nonzeros() const { return impl_->lnz; }
+
+Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
+  if (B.rows() != impl_->n)
+    throw NumericalError("CholmodFactor::solve: right-hand side has " + std::to_string(B.rows()) +
+                         " rows, factor has " + std::to_string(impl_->n));
+  if (B.cols() == 0) return Eigen::MatrixXd(B.rows(), 0);
+  // A view of B: cholmod_l_solve only reads it.
+  cholmod_dense rhs{};
+  rhs.nrow = static_cast<size_t>(B.rows());
+  rhs.ncol = static_cast<size_t>(B.cols());
+  rhs.nzmax = rhs.nrow * rhs.ncol;
+  rhs.d = rhs.nrow;
+  rhs.x = const_cast<double*>(B.data());
+  rhs.xtype = CHOLMOD_REAL;
+  rhs.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = cholmod_l_solve(CHOLMOD_A, impl_->factor, &rhs, &impl_->common);
+  check_status(impl_->common, "cholmod_l_solve");
+  Eigen::MatrixXd X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), B.rows(),
+                                                        B.cols());
+  cholmod_l_free_dense(&x, &impl_->common);
+  return X;
+}
+
+Eigen::MatrixXd CholmodFactor::trailing_factor() const {
+  const int n = impl_->n, t = impl_->tail, first = n - t;
+  Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(t, t);
+  if (t == 0) return Ltt;
+  // Read the supernodes in place: supernode s holds columns super[s]..super[s+1]-1 as a dense
+  // column-major (rows x cols) panel at x + px[s], its row indices at s + pi[s] (the first
+  // `cols` of them are the panel's own columns). Rows above the diagonal of the panel's
+  // triangular head are workspace, not entries of L.
+  const cholmod_factor* L = impl_->factor;
+  const auto* super = static_cast<const Long*>(L->super);
+  const auto* pi = static_cast<const Long*>(L->pi);
+  const auto* px = static_cast<const Long*>(L->px);
+  const auto* rows = static_cast<const Long*>(L->s);
+  const auto* values = static_cast<const double*>(L->x);
+  for (size_t s = 0; s < L->nsuper; ++s) {
+    const Long k1 = super[s], k2 = super[s + 1];
+    if (k2 <= first) continue;
+    const Long nrows = pi[s + 1] - pi[s];
+    for (Long j = std::max<Long>(k1, first); j < k2; ++j) {
+      const double* column = values + px[s] + (j - k1) * nrows;
+      for (Long r = j - k1; r < nrows; ++r) Ltt(rows[pi[s] + r] - first, j - first) = column[r];
+    }
+  }
+  return Ltt;
+}
+
+}  // namespace sloshfem

@@ -1,0 +1,362 @@
+#include "fem/fe_space.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+
+namespace {
+
+constexpr std::array<std::array<int, 2>, 6> kTetEdges{{{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}}};
+constexpr std::array<std::array<int, 2>, 3> kTriangleEdges{{{0, 1}, {1, 2}, {2, 0}}};
+// Wall facets meeting at more than 45 degrees are taken to meet at a sharp edge of the tank
+// (a smooth wall meshed at size h turns by about h / radius of curvature between facets).
+constexpr double kCreaseCosine = 0.70710678118654752;
+
+// Gauss-Jacobi rule for int_0^1 f(t) (1 - t)^alpha dt with n points (Golub-Welsch on the
+// Jacobi matrix of the weight (1 - x)^alpha on [-1, 1], then mapped to [0, 1]).
+void gauss_jacobi_01(int n, double alpha, Eigen::VectorXd& t, Eigen::VectorXd& w) {
+  Eigen::VectorXd diagonal(n), subdiagonal(std::max(n - 1, 0));
+  diagonal(0) = -alpha / (alpha + 2.0);
+  for (int k = 1; k < n; ++k) {
+    const double s = 2.0 * k + alpha;
+    diagonal(k) = -alpha * alpha / (s * (s + 2.0));
+    subdiagonal(k - 1) = std::sqrt(4.0 * k * k * (k + alpha) * (k + alpha) / (s * s * (s + 1.0) * (s - 1.0)));
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+  eig.computeFromTridiagonal(diagonal, subdiagonal);
+  t = (eig.eigenvalues().array() + 1.0) / 2.0;
+  // Golub-Welsch weights mu0 v_0^2 with mu0 = int_{-1}^{1} (1 - x)^alpha dx = 2^(alpha + 1) / (alpha + 1);
+  // the map to [0, 1] divides them by 2^(alpha + 1).
+  w = eig.eigenvectors().row(0).transpose().array().square() / (alpha + 1.0);
+}
+
+// Lagrange basis from barycentric coordinates lambda (d + 1) with constant gradients
+// dlambda ((d + 1) x d), for the simplex whose edge table is `edges`.
+template <std::size_t E>
+void simplex_basis(int order, const Eigen::VectorXd& lambda, const Eigen::MatrixXd& dlambda,
+                   const std::array<std::array<int, 2>, E>& edges, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
+  const int nv = static_cast<int>(lambda.size());
+  if (order == 1) {
+    N = lambda;
+    dN = dlambda;
+    return;
+  }
+  N.resize(nv + static_cast<int>(E));
+  dN.resize(nv + static_cast<int>(E), dlambda.cols());
+  for (int i = 0; i < nv; ++i) {
+    N(i) = lambda(i) * (2.0 * lambda(i) - 1.0);
+    dN.row(i) = (4.0 * lambda(i) - 1.0) * dlambda.row(i);
+  }
+  for (std::size_t e = 0; e < E; ++e) {
+    const int a = edges[e][0], b = edges[e][1], r = nv + static_cast<int>(e);
+    N(r) = 4.0 * lambda(a) * lambda(b);
+    dN.row(r) = 4.0 * (lambda(a) * dlambda.row(b) + lambda(b) * dlambda.row(a));
+  }
+}
+
+Eigen::MatrixXd barycentric_gradients(int dim) {
+  Eigen::MatrixXd d(dim + 1, dim);
+  d.row(0).setConstant(-1.0);
+  d.bottomRows(dim).setIdentity();
+  return d;
+}
+
+std::string vector_string(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os << "(" << v(0) << ", " << v(1) << ", " << v(2) << ")";
+  return os.str();
+}
+
+void validate_mesh(const LiquidMesh& mesh) {
+  const auto nv = mesh.vertices.rows();
+  for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
+    for (int k = 0; k < 4; ++k)
+      if (mesh.tetrahedra(t, k) < 0 || mesh.tetrahedra(t, k) >= nv)
+        throw InputError("build_fe_space: tetrahedron " + std::to_string(t) + " references vertex " +
+                         std::to_string(mesh.tetrahedra(t, k)) + " of a mesh with " + std::to_string(nv) +
+                         " vertices");
+  if (mesh.facet_tags.size() != mesh.facets.rows())
+    throw InputError("build_fe_space: " + std::to_string(mesh.facets.rows()) + " boundary facets but " +
+                     std::to_string(mesh.facet_tags.size()) + " facet tags");
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    const int tag = mesh.facet_tags(f);
+    if (tag != static_cast<int>(BoundaryTag::wall) && tag != static_cast<int>(BoundaryTag::free_surface))
+      throw InputError("build_fe_space: boundary facet " + std::to_string(f) + " has tag " +
+                       std::to_string(tag) + " (expected 1 = wall or 2 = free surface)");
+    for (int k = 0; k < 3; ++k)
+      if (mesh.facets(f, k) < 0 || mesh.facets(f, k) >= nv)
+        throw InputError("build_fe_space: boundary facet " + std::to_string(f) + " references vertex " +
+                         std::to_string(mesh.facets(f, k)) + " of a mesh with " + std::to_string(nv) +
+                         " vertices");
+  }
+}
+
+// Point of the rim (exact wall within the free-surface plane) near x, x in the plane: Newton
+// steps inside the plane onto the tangent plane of the wall at the nearest wall point. One step
+// is exact for a wall normal to the plane; the iteration converges quadratically otherwise.
+Eigen::Vector3d project_to_rim(const TankGeometry& geometry, const SurfacePlane& plane, Eigen::Vector3d x,
+                               double tolerance) {
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    const Eigen::Vector3d d = geometry.project_to_wall(x) - x;
+    const double distance = d.norm();
+    if (distance <= tolerance) {
+      x -= (plane.up.dot(x) - plane.offset) * plane.up;
+      return x;
+    }
+    const Eigen::Vector3d n = d / distance;
+    const Eigen::Vector3d t = n - n.dot(plane.up) * plane.up;
+    // A wall tangent to the plane has no in-plane direction towards it.
+    if (t.squaredNorm() < 1e-12) break;
+    x += (distance / t.squaredNorm()) * t;
+  }
+  throw NumericalError("build_fe_space: a rim mid-edge node at " + vector_string(x) +
+                       " could not be placed on the intersection of the wall and the free-surface plane");
+}
+
+// The isoparametric map of a curved element must stay invertible where the assembly samples it.
+void check_curved_jacobians(const FeSpace& space) {
+  const QuadratureRule& rule = curved_tetrahedron_rule();
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;
+  std::vector<Eigen::MatrixXd> gradients;
+  for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+    tetrahedron_basis(2, rule.points.row(q).transpose(), N, dN);
+    gradients.push_back(dN);
+  }
+  Eigen::Matrix<double, 10, 3> X;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    if (!space.element_curved[t]) continue;
+    for (int a = 0; a < 10; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+    for (std::size_t q = 0; q < gradients.size(); ++q) {
+      const Eigen::Matrix3d J = X.transpose() * gradients[q];
+      const double det = J.determinant();
+      if (!(det > 0.0))
+        throw NumericalError("build_fe_space: curved element " + std::to_string(t) +
+                             " has a non-positive Jacobian determinant (" + std::to_string(det) +
+                             ") at reference point " + vector_string(rule.points.row(q).transpose()) +
+                             " after moving its wall mid-edge nodes onto the exact wall; refine the mesh "
+                             "near the wall or disable curving");
+    }
+  }
+}
+
+}  // namespace
+
+QuadratureRule gauss_jacobi_tetrahedron(int n) {
+  Eigen::VectorXd ta, wa, tb, wb, tc, wc;
+  gauss_jacobi_01(n, 0.0, ta, wa);
+  gauss_jacobi_01(n, 1.0, tb, wb);
+  gauss_jacobi_01(n, 2.0, tc, wc);
+  QuadratureRule rule;
+  rule.points.resize(n * n * n, 3);
+  rule.weights.resize(n * n * n);
+  rule.degree = 2 * n - 1;
+  int q = 0;
+  // Duffy map of the unit cube (a, b, c) onto the tetrahedron; its Jacobian (1 - b)(1 - c)^2
+  // is the Jacobi weight of the b and c rules.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k, ++q) {
+        const double a = ta(i), b = tb(j), c = tc(k);
+        rule.points.row(q) << a * (1.0 - b) * (1.0 - c), b * (1.0 - c), c;
+        rule.weights(q) = wa(i) * wb(j) * wc(k);
+      }
+  return rule;
+}
+
+QuadratureRule gauss_jacobi_triangle(int n) {
+  Eigen::VectorXd ta, wa, tb, wb;
+  gauss_jacobi_01(n, 0.0, ta, wa);
+  gauss_jacobi_01(n, 1.0, tb, wb);
+  QuadratureRule rule;
+  rule.points.resize(n * n, 2);
+  rule.weights.resize(n * n);
+  rule.degree = 2 * n - 1;
+  int q = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j, ++q) {
+      rule.points.row(q) << ta(i) * (1.0 - tb(j)), tb(j);
+      rule.weights(q) = wa(i) * wb(j);
+    }
+  return rule;
+}
+
+const QuadratureRule& straight_tetrahedron_rule() {
+  static const QuadratureRule rule = [] {
+    const double a = (5.0 - std::sqrt(5.0)) / 20.0, b = (5.0 + 3.0 * std::sqrt(5.0)) / 20.0;
+    QuadratureRule r;
+    r.points.resize(4, 3);
+    r.points << a, a, a, b, a, a, a, b, a, a, a, b;
+    r.weights = Eigen::VectorXd::Constant(4, 1.0 / 24.0);
+    r.degree = 2;
+    return r;
+  }();
+  return rule;
+}
+
+const QuadratureRule& curved_tetrahedron_rule() {
+  static const QuadratureRule rule = gauss_jacobi_tetrahedron(4);
+  return rule;
+}
+
+const QuadratureRule& facet_rule() {
+  static const QuadratureRule rule = gauss_jacobi_triangle(5);
+  return rule;
+}
+
+void tetrahedron_basis(int order, const Eigen::Vector3d& xi, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
+  static const Eigen::MatrixXd dlambda = barycentric_gradients(3);
+  Eigen::VectorXd lambda(4);
+  lambda << 1.0 - xi.sum(), xi(0), xi(1), xi(2);
+  simplex_basis(order, lambda, dlambda, kTetEdges, N, dN);
+}
+
+void triangle_basis(int order, const Eigen::Vector2d& uv, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
+  static const Eigen::MatrixXd dlambda = barycentric_gradients(2);
+  Eigen::VectorXd lambda(3);
+  lambda << 1.0 - uv.sum(), uv(0), uv(1);
+  simplex_basis(order, lambda, dlambda, kTriangleEdges, N, dN);
+}
+
+FeSpace build_fe_space(const LiquidMesh& mesh, int order, const TankGeometry* geometry_for_curving) {
+  if (order != 1 && order != 2)
+    throw InputError("build_fe_space: order must be 1 or 2, got " + std::to_string(order));
+  validate_mesh(mesh);
+  const int nv = static_cast<int>(mesh.vertices.rows());
+  const int nt = static_cast<int>(mesh.tetrahedra.rows());
+  const int nb = static_cast<int>(mesh.facets.rows());
+
+  FeSpace space;
+  space.order = order;
+  space.facet_tags = mesh.facet_tags;
+  space.element_curved.assign(nt, 0);
+  space.facet_curved.assign(nb, 0);
+
+  if (order == 1) {
+    space.nodes = mesh.vertices;
+    space.elements = mesh.tetrahedra.cast<int>();
+    space.boundary_facets = mesh.facets.cast<int>();
+  } else {
+    // Number the edges by sorting (lower, upper) vertex keys: deterministic, no hashing.
+    const auto key = [nv](int a, int b) {
+      return static_cast<std::int64_t>(std::min(a, b)) * nv + std::max(a, b);
+    };
+    std::vector<std::pair<std::int64_t, int>> slots;
+    slots.reserve(static_cast<std::size_t>(6) * nt);
+    for (int t = 0; t < nt; ++t)
+      for (int e = 0; e < 6; ++e)
+        slots.emplace_back(key(mesh.tetrahedra(t, kTetEdges[e][0]), mesh.tetrahedra(t, kTetEdges[e][1])),
+                           6 * t + e);
+    std::sort(slots.begin(), slots.end());
+    std::vector<std::int64_t> edge_keys;
+    space.elements.resize(nt, 10);
+    space.elements.leftCols(4) = mesh.tetrahedra.cast<int>();
+    for (const auto& [k, slot] : slots) {
+      if (edge_keys.empty() || edge_keys.back() != k) edge_keys.push_back(k);
+      space.elements(slot / 6, 4 + slot % 6) = nv + static_cast<int>(edge_keys.size()) - 1;
+    }
+    const int ne = static_cast<int>(edge_keys.size());
+    space.nodes.resize(nv + ne, 3);
+    space.nodes.topRows(nv) = mesh.vertices;
+    for (int e = 0; e < ne; ++e) {
+      const auto a = static_cast<int>(edge_keys[e] / nv), b = static_cast<int>(edge_keys[e] % nv);
+      space.nodes.row(nv + e) = 0.5 * (mesh.vertices.row(a) + mesh.vertices.row(b));
+    }
+
+    space.boundary_facets.resize(nb, 6);
+    space.boundary_facets.leftCols(3) = mesh.facets.cast<int>();
+    std::vector<char> wall_edge(ne, 0), surface_edge(ne, 0);
+    std::vector<std::array<int, 2>> wall_facets(ne, {-1, -1});  // first two wall facets of each edge
+    for (int f = 0; f < nb; ++f)
+      for (int e = 0; e < 3; ++e) {
+        const std::int64_t k = key(mesh.facets(f, kTriangleEdges[e][0]), mesh.facets(f, kTriangleEdges[e][1]));
+        const auto it = std::lower_bound(edge_keys.begin(), edge_keys.end(), k);
+        if (it == edge_keys.end() || *it != k)
+          throw InputError("build_fe_space: boundary facet " + std::to_string(f) +
+                           " has an edge that is not an edge of any tetrahedron");
+        const int id = static_cast<int>(it - edge_keys.begin());
+        space.boundary_facets(f, 3 + e) = nv + id;
+        if (mesh.facet_tags(f) == static_cast<int>(BoundaryTag::wall)) {
+          wall_edge[id] = 1;
+          auto& adjacent = wall_facets[id];
+          (adjacent[0] < 0 ? adjacent[0] : adjacent[1]) = f;
+        } else {
+          surface_edge[id] = 1;
+        }
+      }
+
+    if (geometry_for_curving) {
+      const double scale = nv > 0 ? (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm() : 0.0;
+      const double plane_tolerance = 1e-9 * scale, move_tolerance = 1e-12 * scale;
+      const auto in_plane = [&](int v) {
+        return mesh.has_free_surface &&
+               std::abs(mesh.plane.up.dot(mesh.vertices.row(v).transpose()) - mesh.plane.offset) <= plane_tolerance;
+      };
+      const auto facet_normal = [&](int f) {
+        const Eigen::Vector3d a = mesh.vertices.row(mesh.facets(f, 0)), b = mesh.vertices.row(mesh.facets(f, 1)),
+                              c = mesh.vertices.row(mesh.facets(f, 2));
+        return Eigen::Vector3d((b - a).cross(c - a).normalized());
+      };
+      std::vector<char> moved(ne, 0);
+      for (int e = 0; e < ne; ++e) {
+        const auto a = static_cast<int>(edge_keys[e] / nv), b = static_cast<int>(edge_keys[e] % nv);
+        const bool rim = wall_edge[e] && surface_edge[e];
+        if (!wall_edge[e] || (!rim && in_plane(a) && in_plane(b))) continue;
+        const Eigen::Vector3d mid = space.nodes.row(nv + e).transpose();
+        Eigen::Vector3d p;
+        if (rim) {
+          // Rim chords must follow the tank too: with them straight and the wall below curved, the
+          // top layer of wall facets leans outwards, and the first sloshing eigenvalue of a
+          // cylinder came out twice as far off as with no curving at all (O(h^2), not O(h^4)).
+          p = project_to_rim(*geometry_for_curving, mesh.plane, mid, plane_tolerance);
+        } else {
+          // A chord of a sharp wall edge (flat bottom rim) lies on one of the faces, so its nearest
+          // wall point is itself; pushed out along the bisector of the two facet normals it lies
+          // in the normal cone of the (convex) edge and projects onto the edge.
+          Eigen::Vector3d start = mid;
+          const auto [f1, f2] = wall_facets[e];
+          if (f2 >= 0) {
+            const Eigen::Vector3d n1 = facet_normal(f1), n2 = facet_normal(f2);
+            const Eigen::Vector3d bisector = n1 + n2;
+            if (n1.dot(n2) < kCreaseCosine && bisector.norm() > 1e-3)
+              start += 0.5 * (mesh.vertices.row(a) - mesh.vertices.row(b)).norm() * bisector.normalized();
+          }
+          p = geometry_for_curving->project_to_wall(start);
+        }
+        // Keep affine elements exactly affine when the wall is flat there.
+        if ((p - mid).norm() > move_tolerance) {
+          space.nodes.row(nv + e) = p.transpose();
+          moved[e] = 1;
+        }
+      }
+      for (int t = 0; t < nt; ++t)
+        for (int e = 0; e < 6; ++e)
+          if (moved[space.elements(t, 4 + e) - nv]) space.element_curved[t] = 1;
+      for (int f = 0; f < nb; ++f)
+        for (int e = 0; e < 3; ++e)
+          if (moved[space.boundary_facets(f, 3 + e) - nv]) space.facet_curved[f] = 1;
+      space.curved = std::find(moved.begin(), moved.end(), 1) != moved.end();
+      if (space.curved) check_curved_jacobians(space);
+    }
+  }
+
+  std::vector<int> surface;
+  for (int f = 0; f < nb; ++f)
+    if (space.facet_tags(f) == static_cast<int>(BoundaryTag::free_surface))
+      for (Eigen::Index k = 0; k < space.boundary_facets.cols(); ++k) surface.push_back(space.boundary_facets(f, k));
+  std::sort(surface.begin(), surface.end());
+  surface.erase(std::unique(surface.begin(), surface.end()), surface.end());
+  space.surface_nodes = Eigen::Map<const Eigen::VectorXi>(surface.data(), static_cast<Eigen::Index>(surface.size()));
+  return space;
+}
+
+}  // namespace sloshfem

@@ -1,0 +1,87 @@
+// CholmodFactor: solves, the fixed-tail Schur property of the trailing block, failure modes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <string>
+#include <vector>
+
+#include "fem/cholmod_factor.hpp"
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+namespace {
+
+// 2D five-point Laplacian on an m x m grid plus `shift` I: SPD for shift > 0.
+Eigen::SparseMatrix<double> grid_laplacian(int m, double shift) {
+  const int n = m * m;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const int k = i + m * j;
+      t.emplace_back(k, k, 4.0 + shift);
+      if (i + 1 < m) t.emplace_back(k, k + 1, -1.0), t.emplace_back(k + 1, k, -1.0);
+      if (j + 1 < m) t.emplace_back(k, k + m, -1.0), t.emplace_back(k + m, k, -1.0);
+    }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+TEST(FemCholmod, SolvesSeveralRightHandSides) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(15, 0.1);
+  const CholmodFactor F(A);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+  const Eigen::MatrixXd X = F.solve(B);
+  EXPECT_EQ(F.size(), A.rows());
+  EXPECT_LT((A * X - B).norm() / B.norm(), 1e-13);
+  EXPECT_GT(F.factor_nonzeros(), A.nonZeros() / 2.0);
+}
+
+TEST(FemCholmod, UpperTriangleAloneGivesTheSameFactor) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(10, 0.5);
+  const Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+  const Eigen::VectorXd x = CholmodFactor(upper).solve(b);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-13);
+}
+
+TEST(FemCholmod, TrailingBlockIsTheCholeskyFactorOfTheSchurComplement) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(12, 0.01);
+  const int n = static_cast<int>(A.rows()), t = 40, r = n - t;
+  const CholmodFactor F(A, t);
+  const Eigen::MatrixXd L = F.trailing_factor();
+  ASSERT_EQ(L.rows(), t);
+  ASSERT_EQ(L.cols(), t);
+  EXPECT_EQ(Eigen::MatrixXd(L.triangularView<Eigen::StrictlyUpper>()).norm(), 0.0);
+
+  const Eigen::MatrixXd D(A);
+  const Eigen::MatrixXd schur = D.bottomRightCorner(t, t) -
+                                D.bottomLeftCorner(t, r) * D.topLeftCorner(r, r).llt().solve(D.topRightCorner(r, t));
+  EXPECT_LT((L * L.transpose() - schur).norm() / schur.norm(), 1e-13);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(n);
+  EXPECT_LT((A * F.solve(b) - b).norm() / b.norm(), 1e-13);
+}
+
+TEST(FemCholmod, WholeMatrixAsTailGivesTheDenseCholeskyFactor) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(6, 1.0);
+  const CholmodFactor F(A, static_cast<int>(A.rows()));
+  const Eigen::MatrixXd L = Eigen::MatrixXd(A).llt().matrixL();
+  EXPECT_LT((F.trailing_factor() - L).norm() / L.norm(), 1e-14);
+  EXPECT_EQ(CholmodFactor(A).trailing_factor().size(), 0);
+}
+
+TEST(FemCholmod, IndefiniteMatrixThrowsNamingTheColumn) {
+  Eigen::SparseMatrix<double> A = grid_laplacian(5, 0.0);
+  A.coeffRef(7, 7) = -3.0;
+  try {
+    const CholmodFactor F(A);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("not positive definite at column"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CholmodFactor(-grid_laplacian(5, 0.0), 3), NumericalError);
+}
+
+}  // namespace
+}  // namespace sloshfem
