@@ -7,6 +7,7 @@
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
 #include <CGAL/Surface_mesh.h>
@@ -74,6 +75,10 @@ TriangleSurface clip_below_plane(const TriangleSurface& surface, const SurfacePl
     throw NumericalError("clipping the tank surface by the free-surface plane failed");
   mesh.collect_garbage();
   CGAL::Polygon_mesh_processing::triangulate_faces(mesh);
+  // Where two cut edges meet the plane at the same rounded point the clip leaves zero-length
+  // edges; they would become zero-length feature segments, which Mesh_3 rejects.
+  CGAL::Polygon_mesh_processing::remove_degenerate_faces(mesh);
+  mesh.collect_garbage();
   if (mesh.number_of_faces() == 0 || !CGAL::is_closed(mesh))
     throw NumericalError("the liquid region below the free surface is empty or not closed");
   return from_surface_mesh(mesh);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -16,8 +17,10 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "io/output_files.hpp"
+#include "io/pipeline.hpp"
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
+#include "io/validate.hpp"
 #include "io/vtu_writer.hpp"
 
 namespace sloshfem {
@@ -27,6 +30,8 @@ constexpr const char* kUsage =
     "usage: sloshfem <command> [options]\n"
     "commands:\n"
     "  mesh     TANK.yaml [--out DIR]   mesh the liquid, write mesh.vtu and results.json\n"
+    "  modes    TANK.yaml [--out DIR]   sloshing modes: results.json, mesh.vtu, modes.vtu\n"
+    "  validate [--quick]               analytic benchmark table; exit 1 if a case fails\n"
     "options (override the tank file):\n"
     "  --out DIR           output directory (default: out/<tank name>)\n"
     "  --size H            mesh size [m]\n"
@@ -53,6 +58,8 @@ CommandLine parse_command_line(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
       cl.help = true;
+    } else if (arg == "--quick") {
+      cl.options[arg] = "";
     } else if (arg == "--quiet" || arg == "-q") {
       cl.quiet = true;
     } else if (std::find(valued.begin(), valued.end(), arg) != valued.end()) {
@@ -123,44 +130,63 @@ std::function<void(const std::string&)> progress_reporter(bool quiet) {
   };
 }
 
-// Everything the mesh command computes, reused by the commands above it.
-struct MeshedTank {
-  TankProblem problem;
-  std::unique_ptr<TankGeometry> geometry;
-  SurfacePlane plane;
-  bool has_free_surface = true;
-  LiquidMesh mesh;
-  MeshingSummary summary;
-};
-
-MeshedTank mesh_tank(const CommandLine& cl, const std::function<void(const std::string&)>& progress) {
+TankAnalysis load_tank(const CommandLine& cl) {
   if (cl.positional.size() != 1) throw InputError("command line: " + cl.command + " expects one TANK.yaml argument");
-  MeshedTank t;
-  t.problem = read_tank_file(cl.positional[0]);
-  apply_overrides(cl, t.problem);
-  t.geometry = TankGeometry::create(t.problem.shape, t.problem.source_file);
-  t.plane = free_surface_plane(*t.geometry, t.problem.gravity, t.problem.fill, t.problem.source_file);
-  t.has_free_surface = t.plane.offset < t.geometry->support_max(t.plane.up);
-  MeshingOptions options;
-  options.size = t.problem.mesh.size;
-  options.progress = progress;
-  t.mesh = mesh_liquid(*t.geometry, t.plane, t.has_free_surface, options, t.summary);
-  return t;
+  TankAnalysis a;
+  a.problem = read_tank_file(cl.positional[0]);
+  apply_overrides(cl, a.problem);
+  return a;
+}
+
+void finish(const CommandLine& cl, OutputDirectory& out, nlohmann::json& results, const TankAnalysis& a,
+            const std::string& what) {
+  nlohmann::json timings;
+  for (const auto& [stage, seconds] : a.timings) timings[stage] = seconds;
+  results["timings"] = timings;
+  out.write("results.json", results.dump(2) + "\n");
+  out.commit();
+  if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
+}
+
+int run_validate(const CommandLine& cl) {
+  if (!cl.positional.empty()) throw InputError("command line: validate takes no file argument");
+  const bool quick = cl.options.count("--quick") > 0;
+  const auto rows = run_validation(quick, !cl.quiet && ::isatty(STDERR_FILENO));
+  print_validation_table(rows, std::cout);
+  const auto failed = std::count_if(rows.begin(), rows.end(), [](const ValidationRow& r) { return !r.passed(); });
+  std::cout << (failed ? "FAILED: " : "passed: ") << rows.size() - failed << " of " << rows.size() << " checks\n";
+  return failed ? 1 : 0;
 }
 
 int run_mesh(const CommandLine& cl) {
   const auto progress = progress_reporter(cl.quiet);
-  MeshedTank t = mesh_tank(cl, progress);
+  TankAnalysis a = load_tank(cl);
+  run_mesh_stage(a, progress);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
-  out.write("mesh.vtu", mesh_to_vtu(t.mesh));
-  nlohmann::json results = results_header(t.problem);
-  add_liquid_blocks(results, t.problem, *t.geometry, t.plane, t.mesh, t.summary);
-  results["timings"] = {{"mesh", t.summary.seconds}};
-  out.write("results.json", results.dump(2) + "\n");
-  out.commit();
-  if (!cl.quiet)
-    std::cerr << "sloshfem mesh: " << t.summary.tetrahedra << " tetrahedra, min dihedral "
-              << t.summary.min_dihedral_deg << " deg -> " << out.directory() << "\n";
+  out.write("mesh.vtu", mesh_to_vtu(a.mesh));
+  nlohmann::json results = results_header(a.problem);
+  add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
+  finish(cl, out, results, a,
+         std::to_string(a.mesh_summary.tetrahedra) + " tetrahedra, min dihedral " +
+             std::to_string(a.mesh_summary.min_dihedral_deg) + " deg");
+  return 0;
+}
+
+int run_modes(const CommandLine& cl) {
+  const auto progress = progress_reporter(cl.quiet);
+  TankAnalysis a = load_tank(cl);
+  run_mesh_stage(a, progress);
+  run_fe_stage(a, progress);
+  run_modes_stage(a, progress);
+  OutputDirectory out(output_directory(cl, cl.positional[0]));
+  out.write("mesh.vtu", mesh_to_vtu(a.mesh));
+  out.write("modes.vtu", mesh_to_vtu(a.mesh, mode_fields(a)));
+  nlohmann::json results = results_header(a.problem);
+  add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
+  add_modes_block(results, a);
+  finish(cl, out, results, a,
+         std::to_string(a.quantities.lambda.size()) + " modes, first " +
+             std::to_string(a.quantities.frequency_hz[0]) + " Hz");
   return 0;
 }
 
@@ -174,6 +200,8 @@ int run_cli(int argc, char** argv) {
       return cl.help ? 0 : 2;
     }
     if (cl.command == "mesh") return run_mesh(cl);
+    if (cl.command == "modes") return run_modes(cl);
+    if (cl.command == "validate") return run_validate(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -83,7 +83,7 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
       {"volume_relative_error", relative_error(discrete.volume, exact.volume)},
       {"fill_height", plane.offset - geometry.support_min(plane.up)},
       {"fill_fraction", exact.volume / geometry.clipped_moments({plane.up, geometry.support_max(plane.up)}).volume}};
-  nlohmann::json surface = {{"present", mesh.has_free_surface}, {"normal", to_json(plane.up)}, {"offset", plane.offset}};
+  nlohmann::json surface = {{"present", mesh.has_free_surface}, {"normal", to_json((plane.up.array() + 0.0).matrix())}, {"offset", plane.offset}};
   if (mesh.has_free_surface) {
     const SectionProperties s = mesh_free_surface_section(mesh);
     const SectionProperties e = free_surface_section(geometry, plane);
@@ -114,6 +114,58 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
                      {"first_betti_number", summary.first_betti_number},
                      {"simply_connected", summary.simply_connected},
                      {"volume_relative_error", relative_error(discrete.volume, exact.volume)}};
+}
+
+void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
+  const ModalQuantities& q = a.quantities;
+  nlohmann::json modes = nlohmann::json::array();
+  for (Eigen::Index n = 0; n < q.lambda.size(); ++n) {
+    nlohmann::json mode = {{"index", n + 1},
+                           {"lambda", q.lambda[n]},
+                           {"omega", q.omega[n]},
+                           {"frequency_hz", q.frequency_hz[n]},
+                           {"modal_mass", q.modal_mass[n]},
+                           {"slosh_mass", to_json(Eigen::Vector3d(q.slosh_mass.row(n).transpose()))},
+                           {"coupling", to_json(Eigen::Vector3d(q.coupling.row(n).transpose()))},
+                           {"group", a.modes.group[n]}};
+    if (a.modes.azimuthal) {
+      mode["azimuthal_m"] = a.modes.azimuthal->m[n];
+      mode["azimuthal_purity"] = a.modes.azimuthal->fraction[n];
+      mode["radial_index"] = a.modes.azimuthal->radial_index[n];
+    }
+    modes.push_back(mode);
+  }
+  results["modes"] = modes;
+  const SloshModeSummary& s = a.modes_summary;
+  results["modal_solver"] = {
+      {"method", s.method_used == SloshModeOptions::Method::dense_schur ? "dense_schur" : "shift_invert"},
+      {"dofs", s.dofs},
+      {"free_surface_dofs", s.surface_dofs},
+      {"max_relative_residual", s.max_relative_residual},
+      {"max_orthonormality_error", s.max_orthonormality_error},
+      {"lanczos_restarts", s.lanczos_restarts},
+      {"operator_applications", s.operator_applications},
+      {"factor_seconds", s.factor_seconds},
+      {"eigen_seconds", s.eigen_seconds},
+      {"post_seconds", s.post_seconds},
+      {"surface_area", q.surface_area},
+      {"surface_centroid", to_json(q.surface_centroid)}};
+}
+
+PointFields mode_fields(const TankAnalysis& a) {
+  PointFields fields;
+  const Eigen::Index nv = a.mesh.vertices.rows();
+  for (Eigen::Index n = 0; n < a.modes.lambda.size(); ++n) {
+    char name[32];
+    std::snprintf(name, sizeof name, "mode%02d_potential", int(n + 1));
+    fields.emplace_back(name, a.modes.potential.col(n).head(nv));
+    Eigen::VectorXd elevation = Eigen::VectorXd::Zero(nv);
+    for (Eigen::Index k = 0; k < a.space.surface_nodes.size(); ++k)
+      if (a.space.surface_nodes[k] < nv) elevation[a.space.surface_nodes[k]] = a.modes.zeta(k, n);
+    std::snprintf(name, sizeof name, "mode%02d_elevation", int(n + 1));
+    fields.emplace_back(name, elevation);
+  }
+  return fields;
 }
 
 }  // namespace sloshfem

@@ -6,6 +6,8 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "fem/tank.hpp"
+#include "io/pipeline.hpp"
+#include "io/vtu_writer.hpp"
 
 namespace sloshfem {
 
@@ -17,5 +19,12 @@ nlohmann::json results_header(const TankProblem& problem);
 // `liquid`, `free_surface` and `mesh` blocks: mesh-based values beside the exact ones.
 void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, const TankGeometry& geometry,
                        const SurfacePlane& plane, const LiquidMesh& mesh, const MeshingSummary& summary);
+
+// `modes` block: per mode index, lambda, omega, frequency_hz, modal mass, slosh masses per body
+// axis, degenerate group and (axisymmetric tanks) azimuthal number; plus `modal_solver`.
+void add_modes_block(nlohmann::json& results, const TankAnalysis& analysis);
+
+// Per mode: the potential on the mesh vertices and the free-surface elevation (0 off Gamma0).
+PointFields mode_fields(const TankAnalysis& analysis);
 
 }  // namespace sloshfem

@@ -8,5 +8,5 @@ fill:
   height: 1.0
 liquid: {density: 1000.0}
 gravity: [0, 0, -9.81]
-mesh: {size: 0.1, order: 2, curved: true}
+mesh: {size: 0.055, order: 2, curved: true}
 analysis: {modes: 10}

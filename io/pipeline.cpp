@@ -1,0 +1,72 @@
+#include "io/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "fem/assembly.hpp"
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void report(const ProgressFunction& progress, const std::string& message) {
+  if (progress) progress(message);
+}
+
+}  // namespace
+
+std::optional<RevolutionAxis> gravity_aligned_axis(const TankGeometry& geometry, const SurfacePlane& plane) {
+  if (!geometry.axisymmetric()) return std::nullopt;
+  const Eigen::Vector3d axis = geometry.axis_direction().normalized();
+  if (std::abs(std::abs(axis.dot(plane.up)) - 1.0) > 1e-12) return std::nullopt;
+  return RevolutionAxis{geometry.axis_origin(), axis};
+}
+
+void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
+  a.geometry = TankGeometry::create(a.problem.shape, a.problem.source_file);
+  a.plane = free_surface_plane(*a.geometry, a.problem.gravity, a.problem.fill, a.problem.source_file);
+  a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
+  MeshingOptions options;
+  options.size = a.problem.mesh.size;
+  options.progress = progress;
+  a.mesh = mesh_liquid(*a.geometry, a.plane, a.has_free_surface, options, a.mesh_summary);
+  a.timings["mesh"] = a.mesh_summary.seconds;
+}
+
+void run_fe_stage(TankAnalysis& a, const ProgressFunction& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  report(progress, "building the P" + std::to_string(a.problem.mesh.order) + " space and assembling");
+  const bool curved = a.problem.mesh.order == 2 && a.problem.mesh.curved;
+  a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
+  a.A = stiffness_matrix(a.space);
+  a.B = free_surface_mass(a.space);
+  a.M_G = free_surface_mass_restricted(a.space);
+  a.timings["assembly"] = seconds_since(start);
+}
+
+void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
+  if (!a.has_free_surface)
+    throw InputError(a.problem.source_file + ": fill: the cavity is completely filled, it has no sloshing modes "
+                     "(expected a fill below the top of the tank)");
+  const auto start = std::chrono::steady_clock::now();
+  report(progress, "solving for " + std::to_string(a.problem.modes) + " sloshing modes (" +
+                       std::to_string(a.space.surface_nodes.size()) + " free-surface dofs)");
+  SloshModeOptions options;
+  options.count = a.problem.modes;
+  options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
+  a.modes = solve_sloshing_modes(a.A, a.B, a.space.surface_nodes, a.space.nodes, options, &a.modes_summary);
+  Eigen::MatrixXd surface_positions(a.space.surface_nodes.size(), 3);
+  for (Eigen::Index k = 0; k < a.space.surface_nodes.size(); ++k)
+    surface_positions.row(k) = a.space.nodes.row(a.space.surface_nodes[k]);
+  a.quantities = modal_quantities(a.modes, surface_positions, a.M_G, a.problem.density, a.problem.gravity.norm());
+  for (Eigen::Index n = 0; n < a.quantities.lambda.size(); ++n)
+    if (!std::isfinite(a.quantities.lambda[n]) || !(a.quantities.lambda[n] > 0))
+      throw NumericalError("sloshing mode " + std::to_string(n + 1) + " has a non-positive or non-finite eigenvalue");
+  a.timings["modes"] = seconds_since(start);
+}
+
+}  // namespace sloshfem

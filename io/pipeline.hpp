@@ -1,0 +1,49 @@
+// The analysis chain shared by the commands: tank file -> exact geometry -> liquid mesh ->
+// FE space and operators -> sloshing modes (DESIGN.md section 4, data flow).
+#pragma once
+#include <Eigen/SparseCore>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "fem/fe_space.hpp"
+#include "fem/geometry.hpp"
+#include "fem/liquid_mesh.hpp"
+#include "fem/tank.hpp"
+#include "modal/sloshing_modes.hpp"
+
+namespace sloshfem {
+
+using ProgressFunction = std::function<void(const std::string&)>;
+
+// State of one tank analysis; each stage fills its part and records its wall time.
+struct TankAnalysis {
+  TankProblem problem;
+  std::unique_ptr<TankGeometry> geometry;
+  SurfacePlane plane;
+  bool has_free_surface = true;
+  LiquidMesh mesh;
+  MeshingSummary mesh_summary;
+  FeSpace space;
+  Eigen::SparseMatrix<double> A;    // stiffness, #N x #N
+  Eigen::SparseMatrix<double> B;    // free-surface mass on all nodes, #N x #N
+  Eigen::SparseMatrix<double> M_G;  // free-surface mass on the surface nodes, n_G x n_G
+  SloshModes modes;
+  SloshModeSummary modes_summary;
+  ModalQuantities quantities;
+  std::map<std::string, double> timings;  // stage -> seconds
+};
+
+// Geometry, free-surface plane and liquid mesh of a parsed tank problem.
+void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// FE space (order, curved from the problem), stiffness and free-surface masses.
+void run_fe_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// Sloshing modes and their modal quantities; needs a free surface (InputError otherwise).
+void run_modes_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+
+// Axis of revolution when the tank is axisymmetric about the gravity direction (modes then have
+// an azimuthal number), otherwise empty.
+std::optional<RevolutionAxis> gravity_aligned_axis(const TankGeometry& geometry, const SurfacePlane& plane);
+
+}  // namespace sloshfem

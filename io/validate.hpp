@@ -1,0 +1,22 @@
+// `sloshfem validate`: the built-in analytic benchmark table (DESIGN.md section 6).
+#pragma once
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace sloshfem {
+
+struct ValidationRow {
+  std::string case_name, quantity;
+  double exact = 0.0, computed = 0.0, relative_error = 0.0, tolerance = 0.0;
+  bool passed() const { return relative_error <= tolerance; }
+};
+
+// Runs the analytic cases (upright cylinder at h/R = 0.5, 1, 2, a rectangular box, cylinder
+// slosh masses). quick: coarser meshes and correspondingly looser tolerances (< 1 minute).
+std::vector<ValidationRow> run_validation(bool quick, bool show_progress);
+
+// Table case / quantity / exact / computed / relative error / tolerance / status.
+void print_validation_table(const std::vector<ValidationRow>& rows, std::ostream& out);
+
+}  // namespace sloshfem
