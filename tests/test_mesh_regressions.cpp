@@ -1,0 +1,39 @@
+// Regressions of the liquid mesher found while building it.
+#include <gtest/gtest.h>
+
+#include "fem/cgal_mesher.hpp"
+#include "fem/geometry.hpp"
+#include "fem/liquid_mesh.hpp"
+
+namespace sloshfem {
+namespace {
+
+// Mesh size 0.06 on the unit cylinder filled to 1 m: two cut edges met the plane at the same
+// rounded point, the clipped surface had zero-length edges and Mesh_3 aborted on a
+// zero-length feature segment (CGAL assertion in Mesh_domain_with_polyline_features_3).
+TEST(MeshRegression, ClipLeavesNoZeroLengthEdges) {
+  TankShape shape;
+  shape.kind = ShapeKind::cylinder;
+  shape.radius = 1.0;
+  shape.length = 2.0;
+  const auto geometry = TankGeometry::create(shape);
+  const SurfacePlane plane{Eigen::Vector3d::UnitZ(), 1.0};
+  TriangleSurface wall;
+  geometry->tessellate(0.03, wall.V, wall.F);
+  const TriangleSurface clipped = clip_below_plane(wall, plane);
+  double shortest = 1e300;
+  for (Eigen::Index f = 0; f < clipped.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      shortest = std::min(shortest, (clipped.V.row(clipped.F(f, k)) - clipped.V.row(clipped.F(f, (k + 1) % 3))).norm());
+  EXPECT_GT(shortest, 1e-9);
+
+  MeshingOptions options;
+  options.size = 0.06;
+  MeshingSummary summary;
+  const LiquidMesh mesh = mesh_liquid(*geometry, plane, true, options, summary);
+  EXPECT_GT(summary.free_surface_facets, 0);
+  EXPECT_GE(summary.min_dihedral_deg, 10.0);
+}
+
+}  // namespace
+}  // namespace sloshfem
