@@ -1,7 +1,8 @@
 // Convergence and timing table of the sloshing eigenvalues on the upright cylinder R = 1,
 // depth h = 1 (DESIGN.md section 6): P1, straight P2 and curved (isoparametric) P2 at several
 // mesh sizes. Prints DOFs, n_G, stage times, peak memory, the relative error of the first six
-// distinct modes (matched by shape) and the observed order between consecutive sizes.
+// distinct modes (matched by shape), the observed order between consecutive sizes and the
+// least-squares order over all sizes.
 //   build/bin/convergence [size ...]      (default sizes 0.2 0.14 0.1 0.07)
 #include <sys/resource.h>
 
@@ -98,7 +99,18 @@ int main(int argc, char** argv) {
         std::printf("\n");
       }
     }
-    std::printf("\n");
+    // Least-squares slope of log(error) against log(size) over all sizes.
+    std::printf("%6s %8s %6s %7s %7s %7s %7s %8s", "", "", "", "", "", "", "", "fit");
+    for (int f = 0; f < 6; ++f) {
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (const Row& r : rows) {
+        const double x = std::log(r.size), y = std::log(r.error[f]);
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+      }
+      const double n = double(rows.size());
+      std::printf("  %9.2f", (n * sxy - sx * sy) / (n * sxx - sx * sx));
+    }
+    std::printf("\n\n");
   }
   return 0;
 }
