@@ -29,7 +29,7 @@ namespace {
 
 using Keys = std::vector<std::string_view>;
 
-const Keys kTopKeys = {"tank", "fill", "liquid", "gravity", "body", "mesh", "analysis"};
+const Keys kTopKeys = {"tank", "fill", "liquid", "gravity", "body", "mesh", "analysis", "excitation", "simulation"};
 const Keys kTankKeys = {"shape", "radius", "length", "semi_axes", "size", "domes", "file", "origin", "axis"};
 
 struct ShapeSpec {
@@ -156,9 +156,95 @@ class TankParser {
         problem.modes = static_cast<int>(modes);
       }
     }
+    simulation(root);  // validated with the rest, used by `simulate`
     // Last, so that the cheap YAML checks report first.
     if (problem.shape.kind == ShapeKind::surface) load_surface(problem.shape);
     return problem;
+  }
+
+  SimulationSpec simulation_of(const std::string& text) const { return simulation(load(text)); }
+
+ private:
+  // The `excitation` (one force or a list) and `simulation` blocks of the tank file.
+  SimulationSpec simulation(const YAML::Node& root) const {
+    SimulationSpec spec;
+    if (const YAML::Node e = root["excitation"]) {
+      if (e.IsSequence()) {
+        for (std::size_t i = 0; i < e.size(); ++i) spec.excitations.push_back(excitation(e[i], element("excitation", i)));
+      } else {
+        spec.excitations.push_back(excitation(e, "excitation"));
+      }
+    }
+    if (const YAML::Node node = root["simulation"]) {
+      const std::string expected = "a map {time_step, end_time, output_every, gravity_stiffness, modes}";
+      check_map(node, "simulation", {"time_step", "end_time", "output_every", "gravity_stiffness", "modes"}, expected);
+      if (const YAML::Node n = node["time_step"]) spec.time_step = positive(n, "simulation.time_step", "a time step > 0 in s");
+      if (const YAML::Node n = node["end_time"]) spec.end_time = positive(n, "simulation.end_time", "a duration > 0 in s");
+      if (const YAML::Node n = node["output_every"]) {
+        const long long k = integer(n, "simulation.output_every", "an integer >= 1");
+        if (k < 1 || k > INT_MAX) fail("simulation.output_every", describe(n) + " is out of range", "an integer >= 1");
+        spec.output_every = int(k);
+      }
+      if (const YAML::Node n = node["gravity_stiffness"]) spec.gravity_stiffness = boolean(n, "simulation.gravity_stiffness");
+      if (const YAML::Node n = node["modes"]) {
+        const long long k = integer(n, "simulation.modes", "a number of retained modes >= 0");
+        if (k < 0 || k > INT_MAX) fail("simulation.modes", describe(n) + " is out of range", "a number of modes >= 0");
+        spec.modes = int(k);
+      }
+    }
+    return spec;
+  }
+
+  Excitation excitation(const YAML::Node& node, const std::string& path) const {
+    const std::string expected = "a map {type, point, start, amplitude, f0, f1, duration, law, file}";
+    if (!node.IsMap()) fail(path, describe(node) + " is not a map", expected);
+    const YAML::Node type = required(node, path, "type", "step, sine_sweep or table");
+    const std::string kind = name(type, child(path, "type"), "step, sine_sweep or table");
+    Keys allowed = {"type", "point", "start"};
+    Excitation e;
+    if (kind == "step") {
+      e.kind = ExcitationKind::step;
+      allowed.insert(allowed.end(), {"amplitude"});
+    } else if (kind == "sine_sweep") {
+      e.kind = ExcitationKind::sine_sweep;
+      allowed.insert(allowed.end(), {"amplitude", "f0", "f1", "duration", "law"});
+    } else if (kind == "table") {
+      e.kind = ExcitationKind::table;
+      allowed.insert(allowed.end(), {"file"});
+    } else {
+      fail(child(path, "type"), describe(type) + " is not an excitation type", "step, sine_sweep or table");
+    }
+    check_map(node, path, allowed, expected);
+    e.point = vector3(required(node, path, "point", "the body point [x, y, z] where R acts"), child(path, "point"));
+    if (const YAML::Node n = node["start"]) e.start_time = number(n, child(path, "start"), "a start time in s");
+    if (e.kind != ExcitationKind::table)
+      e.amplitude = vector3(required(node, path, "amplitude", "a force [Rx, Ry, Rz] in N"), child(path, "amplitude"));
+    if (e.kind == ExcitationKind::sine_sweep) {
+      e.f0 = number(required(node, path, "f0", "a start frequency >= 0 in Hz"), child(path, "f0"), "a frequency in Hz");
+      e.f1 = number(required(node, path, "f1", "an end frequency >= 0 in Hz"), child(path, "f1"), "a frequency in Hz");
+      e.duration = positive(required(node, path, "duration", "a sweep duration > 0 in s"), child(path, "duration"));
+      if (const YAML::Node law = node["law"]) {
+        const std::string l = name(law, child(path, "law"), "linear or logarithmic");
+        if (l == "linear") e.sweep_law = SweepLaw::linear;
+        else if (l == "logarithmic") e.sweep_law = SweepLaw::logarithmic;
+        else fail(child(path, "law"), describe(law) + " is not a sweep law", "linear or logarithmic");
+      }
+    }
+    if (e.kind == ExcitationKind::table) {
+      std::filesystem::path csv(name(required(node, path, "file", "a CSV file t, Rx, Ry, Rz"), child(path, "file"),
+                                     "a CSV file name"));
+      if (csv.is_relative()) csv = std::filesystem::path(file_).parent_path() / csv;
+      std::ifstream in(csv);
+      if (!in) fail(child(path, "file"), "cannot read " + csv.string(), "a readable CSV file t, Rx, Ry, Rz");
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      e.table = parse_force_table_csv(text, csv.string());
+    }
+    try {
+      validate_excitation(e);
+    } catch (const InputError& error) {
+      throw InputError(file_ + ": " + path + ": " + error.what());
+    }
+    return e;
   }
 
  private:
@@ -433,5 +519,12 @@ class TankParser {
 }  // namespace
 
 TankProblem read_tank_file(const std::string& path) { return TankParser(path).parse(read_text(path)); }
+
+SimulationSpec read_simulation_spec(const std::string& path) {
+  const TankParser parser(path);
+  const std::string text = read_text(path);
+  parser.parse(text);
+  return parser.simulation_of(text);
+}
 
 }  // namespace sloshfem

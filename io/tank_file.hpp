@@ -1,7 +1,9 @@
 // Tank-file parser (DESIGN.md section 5): strict validation of the YAML schema into a TankProblem.
 #pragma once
 #include <string>
+#include <vector>
 
+#include "coupling/excitation.hpp"
 #include "fem/tank.hpp"
 
 namespace sloshfem {
@@ -15,5 +17,20 @@ namespace sloshfem {
 // by free_surface_plane. Throws InputError with one line
 // "<file>: <key path>: <problem> (expected <what>)".
 TankProblem read_tank_file(const std::string& path);
+
+// What `simulate` reads besides the tank: force histories R(t) at body points (`global-F`) and
+// the integration settings. Defaults: no excitation, dt = end_time = 0 (required by simulate),
+// output every step, consistent gravity stiffness on (exact T + U + V conservation), modes = 0
+// meaning the default truncation (choose_num_modes).
+struct SimulationSpec {
+  std::vector<Excitation> excitations;
+  double time_step = 0.0, end_time = 0.0;
+  int output_every = 1;
+  bool gravity_stiffness = true;
+  int modes = 0;
+};
+
+// Reads the whole tank file (as read_tank_file) and returns its `excitation` / `simulation` blocks.
+SimulationSpec read_simulation_spec(const std::string& path);
 
 }  // namespace sloshfem
