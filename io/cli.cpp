@@ -21,6 +21,7 @@
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
 #include "io/validate.hpp"
+#include "coupling/time_integration.hpp"
 #include "io/vtu_writer.hpp"
 
 namespace sloshfem {
@@ -31,6 +32,8 @@ constexpr const char* kUsage =
     "commands:\n"
     "  mesh     TANK.yaml [--out DIR]   mesh the liquid, write mesh.vtu and results.json\n"
     "  modes    TANK.yaml [--out DIR]   sloshing modes: results.json, mesh.vtu, modes.vtu\n"
+    "  analyze  TANK.yaml [--out DIR]   everything: modes, alpha/beta, I_l, reduced model, D(omega), state space\n"
+    "  simulate TANK.yaml [--out DIR]   time integration of the reduced model (excitation/simulation blocks)\n"
     "  validate [--quick]               analytic benchmark table; exit 1 if a case fails\n"
     "options (override the tank file):\n"
     "  --out DIR           output directory (default: out/<tank name>)\n"
@@ -148,6 +151,77 @@ void finish(const CommandLine& cl, OutputDirectory& out, nlohmann::json& results
   if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
 }
 
+// mesh + FE + modes (when there is a free surface) + coupling stage, shared by analyze and simulate.
+TankAnalysis analyse_tank(const CommandLine& cl, const ProgressFunction& progress, int retained_modes) {
+  TankAnalysis a = load_tank(cl);
+  run_mesh_stage(a, progress);
+  run_fe_stage(a, progress);
+  if (a.has_free_surface) run_modes_stage(a, progress);
+  run_coupling_stage(a, progress, retained_modes);
+  return a;
+}
+
+int run_analyze(const CommandLine& cl) {
+  const auto progress = progress_reporter(cl.quiet);
+  TankAnalysis a = analyse_tank(cl, progress, 0);
+  OutputDirectory out(output_directory(cl, cl.positional[0]));
+  out.write("mesh.vtu", mesh_to_vtu(a.mesh));
+  nlohmann::json results = results_header(a.problem);
+  add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
+  if (a.has_free_surface) {
+    out.write("modes.vtu", mesh_to_vtu(a.mesh, mode_fields(a)));
+    out.write("modes.csv", modes_csv(a));
+    add_modes_block(results, a);
+  }
+  add_coupling_blocks(results, a);
+  if (!a.truncation.rows.empty()) out.write("truncation.csv", a.truncation.csv());
+  if (a.dynamic_mass) out.write("dynamic_mass.csv", dynamic_mass_csv(*a.dynamic_mass, dynamic_mass_grid(*a.dynamic_mass, 400)));
+  if (a.state_space) {
+    const std::pair<const char*, StateSpaceMatrix> matrices[] = {
+        {"state_space_A.csv", StateSpaceMatrix::A}, {"state_space_B.csv", StateSpaceMatrix::B},
+        {"state_space_C.csv", StateSpaceMatrix::C}, {"state_space_D.csv", StateSpaceMatrix::D}};
+    for (const auto& [name, which] : matrices) out.write(name, state_space_csv(*a.state_space, which));
+  }
+  finish(cl, out, results, a,
+         "I_l / frozen inertia " + std::to_string(a.stokes_zhukovsky.inertia_ratio()) + ", reduced model N = " +
+             std::to_string(a.reduced.num_modes));
+  return 0;
+}
+
+int run_simulate(const CommandLine& cl) {
+  const auto progress = progress_reporter(cl.quiet);
+  if (cl.positional.size() != 1) throw InputError("command line: simulate expects one TANK.yaml argument");
+  const SimulationSpec spec = read_simulation_spec(cl.positional[0]);
+  if (!(spec.time_step > 0) || !(spec.end_time > 0))
+    throw InputError(cl.positional[0] + ": simulation: time_step and end_time are required (expected a map "
+                     "{time_step: dt, end_time: T})");
+  TankAnalysis a = analyse_tank(cl, progress, spec.modes);
+  if (!a.problem.body)
+    throw InputError(cl.positional[0] + ": body: missing (expected a body block: simulate integrates the coupled "
+                     "tank + liquid motion)");
+  if (spec.gravity_stiffness != a.reduced.gravity_stiffness)
+    a.reduced = build_reduced_model(a.coupling, a.reduced.num_modes, spec.gravity_stiffness);
+  TimeIntegrationOptions options;
+  options.time_step = spec.time_step;
+  options.end_time = spec.end_time;
+  options.output_every = spec.output_every;
+  if (progress) progress("integrating " + std::to_string(int(std::ceil(spec.end_time / spec.time_step))) + " steps");
+  TimeIntegrationSummary summary;
+  const TimeHistory history = integrate_reduced_model(a.reduced, spec.excitations, options, &summary);
+  OutputDirectory out(output_directory(cl, cl.positional[0]));
+  out.write("time_history.csv", time_history_csv(history));
+  nlohmann::json results = results_header(a.problem);
+  add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
+  if (a.has_free_surface) add_modes_block(results, a);
+  add_coupling_blocks(results, a);
+  results["simulation"] = {{"time_step", spec.time_step}, {"end_time", spec.end_time},
+                           {"excitations", spec.excitations.size()}, {"steps", summary.steps},
+                           {"gravity_stiffness", spec.gravity_stiffness}, {"csv", "time_history.csv"},
+                           {"report", summary.full_report()}};
+  finish(cl, out, results, a, std::to_string(summary.steps) + " steps");
+  return 0;
+}
+
 int run_validate(const CommandLine& cl) {
   if (!cl.positional.empty()) throw InputError("command line: validate takes no file argument");
   const bool quick = cl.options.count("--quick") > 0;
@@ -202,6 +276,8 @@ int run_cli(int argc, char** argv) {
     if (cl.command == "mesh") return run_mesh(cl);
     if (cl.command == "modes") return run_modes(cl);
     if (cl.command == "validate") return run_validate(cl);
+    if (cl.command == "analyze") return run_analyze(cl);
+    if (cl.command == "simulate") return run_simulate(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 
 #include "fem/assembly.hpp"
 #include "fem/errors.hpp"
+#include "fem/neumann.hpp"
 
 namespace sloshfem {
 namespace {
@@ -67,6 +68,49 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
     if (!std::isfinite(a.quantities.lambda[n]) || !(a.quantities.lambda[n] > 0))
       throw NumericalError("sloshing mode " + std::to_string(n + 1) + " has a non-positive or non-finite eigenvalue");
   a.timings["modes"] = seconds_since(start);
+}
+
+void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
+  const auto start = std::chrono::steady_clock::now();
+  report(progress, "solving the Stokes-Zhukovsky problems (alpha, beta)");
+  const NeumannSolver solver(a.space, a.A);
+  const Eigen::Vector3d xi = default_reference_point(a.space, a.problem.body);
+  const double g = a.problem.gravity.norm();
+  a.stokes_zhukovsky = compute_stokes_zhukovsky(a.space, a.A, solver, a.problem.density, xi, a.plane.up);
+  SloshModes none;
+  none.zeta.resize(a.space.surface_nodes.size(), 0);
+  const SloshModes& modes = a.has_free_surface ? a.modes : none;
+  a.coupling = make_liquid_coupling(a.stokes_zhukovsky, modes, a.space, a.M_G, a.problem.density, g, a.plane.up,
+                                    a.problem.body);
+  a.timings["stokes_zhukovsky"] = seconds_since(start);
+
+  const auto reduced_start = std::chrono::steady_clock::now();
+  const int available = int(a.coupling.lambda.size());
+  int N = available;
+  if (retained_modes > 0) {
+    N = std::min(retained_modes, available);
+    a.truncation_note = "N set on the command line / simulation block";
+  } else if (available > 0 && a.problem.body) {
+    report(progress, "truncation study");
+    N = choose_num_modes(a.coupling, {}, &a.truncation);
+    a.truncation_note = a.truncation.converged
+                            ? "smallest N whose first coupled frequencies change by < 1e-6 when N doubles"
+                            : "truncation study not converged with the computed modes: all modes kept";
+  } else {
+    a.truncation_note = available == 0 ? "no free surface: no sloshing modes"
+                                       : "no body: the coupled problem is not posed, all computed modes kept";
+  }
+  a.reduced = build_reduced_model(a.coupling, N, true);
+  if (a.problem.body) {
+    a.coupled_modes = compute_coupled_modes(a.reduced);
+  } else {
+    a.coupled_modes_note = "no body block: the tank's mass and inertia are needed for coupled modes";
+  }
+  if (N > 0) {
+    a.dynamic_mass = dynamic_mass_model(a.reduced);
+    a.state_space = build_state_space(*a.dynamic_mass);
+  }
+  a.timings["reduced_model"] = seconds_since(reduced_start);
 }
 
 }  // namespace sloshfem

@@ -11,6 +11,13 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "fem/tank.hpp"
+#include "coupling/coupled_modes.hpp"
+#include "coupling/dynamic_mass.hpp"
+#include "coupling/liquid_coupling.hpp"
+#include "coupling/reduced_model.hpp"
+#include "coupling/reduced_truncation.hpp"
+#include "coupling/state_space.hpp"
+#include "coupling/stokes_zhukovsky.hpp"
 #include "modal/sloshing_modes.hpp"
 
 namespace sloshfem {
@@ -32,6 +39,16 @@ struct TankAnalysis {
   SloshModes modes;
   SloshModeSummary modes_summary;
   ModalQuantities quantities;
+  // Coupling stage (`analyze`):
+  StokesZhukovsky stokes_zhukovsky;
+  LiquidCoupling coupling;
+  TruncationStudySummary truncation;  // empty rows when the truncation was not studied
+  std::string truncation_note;        // why N was chosen the way it was
+  ReducedModel reduced;               // gravity stiffness on: T + U + V conserved
+  std::optional<CoupledModes> coupled_modes;
+  std::string coupled_modes_note;     // why coupled modes were not computed
+  std::optional<DynamicMassModel> dynamic_mass;
+  std::optional<StateSpaceModel> state_space;
   std::map<std::string, double> timings;  // stage -> seconds
 };
 
@@ -41,6 +58,11 @@ void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);
 void run_fe_stage(TankAnalysis& analysis, const ProgressFunction& progress);
 // Sloshing modes and their modal quantities; needs a free surface (InputError otherwise).
 void run_modes_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+
+// Stokes-Zhukovsky fields, I_l, the modal coupling, the reduced oscillator (N chosen by the
+// truncation study when a body makes the coupled problem well posed), coupled modes, D(omega)
+// and the state-space model. retained_modes > 0 forces N.
+void run_coupling_stage(TankAnalysis& analysis, const ProgressFunction& progress, int retained_modes = 0);
 
 // Axis of revolution when the tank is axisymmetric about the gravity direction (modes then have
 // an azimuthal number), otherwise empty.

@@ -1,6 +1,9 @@
 #include "io/results_json.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <set>
+#include <sstream>
 
 namespace sloshfem {
 namespace {
@@ -150,6 +153,92 @@ void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
       {"post_seconds", s.post_seconds},
       {"surface_area", q.surface_area},
       {"surface_centroid", to_json(q.surface_centroid)}};
+}
+
+void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
+  const StokesZhukovsky& sz = a.stokes_zhukovsky;
+  results["liquid_inertia"] = {
+      {"reference_point", to_json(sz.xi)},
+      {"reference", a.problem.body ? "body cg (body.cg)" : "frozen liquid cg (no body block)"},
+      {"I_l", to_json(sz.liquid_inertia)},
+      {"frozen_inertia", to_json(sz.frozen_inertia)},
+      {"ratio", sz.inertia_ratio()},
+      {"note", "I_l = rho a(beta_j, beta_k) of the Galilean-irrotational liquid (inertie-liquide); "
+               "frozen_inertia = the same liquid as a rigid body, what Lomen's tank-relative "
+               "irrotational hypothesis effectively uses"}};
+  const auto& r = sz.residuals;
+  results["stokes_zhukovsky"] = {
+      {"x0", to_json(sz.surface_centroid)}, {"x_F", to_json(sz.frozen_cg)}, {"ell0", to_json(sz.ell0)},
+      {"liquid_mass", sz.liquid_mass}, {"volume", sz.volume}, {"surface_area", sz.surface_area},
+      {"residuals", {{"alpha_minus_X", r.alpha_deviation}, {"tech_prop_i_translation", r.translation_momentum},
+                     {"tech_prop_i_rotation", r.rotation_momentum}, {"tech_prop_iii_translation", r.translation_moment},
+                     {"tech_prop_iii_rotation", r.rotation_moment}, {"inertia_asymmetry", r.inertia_asymmetry}}}};
+  const ReducedModel& m = a.reduced;
+  results["reduced_model"] = {{"num_modes", m.num_modes},
+                              {"available_modes", a.coupling.lambda.size()},
+                              {"truncation", a.truncation_note},
+                              {"gravity_stiffness", m.gravity_stiffness},
+                              {"dof_names", m.dof_names},
+                              {"dof_units", m.dof_units},
+                              {"M", to_json(m.M)},
+                              {"K", to_json(m.K)},
+                              {"K_tt", to_json(m.rotation_stiffness)}};
+  if (a.coupled_modes) {
+    nlohmann::json list = nlohmann::json::array();
+    const CoupledModes& c = *a.coupled_modes;
+    for (Eigen::Index k = 0; k < c.omega.size(); ++k) {
+      const char* kind = c.kind[k] == CoupledModeKind::oscillation        ? "oscillation"
+                         : c.kind[k] == CoupledModeKind::unstable          ? "unstable"
+                         : c.kind[k] == CoupledModeKind::rigid_translation ? "rigid_translation"
+                                                                            : "rigid_rotation";
+      list.push_back({{"label", c.label[k]}, {"kind", kind}, {"omega", c.omega[k]},
+                      {"frequency_hz", c.frequency_hz[k]}, {"sloshing_fraction", c.sloshing_fraction[k]}});
+    }
+    results["coupled_modes"] = list;
+  } else {
+    results["coupled_modes"] = {{"computed", false}, {"reason", a.coupled_modes_note}};
+  }
+  if (a.dynamic_mass) {
+    const DynamicMassModel& d = *a.dynamic_mass;
+    results["dynamic_mass"] = {{"reference_point", to_json(d.reference_point)},
+                               {"dof_names", d.dof_names},
+                               {"convention", "load the tank applies to the liquid (force at xi, moment about xi) = "
+                                              "D(omega) * tank acceleration + K_s * tank displacement"},
+                               {"high_frequency_mass", to_json(d.high_frequency_mass)},
+                               {"low_frequency_mass", to_json(low_frequency_mass(d))},
+                               {"static_stiffness", to_json(d.static_stiffness)},
+                               {"pole_omega", to_json(d.pole_omega)},
+                               {"csv", "dynamic_mass.csv"}};
+  }
+  if (a.state_space) results["state_space"] = state_space_json(*a.state_space);
+}
+
+std::string modes_csv(const TankAnalysis& a) {
+  const ModalQuantities& q = a.quantities;
+  std::ostringstream out;
+  out.precision(12);
+  out << "index,frequency_hz,omega_rad_s,lambda_1_m,modal_mass_kg_m2,slosh_mass_x_kg,slosh_mass_y_kg,slosh_mass_z_kg,"
+         "azimuthal_m\n";
+  for (Eigen::Index n = 0; n < q.lambda.size(); ++n) {
+    out << n + 1 << ',' << q.frequency_hz[n] << ',' << q.omega[n] << ',' << q.lambda[n] << ',' << q.modal_mass[n];
+    for (int j = 0; j < 3; ++j) out << ',' << q.slosh_mass(n, j);
+    out << ',' << (a.modes.azimuthal ? std::to_string(a.modes.azimuthal->m[n]) : std::string()) << '\n';
+  }
+  return out.str();
+}
+
+std::vector<double> dynamic_mass_grid(const DynamicMassModel& model, int points) {
+  const double top = model.pole_omega.maxCoeff(), bottom = model.pole_omega.minCoeff();
+  const double lo = 0.1 * bottom, hi = 3.0 * top;
+  std::vector<double> grid;
+  for (int k = 0; k < points; ++k) {
+    double w = lo * std::pow(hi / lo, double(k) / (points - 1));
+    // Nudge off poles: D is singular there.
+    for (Eigen::Index n = 0; n < model.pole_omega.size(); ++n)
+      if (std::abs(w - model.pole_omega[n]) < 1e-6 * model.pole_omega[n]) w *= 1.0 + 1e-5;
+    grid.push_back(w);
+  }
+  return grid;
 }
 
 PointFields mode_fields(const TankAnalysis& a) {

@@ -24,6 +24,16 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
 // axis, degenerate group and (axisymmetric tanks) azimuthal number; plus `modal_solver`.
 void add_modes_block(nlohmann::json& results, const TankAnalysis& analysis);
 
+// `liquid_inertia`, `stokes_zhukovsky`, `reduced_model`, `coupled_modes`, `dynamic_mass` and
+// `state_space` blocks of `analyze`.
+void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& analysis);
+
+// modes.csv: one row per sloshing mode.
+std::string modes_csv(const TankAnalysis& analysis);
+
+// Log-spaced frequency grid [rad/s] around the retained sloshing frequencies (poles avoided).
+std::vector<double> dynamic_mass_grid(const DynamicMassModel& model, int points);
+
 // Per mode: the potential on the mesh vertices and the free-surface elevation (0 off Gamma0).
 PointFields mode_fields(const TankAnalysis& analysis);
 
