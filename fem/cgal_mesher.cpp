@@ -102,11 +102,13 @@ RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
                     params::facet_distance = options.facet_distance_ratio * h,
                     params::cell_radius_edge_ratio = options.radius_edge_ratio, params::cell_size = h);
   CGAL::get_default_random() = CGAL::Random(options.seed);
-  // No time limits on the optimisers: a time limit would make the output machine-dependent.
+  // time_limit = 0 means no limit; left out, CGAL defaults it to the refinement's own wall time,
+  // which makes the optimised mesh depend on the machine's load.
   Complex c3t3 = options.optimise
-                     ? CGAL::make_mesh_3<Complex>(domain, criteria, params::perturb(params::sliver_bound = 12),
-                                                  params::exude(params::sliver_bound = 12), params::no_lloyd(),
-                                                  params::no_odt())
+                     ? CGAL::make_mesh_3<Complex>(
+                           domain, criteria, params::perturb(params::time_limit = 0, params::sliver_bound = 12),
+                           params::exude(params::time_limit = 0, params::sliver_bound = 12), params::no_lloyd(),
+                           params::no_odt())
                      : CGAL::make_mesh_3<Complex>(domain, criteria, params::no_perturb(), params::no_exude());
 
   RawTetMesh out;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "fem/cgal_mesher.hpp"
+#include "fem/fe_space.hpp"
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 
@@ -33,6 +34,29 @@ TEST(MeshRegression, ClipLeavesNoZeroLengthEdges) {
   const LiquidMesh mesh = mesh_liquid(*geometry, plane, true, options, summary);
   EXPECT_GT(summary.free_surface_facets, 0);
   EXPECT_GE(summary.min_dihedral_deg, 10.0);
+}
+
+// The optimisers ran without time_limit = 0, so CGAL bounded them by the refinement's wall time:
+// two runs of a filled cylinder at size 0.4 gave 978 and 979 tetrahedra, and at size 0.3 the
+// curved P2 space had folded elements.
+TEST(MeshRegression, OptimisedMeshIsDeterministicAndCurvable) {
+  TankShape shape;
+  shape.kind = ShapeKind::cylinder;
+  shape.radius = 1.0;
+  shape.length = 2.0;
+  const auto geometry = TankGeometry::create(shape);
+  const SurfacePlane plane = free_surface_plane(*geometry, {0, 0, -9.81}, FillSpec{true, 1.0}, "test");
+  for (double size : {0.4, 0.3}) {
+    MeshingOptions options;
+    options.size = size;
+    MeshingSummary first_summary, second_summary;
+    const LiquidMesh first = mesh_liquid(*geometry, plane, false, options, first_summary);
+    const LiquidMesh second = mesh_liquid(*geometry, plane, false, options, second_summary);
+    ASSERT_EQ(first.tetrahedra.rows(), second.tetrahedra.rows()) << "size " << size;
+    EXPECT_TRUE(first.tetrahedra == second.tetrahedra) << "size " << size;
+    EXPECT_TRUE(first.vertices == second.vertices) << "size " << size;
+    EXPECT_NO_THROW(build_fe_space(first, 2, geometry.get())) << "size " << size;
+  }
 }
 
 }  // namespace

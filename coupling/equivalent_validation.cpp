@@ -1,0 +1,148 @@
+#include "coupling/equivalent_validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "coupling/reduced_model.hpp"
+#include "fem/errors.hpp"
+
+namespace sloshfem {
+
+namespace {
+
+constexpr int kSeriesRoots = 2000;  // tail of the I_F series ~ 1/(4 pi^5 S^4): < 1e-16 relative
+
+const std::vector<double>& roots() {
+  static const std::vector<double> k = [] {
+    std::vector<double> r(kSeriesRoots);
+    for (int s = 1; s <= kSeriesRoots; ++s) r[s - 1] = bessel_j1_prime_zero(s);
+    return r;
+  }();
+  return k;
+}
+
+// Stokes-Zhukovsky pitch inertia of the cylinder liquid about its cg (Dodge's I_F).
+double pitch_inertia_sz(double rho, double R, double H) {
+  double series = 0.0;
+  const auto& k = roots();
+  for (auto it = k.rbegin(); it != k.rend(); ++it)
+    series += std::tanh(0.5 * *it * H) / (*it * *it * *it * (*it * *it - 1.0));
+  return rho * std::numbers::pi * std::pow(R, 5) * (H * H * H / 12.0 - 0.75 * H + 16.0 * series);
+}
+
+}  // namespace
+
+std::vector<EquivalentValidationRow> validate_cylinder_equivalent_models(const CylinderValidationOptions& options) {
+  if (options.oscillators < 1) throw InputError("cylinder validation: oscillators must be >= 1");
+  if (!options.coupling) throw InputError("cylinder validation: no coupling source");
+  std::vector<EquivalentValidationRow> rows;
+  const double R = options.radius, g = options.g, rho = options.density;
+  for (double H : options.depth_ratios) {
+    if (!(H > 0.0)) throw InputError("cylinder validation: depth ratios must be > 0");
+    const double h = H * R;
+    CylinderReferenceSpec spec;
+    spec.radius = R;
+    spec.depth = h;
+    spec.density = rho;
+    spec.g = g;
+    spec.radial_modes = options.oscillators;
+    spec.reference_point = Eigen::Vector3d::Zero();
+    const LiquidCoupling coupling = options.coupling(spec);
+    const ReducedModel reduced =
+        build_reduced_model(coupling, static_cast<int>(coupling.lambda.size()), options.fit.gravity_stiffness);
+    const double mL = coupling.liquid_mass;
+
+    // Dodge's closed forms.
+    const int K = options.oscillators;
+    std::vector<double> w(K), mf(K), hn(K), Ln(K);
+    double m0 = 1.0, first = 0.0, second = 0.0;
+    for (int n = 0; n < K; ++n) {
+      const double k = bessel_j1_prime_zero(n + 1);
+      w[n] = std::sqrt(g * k * std::tanh(k * H) / R);
+      mf[n] = 2.0 * R * std::tanh(k * H) / (k * (k * k - 1.0) * h);
+      hn[n] = 0.5 * h - 2.0 * R / k * std::tanh(0.5 * k * H);
+      Ln[n] = R / (k * std::tanh(k * H));
+      m0 -= mf[n];
+      first += mf[n] * mL * hn[n];
+      second += mf[n] * mL * hn[n] * hn[n];
+    }
+    const double h0 = -first / (m0 * mL);
+    const double I0 = pitch_inertia_sz(rho, R, H) - m0 * mL * h0 * h0 - second;
+    const double mL_exact = rho * std::numbers::pi * R * R * h;
+
+    char name[64];
+    std::snprintf(name, sizeof name, "cylinder h/R=%g", H);
+    for (EquivalentModelType type : {EquivalentModelType::kSpringMass, EquivalentModelType::kPendulum}) {
+      EquivalentModelOptions fo = options.fit;
+      fo.type = type;
+      fo.num_oscillators = K;
+      fo.bottom = Eigen::Vector3d::Zero();
+      const EquivalentModelFit fit = fit_equivalent_model(reduced, fo);
+      const EquivalentModel& m = fit.model;
+      if (static_cast<int>(m.oscillators.size()) < K)
+        throw NumericalError(std::string("cylinder validation: ") + name + " gave " +
+                             std::to_string(m.oscillators.size()) + " oscillators, expected " + std::to_string(K));
+      const bool spring = type == EquivalentModelType::kSpringMass;
+      auto add = [&](const std::string& q, const std::string& unit, double exact, double computed, double scale) {
+        EquivalentValidationRow r;
+        r.case_name = name;
+        r.model = to_string(type);
+        r.quantity = q;
+        r.unit = unit;
+        r.exact = exact;
+        r.computed = computed;
+        r.relative_error = std::abs(computed - exact) / std::max(std::abs(exact), scale);
+        rows.push_back(r);
+      };
+      for (int n = 0; n < K; ++n) {
+        const auto& o = m.oscillators[n];
+        const std::string id = std::to_string(n + 1);
+        add("omega_" + id, "rad/s", w[n], o.omega, w[0]);
+        add("m_" + id + "/m_L", "-", mf[n], o.mass / m.liquid_mass, 1e-12);
+        if (spring) {
+          add("h_" + id + " above cg (mass)", "m", hn[n], o.mass_height, R);
+          add("h_" + id + " above bottom (mass)", "m", hn[n] + 0.5 * h, m.above_bottom(o.mass_height).value(), R);
+          add("k_" + id, "N/m", mf[n] * mL_exact * w[n] * w[n], o.stiffness, 1e-12);
+        } else {
+          add("L_" + id, "m", Ln[n], o.length, R);
+          add("hinge_" + id + " above cg", "m", hn[n] + Ln[n], o.hinge_height, R);
+          add("hinge_" + id + " above bottom", "m", hn[n] + Ln[n] + 0.5 * h, m.above_bottom(o.hinge_height).value(), R);
+        }
+      }
+      add("m_0/m_L", "-", m0, m.fixed_mass / m.liquid_mass, 1e-12);
+      add("h_0 above cg", "m", h0, m.fixed_height, R);
+      add("h_0 above bottom", "m", h0 + 0.5 * h, m.above_bottom(m.fixed_height).value(), R);
+      add("I_0 pitch (about x_0)", "kg m^2", I0, m.fixed_inertia(1, 1), mL_exact * R * R);
+      add("I_0 yaw (about x_0)", "kg m^2", 0.0, m.fixed_inertia(2, 2), mL_exact * R * R);
+      add("sum of masses / m_L", "-", 1.0, m.total_mass() / m.liquid_mass, 1.0);
+      add("m_L", "kg", mL_exact, m.liquid_mass, 1e-12);
+      add("fit residual (relative)", "-", 0.0, fit.summary.relative_residual, 1.0);
+      add("D mismatch at check points", "-", 0.0, fit.summary.max_check_error, 1.0);
+    }
+  }
+  return rows;
+}
+
+std::string equivalent_validation_table(const std::vector<EquivalentValidationRow>& rows) {
+  std::string out;
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%-17s %-12s %-28s %-7s %22s %22s %11s\n", "case", "model", "quantity", "unit",
+                "exact (Dodge)", "computed", "rel. error");
+  out += buf;
+  double worst = 0.0;
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof buf, "%-17s %-12s %-28s %-7s %22.14g %22.14g %11.3e\n", r.case_name.c_str(),
+                  r.model.c_str(), r.quantity.c_str(), r.unit.c_str(), r.exact, r.computed, r.relative_error);
+    out += buf;
+    worst = std::max(worst, r.relative_error);
+  }
+  std::snprintf(buf, sizeof buf, "max relative error %.3e over %zu rows\n", worst, rows.size());
+  out += buf;
+  return out;
+}
+
+}  // namespace sloshfem
