@@ -21,6 +21,7 @@
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
 #include "io/validate.hpp"
+#include "coupling/equivalent_export.hpp"
 #include "coupling/time_integration.hpp"
 #include "io/vtu_writer.hpp"
 
@@ -182,6 +183,11 @@ int run_analyze(const CommandLine& cl) {
         {"state_space_C.csv", StateSpaceMatrix::C}, {"state_space_D.csv", StateSpaceMatrix::D}};
     for (const auto& [name, which] : matrices) out.write(name, state_space_csv(*a.state_space, which));
   }
+  if (a.spring_mass) out.write("equivalent_spring_mass.csv", equivalent_model_csv(a.spring_mass->model));
+  if (a.pendulum) out.write("equivalent_pendulum.csv", equivalent_model_csv(a.pendulum->model));
+  for (const auto* fit : {&a.spring_mass, &a.pendulum})
+    if (*fit && !cl.quiet)
+      for (const auto& warning : (*fit)->summary.warnings) std::cerr << "warning: equivalent model: " << warning << "\n";
   finish(cl, out, results, a,
          "I_l / frozen inertia " + std::to_string(a.stokes_zhukovsky.inertia_ratio()) + ", reduced model N = " +
              std::to_string(a.reduced.num_modes));

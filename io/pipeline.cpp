@@ -109,6 +109,15 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   if (N > 0) {
     a.dynamic_mass = dynamic_mass_model(a.reduced);
     a.state_space = build_state_space(*a.dynamic_mass);
+    report(progress, "fitting the equivalent mechanical models (Ceres)");
+    EquivalentModelOptions options;
+    // Heights above the bottom are measured from the lowest wetted point below the liquid cg.
+    const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;
+    options.bottom = cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
+    options.type = EquivalentModelType::kSpringMass;
+    a.spring_mass = fit_equivalent_model(a.reduced, options);
+    options.type = EquivalentModelType::kPendulum;
+    a.pendulum = fit_equivalent_model(a.reduced, options);
   }
   a.timings["reduced_model"] = seconds_since(reduced_start);
 }

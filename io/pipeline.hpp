@@ -13,6 +13,7 @@
 #include "fem/tank.hpp"
 #include "coupling/coupled_modes.hpp"
 #include "coupling/dynamic_mass.hpp"
+#include "coupling/equivalent_model.hpp"
 #include "coupling/liquid_coupling.hpp"
 #include "coupling/reduced_model.hpp"
 #include "coupling/reduced_truncation.hpp"
@@ -49,6 +50,7 @@ struct TankAnalysis {
   std::string coupled_modes_note;     // why coupled modes were not computed
   std::optional<DynamicMassModel> dynamic_mass;
   std::optional<StateSpaceModel> state_space;
+  std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
   std::map<std::string, double> timings;  // stage -> seconds
 };
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+
+#include "coupling/equivalent_export.hpp"
 #include <sstream>
 
 namespace sloshfem {
@@ -211,6 +213,11 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
                                {"csv", "dynamic_mass.csv"}};
   }
   if (a.state_space) results["state_space"] = state_space_json(*a.state_space);
+  if (a.spring_mass && a.pendulum) {
+    results["equivalent_model"] = equivalent_models_json(*a.spring_mass, *a.pendulum);
+  } else {
+    results["equivalent_model"] = {{"computed", false}, {"reason", "no sloshing modes (completely filled cavity)"}};
+  }
 }
 
 std::string modes_csv(const TankAnalysis& a) {
