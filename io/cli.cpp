@@ -10,7 +10,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fem/errors.hpp"
@@ -20,6 +22,7 @@
 #include "io/pipeline.hpp"
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
+#include "io/sweep.hpp"
 #include "io/validate.hpp"
 #include "coupling/equivalent_export.hpp"
 #include "coupling/time_integration.hpp"
@@ -35,6 +38,8 @@ constexpr const char* kUsage =
     "  modes    TANK.yaml [--out DIR]   sloshing modes: results.json, mesh.vtu, modes.vtu\n"
     "  analyze  TANK.yaml [--out DIR]   everything: modes, alpha/beta, I_l, reduced model, D(omega), state space\n"
     "  simulate TANK.yaml [--out DIR]   time integration of the reduced model (excitation/simulation blocks)\n"
+    "  sweep    TANK.yaml --fill A:B:STEP [--by height|fraction] [--gravity-levels g1,g2]\n"
+    "                                   parameter tables versus fill level: sweep.csv/json, sweep_report.html\n"
     "  validate [--quick]               analytic benchmark table; exit 1 if a case fails\n"
     "options (override the tank file):\n"
     "  --out DIR           output directory (default: out/<tank name>)\n"
@@ -56,7 +61,7 @@ struct CommandLine {
 
 CommandLine parse_command_line(int argc, char** argv) {
   static const std::vector<std::string> valued = {"--out", "--size", "--order", "--modes", "--fill-height",
-                                                  "--fill-fraction"};
+                                                  "--fill-fraction", "--fill", "--by", "--gravity-levels"};
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -228,6 +233,36 @@ int run_simulate(const CommandLine& cl) {
   return 0;
 }
 
+int run_sweep_command(const CommandLine& cl) {
+  if (!cl.options.count("--fill")) throw InputError("command line: sweep needs --fill A:B:STEP");
+  TankAnalysis a = load_tank(cl);
+  SweepOptions options;
+  options.fills = parse_fill_range(cl.options.at("--fill"));
+  if (auto it = cl.options.find("--by"); it != cl.options.end()) {
+    if (it->second != "height" && it->second != "fraction")
+      throw InputError("command line: --by: '" + it->second + "' (expected height or fraction)");
+    options.by_fraction = it->second == "fraction";
+  }
+  if (auto it = cl.options.find("--gravity-levels"); it != cl.options.end()) {
+    std::stringstream list(it->second);
+    for (std::string item; std::getline(list, item, ',');) {
+      const double g = parse_number("--gravity-levels", item);
+      if (!(g > 0)) throw InputError("command line: --gravity-levels: expected accelerations > 0 in m/s^2");
+      options.gravity_levels.push_back(g);
+    }
+  }
+  options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  options.progress = !cl.quiet && ::isatty(STDERR_FILENO);
+  const SweepTable table = run_sweep(a.problem, options);
+  OutputDirectory out(output_directory(cl, cl.positional[0]));
+  out.write("sweep.csv", sweep_csv(table));
+  out.write("sweep_report.html", sweep_report_html(table, a.problem, options));
+  out.write("sweep.json", sweep_json(table, a.problem, options).dump(2) + "\n");
+  out.commit();
+  if (!cl.quiet) std::cerr << "sloshfem sweep: " << table.rows.size() << " fill levels -> " << out.directory() << "\n";
+  return 0;
+}
+
 int run_validate(const CommandLine& cl) {
   if (!cl.positional.empty()) throw InputError("command line: validate takes no file argument");
   const bool quick = cl.options.count("--quick") > 0;
@@ -283,6 +318,7 @@ int run_cli(int argc, char** argv) {
     if (cl.command == "modes") return run_modes(cl);
     if (cl.command == "validate") return run_validate(cl);
     if (cl.command == "analyze") return run_analyze(cl);
+    if (cl.command == "sweep") return run_sweep_command(cl);
     if (cl.command == "simulate") return run_simulate(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {

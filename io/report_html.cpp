@@ -303,16 +303,16 @@ std::string elevation_svg(const ReportGeometry& g, Eigen::Index mode, int id) {
   if (!(zmax > 0.0)) zmax = 1.0;
   const double umin = p.col(0).minCoeff(), umax = p.col(0).maxCoeff();
   const double vmin = p.col(1).minCoeff(), vmax = p.col(1).maxCoeff();
-  const double size = 240.0, margin = 8.0;
+  const double size = 190.0, margin = 6.0;
   const double span = std::max({umax - umin, vmax - vmin, 1e-12});
   const double scale = (size - 2 * margin) / span;
   const double ox = margin + (size - 2 * margin - (umax - umin) * scale) / 2;
   const double oy = margin + (size - 2 * margin - (vmax - vmin) * scale) / 2;
   const auto X = [&](double u) { return ox + (u - umin) * scale; };
   const auto Y = [&](double v) { return size - (oy + (v - vmin) * scale); };
-  const double legend_x = size + 14, bar_w = 14, bar_top = margin + 10, bar_h = size - 2 * margin - 20;
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" + px(size + 80) + "\" height=\"" +
-                  px(size) + "\" viewBox=\"0 0 " + px(size + 80) + " " + px(size) + "\" role=\"img\">\n";
+  const double legend_x = size + 10, bar_w = 12, bar_top = margin + 16, bar_h = size - 2 * margin - 24;
+  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"" + px(size + 66) + "\" height=\"" +
+                  px(size) + "\" viewBox=\"0 0 " + px(size + 66) + " " + px(size) + "\" role=\"img\">\n";
   s += "<defs><linearGradient id=\"cmap" + std::to_string(id) + "\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
   for (int k = 0; k <= 6; ++k)
     s += "<stop offset=\"" + px(k / 6.0 * 100.0) + "%\" stop-color=\"" + diverging(k / 3.0 - 1.0) + "\"/>";
@@ -344,7 +344,7 @@ std::string elevation_svg(const ReportGeometry& g, Eigen::Index mode, int id) {
          px(y) + "\" stroke=\"#444\" stroke-width=\"0.6\"/>";
     s += svg_text(legend_x + bar_w + 6, y + 3.5, t > 0 ? "+" + fmt(t) : fmt(t), "class=\"tick\"") + "\n";
   }
-  s += svg_text(legend_x - 2, bar_top - 4, "&#951;/max|&#951;|", "class=\"tick\"") + "\n";
+  s += svg_text(legend_x - 4, bar_top - 9, "&#951;/max|&#951;|", "class=\"tick\"") + "\n";
   return s + "</svg>\n";
 }
 
@@ -838,7 +838,7 @@ std::string log_plot_svg(const std::vector<double>& f, const std::vector<double>
 // Sections.
 
 struct Section {
-  std::string id, title;
+  std::string id, title;  // title: HTML (constant text)
 };
 const std::vector<Section>& sections() {
   static const std::vector<Section> list = {
@@ -847,10 +847,10 @@ const std::vector<Section>& sections() {
       {"mesh", "Mesh summary and quality"},
       {"modes", "Sloshing modes"},
       {"elevation", "Free-surface elevation of the first modes"},
-      {"inertia", "Liquid inertia: I_l versus the frozen inertia (Lomen)"},
+      {"inertia", "Liquid inertia: I<sub>l</sub> versus the frozen inertia (Lomen)"},
       {"reduced", "Reduced coupled model"},
       {"equivalent", "Equivalent mechanical models"},
-      {"dynamic-mass", "Dynamic mass D(omega) and state space"},
+      {"dynamic-mass", "Dynamic mass D(&omega;) and state space"},
       {"validation", "Validation"},
       {"timings", "Timings and software"},
   };
@@ -859,7 +859,7 @@ const std::vector<Section>& sections() {
 
 std::string h2(const std::string& id) {
   for (const auto& s : sections())
-    if (s.id == id) return "<section id=\"" + id + "\">\n<h2>" + html_escape(s.title) + "</h2>\n";
+    if (s.id == id) return "<section id=\"" + id + "\">\n<h2>" + s.title + "</h2>\n";
   return "<section>\n";
 }
 
@@ -1364,7 +1364,7 @@ std::string section_other(const json& r) {
 
 const char* kStyle = R"CSS(
 body { font-family: "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; font-size: 14px; color: #1d1d1d;
-       max-width: 1100px; margin: 0 auto; padding: 16px 24px 48px; background: #fcfcfc; }
+       max-width: 1180px; margin: 0 auto; padding: 16px 24px 48px; background: #fcfcfc; }
 h1 { font-size: 24px; margin: 8px 0 4px; }
 h2 { font-size: 19px; border-bottom: 2px solid #1f5fa8; padding-bottom: 3px; margin-top: 30px; }
 h3 { font-size: 16px; margin: 18px 0 6px; }
@@ -1452,7 +1452,7 @@ std::string render_report_html(const json& results, const ReportGeometry& geomet
   }
   out += "<header>\n<h1>" + html_escape(title) + "</h1>\n<p class=\"summary\">" + summary + "</p>\n";
   out += "<nav><ol>";
-  for (const auto& s : sections()) out += "<li><a href=\"#" + s.id + "\">" + html_escape(s.title) + "</a></li>";
+  for (const auto& s : sections()) out += "<li><a href=\"#" + s.id + "\">" + s.title + "</a></li>";
   out += "</ol></nav>\n</header>\n<main>\n";
   out += guarded("inputs", [&] { return section_inputs(r); });
   out += guarded("liquid", [&] { return section_liquid(r); });

@@ -1,0 +1,227 @@
+#include "io/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "fem/errors.hpp"
+#include "io/pipeline.hpp"
+
+namespace sloshfem {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kOscillators = 3;  // equivalent-model oscillators tabulated per level
+
+std::string format(double x) {
+  if (!std::isfinite(x)) return "";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
+
+SweepTable empty_table(const SweepOptions& options) {
+  SweepTable t;
+  auto add = [&](std::string name, std::string unit) {
+    t.columns.push_back(std::move(name));
+    t.units.push_back(std::move(unit));
+  };
+  add(options.by_fraction ? "fill_fraction" : "fill_height", options.by_fraction ? "-" : "m");
+  add("fill_height_m", "m");
+  add("liquid_mass", "kg");
+  for (int k = 1; k <= kOscillators; ++k) {
+    const std::string n = std::to_string(k);
+    add("lateral_mode" + n + "_frequency", "Hz");
+    add("slosh_mass" + n, "kg");
+    add("slosh_mass" + n + "_height_above_bottom", "m");
+    add("pendulum" + n + "_length", "m");
+    add("pendulum" + n + "_hinge_above_bottom", "m");
+  }
+  add("fixed_mass", "kg");
+  add("fixed_mass_height_above_bottom", "m");
+  add("fixed_inertia_xx", "kg m^2");
+  add("fixed_inertia_yy", "kg m^2");
+  add("I_l_xx", "kg m^2");
+  add("I_l_yy", "kg m^2");
+  add("I_l_zz", "kg m^2");
+  add("frozen_inertia_xx", "kg m^2");
+  for (double g : options.gravity_levels) add("lateral_mode1_frequency_at_g=" + format(g), "Hz");
+  return t;
+}
+
+// One level of the sweep; `mesh_lock` serialises CGAL (its default random generator is shared).
+std::vector<double> run_level(const TankProblem& base, const SweepOptions& options, double fill, std::mutex& mesh_lock) {
+  TankAnalysis a;
+  a.problem = base;
+  a.problem.fill = {options.by_fraction, fill};
+  {
+    const std::lock_guard<std::mutex> lock(mesh_lock);
+    run_mesh_stage(a, {});
+  }
+  run_fe_stage(a, {});
+  if (a.has_free_surface) run_modes_stage(a, {});
+  run_coupling_stage(a, {});
+  std::vector<double> row;
+  row.push_back(fill);
+  row.push_back(a.plane.offset - a.geometry->support_min(a.plane.up));
+  row.push_back(a.stokes_zhukovsky.liquid_mass);
+  const double bottom = a.geometry->support_min(a.plane.up);
+  const double cg_height = a.plane.up.dot(a.stokes_zhukovsky.frozen_cg) - bottom;
+  for (int k = 0; k < kOscillators; ++k) {
+    const bool present = a.spring_mass && k < int(a.spring_mass->model.oscillators.size());
+    if (!present) {
+      row.insert(row.end(), 5, kNaN);
+      continue;
+    }
+    const EquivalentOscillator& s = a.spring_mass->model.oscillators[k];
+    const EquivalentOscillator& p = a.pendulum->model.oscillators[k];
+    row.push_back(s.omega / (2 * M_PI));
+    row.push_back(s.mass);
+    row.push_back(cg_height + s.mass_height);
+    row.push_back(p.length);
+    row.push_back(cg_height + p.hinge_height);
+  }
+  if (a.spring_mass) {
+    const EquivalentModel& m = a.spring_mass->model;
+    row.push_back(m.fixed_mass);
+    row.push_back(cg_height + m.fixed_height);
+    row.push_back(m.fixed_inertia(0, 0));
+    row.push_back(m.fixed_inertia(1, 1));
+  } else {
+    row.insert(row.end(), 4, kNaN);
+  }
+  const auto& I = a.stokes_zhukovsky.liquid_inertia;
+  row.push_back(I(0, 0));
+  row.push_back(I(1, 1));
+  row.push_back(I(2, 2));
+  row.push_back(a.stokes_zhukovsky.frozen_inertia(0, 0));
+  // omega^2 = g lambda with lambda purely geometric: frequencies scale as sqrt(g), masses,
+  // heights and lengths L = g / omega^2 do not.
+  const double g0 = base.gravity.norm();
+  const double f1 = a.spring_mass && !a.spring_mass->model.oscillators.empty()
+                        ? a.spring_mass->model.oscillators[0].omega / (2 * M_PI)
+                        : kNaN;
+  for (double g : options.gravity_levels) row.push_back(f1 * std::sqrt(g / g0));
+  return row;
+}
+
+}  // namespace
+
+std::vector<double> parse_fill_range(const std::string& text) {
+  const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
+  double a = 0, b = 0, step = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 || !std::isfinite(a) ||
+      !std::isfinite(b) || !(step > 0) || a > b)
+    throw InputError("command line: --fill: '" + text + "' is not a range" + expected);
+  std::vector<double> fills;
+  const long count = std::lround(std::floor((b - a) / step + 1e-9)) + 1;
+  if (count > 1000) throw InputError("command line: --fill: more than 1000 levels" + expected);
+  for (long k = 0; k < count; ++k) fills.push_back(a + double(k) * step);
+  return fills;
+}
+
+SweepTable run_sweep(const TankProblem& base, const SweepOptions& options) {
+  SweepTable table = empty_table(options);
+  table.rows.resize(options.fills.size());
+  std::mutex mesh_lock, error_lock;
+  std::atomic<std::size_t> next{0}, done{0};
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < options.fills.size(); i = next++) {
+      try {
+        table.rows[i] = run_level(base, options, options.fills[i], mesh_lock);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_lock);
+        if (!failure) failure = std::current_exception();
+        next = options.fills.size();
+      }
+      if (options.progress) std::fprintf(stderr, "[sweep] %zu / %zu fill levels\n", ++done, options.fills.size());
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return table;
+}
+
+std::string sweep_csv(const SweepTable& table) {
+  std::ostringstream out;
+  for (std::size_t c = 0; c < table.columns.size(); ++c)
+    out << (c ? "," : "") << table.columns[c] << " [" << table.units[c] << "]";
+  out << "\n";
+  for (const auto& row : table.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << format(row[c]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, const SweepOptions& options) {
+  nlohmann::json columns = nlohmann::json::object();
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    nlohmann::json values = nlohmann::json::array();
+    for (const auto& row : table.rows) values.push_back(std::isfinite(row[c]) ? nlohmann::json(row[c]) : nlohmann::json());
+    columns[table.columns[c]] = {{"unit", table.units[c]}, {"values", values}};
+  }
+  return {{"schema", "sloshfem.sweep/1"},
+          {"tank", base.source_file},
+          {"by", options.by_fraction ? "fraction" : "height"},
+          {"gravity", base.gravity.norm()},
+          {"g_scaling", "frequencies scale as sqrt(g); masses, heights and pendulum lengths do not"},
+          {"mode_matching", "columns follow the equivalent-model oscillators: lateral modes (non-zero slosh mass) "
+                            "in ascending frequency, degenerate pairs merged; non-lateral modes never enter"},
+          {"columns", columns}};
+}
+
+std::string sweep_report_html(const SweepTable& table, const TankProblem& base, const SweepOptions& options) {
+  std::ostringstream html;
+  html << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>sloshfem sweep</title><style>"
+          "body{font-family:sans-serif;margin:2em;color:#222}.plot{display:inline-block;margin:0.5em}"
+          "text{font-size:11px}</style></head><body><h1>Fill-level sweep</h1>";
+  html << "<p>Tank file: " << base.source_file << ". Apparent acceleration " << format(base.gravity.norm())
+       << " m/s<sup>2</sup>. Frequencies scale as &radic;g; masses, heights and pendulum lengths do not depend on g."
+       << " Modes are matched by shape: the columns follow the lateral (slosh-mass carrying) modes in order.</p>";
+  const double W = 360, H = 220, L = 60, R = 15, T = 25, B = 40;
+  for (std::size_t c = 1; c < table.columns.size(); ++c) {
+    std::vector<std::pair<double, double>> points;
+    for (const auto& row : table.rows)
+      if (std::isfinite(row[0]) && std::isfinite(row[c])) points.emplace_back(row[0], row[c]);
+    if (points.size() < 2) continue;
+    double x0 = points.front().first, x1 = points.back().first, y0 = points[0].second, y1 = y0;
+    for (const auto& [x, y] : points) y0 = std::min(y0, y), y1 = std::max(y1, y);
+    if (y1 - y0 < 1e-12 * std::max(1.0, std::abs(y1))) y0 -= 0.5, y1 += 0.5;
+    if (x1 == x0) x1 = x0 + 1;
+    auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * (W - L - R); };
+    auto py = [&](double y) { return H - B - (y - y0) / (y1 - y0) * (H - T - B); };
+    html << "<svg class=\"plot\" width=\"" << W << "\" height=\"" << H << "\"><rect x=\"" << L << "\" y=\"" << T
+         << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B << "\" fill=\"none\" stroke=\"#999\"/>";
+    html << "<text x=\"" << L << "\" y=\"15\">" << table.columns[c] << " [" << table.units[c] << "]</text>";
+    html << "<text x=\"" << L << "\" y=\"" << H - 8 << "\">" << table.columns[0] << " " << format(x0) << " .. "
+         << format(x1) << "</text>";
+    html << "<text x=\"2\" y=\"" << T + 10 << "\">" << format(y1) << "</text><text x=\"2\" y=\"" << H - B
+         << "\">" << format(y0) << "</text><polyline fill=\"none\" stroke=\"#1f5fa8\" stroke-width=\"2\" points=\"";
+    for (const auto& [x, y] : points) html << px(x) << "," << py(y) << " ";
+    html << "\"/>";
+    for (const auto& [x, y] : points) html << "<circle cx=\"" << px(x) << "\" cy=\"" << py(y) << "\" r=\"3\" fill=\"#1f5fa8\"/>";
+    html << "</svg>";
+  }
+  html << "<h2>Table</h2><table border=\"1\" cellspacing=\"0\" cellpadding=\"3\"><tr>";
+  for (std::size_t c = 0; c < table.columns.size(); ++c) html << "<th>" << table.columns[c] << "<br>[" << table.units[c] << "]</th>";
+  html << "</tr>";
+  for (const auto& row : table.rows) {
+    html << "<tr>";
+    for (double v : row) html << "<td>" << format(v) << "</td>";
+    html << "</tr>";
+  }
+  html << "</table><p>" << options.fills.size() << " fill levels.</p></body></html>\n";
+  return html.str();
+}
+
+}  // namespace sloshfem
