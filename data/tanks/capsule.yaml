@@ -16,3 +16,13 @@ body:
   inertia: [[12000.0, 0, 0], [0, 12000.0, 0], [0, 0, 4500.0]]
 mesh: {size: 0.15, order: 2, curved: true}
 analysis: {modes: 10}
+# `sloshfem simulate`: a lateral sine sweep through the first sloshing frequencies, applied at
+# the structure's interface ring, integrated with the energy-conserving Newmark scheme.
+excitation:
+  type: sine_sweep
+  point: [0, 0, 6.0]
+  amplitude: [500.0, 0, 0]
+  f0: 0.2
+  f1: 2.0
+  duration: 30.0
+simulation: {time_step: 0.005, end_time: 40.0, output_every: 10, gravity_stiffness: true}
