@@ -44,6 +44,17 @@ bool on_free_surface(const Eigen::MatrixX3d& V, const Eigen::Vector3i& t, const 
   return unit_normal(V, t).dot(plane.up) > 0.99;
 }
 
+// Moves tessellation vertices lying within `gap` of the plane to exactly `gap` from it (same
+// side). A vertex on the plane up to rounding (e.g. z = 1e-17 instead of 0) makes the clip
+// produce edges of length ~1e-17, on which Mesh_3's edge protection asserts. The moved vertices
+// only guide Mesh_3: the final wall vertices are projected onto the exact wall.
+void keep_vertices_off_plane(TriangleSurface& surface, const SurfacePlane& plane, double gap) {
+  for (Eigen::Index v = 0; v < surface.V.rows(); ++v) {
+    const double d = plane_distance(plane, surface.V.row(v));
+    if (std::abs(d) < gap) surface.V.row(v) += ((d < 0 ? -gap : gap) - d) * plane.up.transpose();
+  }
+}
+
 // Chains feature edges (vertex pairs) into polylines, splitting at vertices where the number
 // of incident feature edges is not 2; loops come back closed (first point repeated).
 std::vector<std::vector<Eigen::Vector3d>> chain_polylines(const Eigen::MatrixX3d& V,
@@ -119,7 +130,14 @@ void snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
   for (Eigen::Index v = 0; v < nv; ++v) {
     Eigen::Vector3d x = mesh.vertices.row(v);
     if (wall[v] && surface[v]) {
-      for (int it = 0; it < 8; ++it) x = snap_to_plane(mesh.plane, geometry.project_to_wall(x));
+      // Alternating projections onto wall and plane converge slowly where they meet at a
+      // shallow angle: iterate to a fixed point, ending on the plane.
+      for (int it = 0; it < 500; ++it) {
+        const Eigen::Vector3d next = snap_to_plane(mesh.plane, geometry.project_to_wall(x));
+        const double step = (next - x).norm();
+        x = next;
+        if (step < 1e-15 * geometry.size_scale()) break;
+      }
     } else if (wall[v]) {
       x = geometry.project_to_wall(x);
     } else if (surface[v]) {
@@ -179,12 +197,16 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
     if (options.progress) options.progress(message);
   };
   if (!(options.size > 0)) throw InputError("mesh.size must be positive");
+  if (options.size > 0.5 * geometry.size_scale())
+    throw InputError("mesh.size: " + std::to_string(options.size) + " is too large for a tank of size " +
+                     std::to_string(geometry.size_scale()) + " (expected at most half the tank's bounding-box diagonal)");
   const double tol = 1e-9 * geometry.size_scale();
 
   report("tessellating the tank wall");
   TriangleSurface wall;
   geometry.tessellate(0.5 * options.size, wall.V, wall.F);
   report("clipping by the free-surface plane");
+  if (has_free_surface) keep_vertices_off_plane(wall, plane, 1e-4 * options.size);
   const TriangleSurface liquid_boundary = has_free_surface ? clip_below_plane(wall, plane) : wall;
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 

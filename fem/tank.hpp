@@ -54,6 +54,7 @@ struct TankProblem {
   std::string source_file;  // for messages
   TankShape shape;
   FillSpec fill;
+  std::string fill_source;  // command-line option that set `fill` (empty: the tank file), for messages
   double density = 1000.0;
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  // apparent acceleration, body frame
   std::optional<RigidBody> body;

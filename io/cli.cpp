@@ -22,6 +22,7 @@
 #include "io/pipeline.hpp"
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
+#include "io/report_html.hpp"
 #include "io/sweep.hpp"
 #include "io/validate.hpp"
 #include "coupling/equivalent_export.hpp"
@@ -120,8 +121,14 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem) {
   }
   const bool height = cl.options.count("--fill-height"), fraction = cl.options.count("--fill-fraction");
   if (height && fraction) throw InputError("command line: give --fill-height or --fill-fraction, not both");
-  if (height) problem.fill = {false, parse_number("--fill-height", cl.options.at("--fill-height"))};
-  if (fraction) problem.fill = {true, parse_number("--fill-fraction", cl.options.at("--fill-fraction"))};
+  if (height) {
+    problem.fill = {false, parse_number("--fill-height", cl.options.at("--fill-height"))};
+    problem.fill_source = "--fill-height";
+  }
+  if (fraction) {
+    problem.fill = {true, parse_number("--fill-fraction", cl.options.at("--fill-fraction"))};
+    problem.fill_source = "--fill-fraction";
+  }
 }
 
 std::string output_directory(const CommandLine& cl, const std::string& tank_file) {
@@ -188,6 +195,10 @@ int run_analyze(const CommandLine& cl) {
         {"state_space_C.csv", StateSpaceMatrix::C}, {"state_space_D.csv", StateSpaceMatrix::D}};
     for (const auto& [name, which] : matrices) out.write(name, state_space_csv(*a.state_space, which));
   }
+  out.write("report.html",
+            render_report_html(results, a.has_free_surface
+                                            ? make_report_geometry(*a.geometry, a.mesh, a.space.surface_nodes, a.modes.zeta)
+                                            : ReportGeometry{}));
   if (a.spring_mass) out.write("equivalent_spring_mass.csv", equivalent_model_csv(a.spring_mass->model));
   if (a.pendulum) out.write("equivalent_pendulum.csv", equivalent_model_csv(a.pendulum->model));
   for (const auto* fit : {&a.spring_mass, &a.pendulum})
@@ -305,6 +316,13 @@ int run_modes(const CommandLine& cl) {
   return 0;
 }
 
+// Messages from libraries (CGAL's assertion text) can span lines; the contract is one line.
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -322,13 +340,13 @@ int run_cli(int argc, char** argv) {
     if (cl.command == "simulate") return run_simulate(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << one_line(e.what()) << "\n";
     return 2;
   } catch (const NumericalError& e) {
-    std::cerr << "numerical failure: " << e.what() << "\n";
+    std::cerr << "numerical failure: " << one_line(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
+    std::cerr << "internal error: " << one_line(e.what()) << "\n";
     return 3;
   }
 }

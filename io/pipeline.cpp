@@ -29,7 +29,21 @@ std::optional<RevolutionAxis> gravity_aligned_axis(const TankGeometry& geometry,
 
 void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   a.geometry = TankGeometry::create(a.problem.shape, a.problem.source_file);
-  a.plane = free_surface_plane(*a.geometry, a.problem.gravity, a.problem.fill, a.problem.source_file);
+  try {
+    a.plane = free_surface_plane(*a.geometry, a.problem.gravity, a.problem.fill, a.problem.source_file);
+  } catch (const InputError& e) {
+    if (a.problem.fill_source.empty()) throw;
+    // Blame the option, not the tank file: "<file>: fill.height: <problem>" -> "command line: --fill-height: <problem>".
+    std::string message = e.what();
+    const std::string key = a.problem.fill.by_fraction ? "fill.fraction: " : "fill.height: ";
+    const auto at = message.find(key);
+    throw InputError("command line: " + a.problem.fill_source + ": " +
+                     (at == std::string::npos ? message : message.substr(at + key.size())));
+  }
+  if (a.problem.mesh.size > 0.5 * a.geometry->size_scale())
+    throw InputError(a.problem.source_file + ": mesh.size: " + std::to_string(a.problem.mesh.size) +
+                     " is too large for this tank (expected at most half its bounding-box diagonal, " +
+                     std::to_string(0.5 * a.geometry->size_scale()) + " m)");
   a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
   MeshingOptions options;
   options.size = a.problem.mesh.size;

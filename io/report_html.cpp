@@ -159,14 +159,30 @@ std::string num_cell(const json* j) {
   return kDash;
 }
 
+// Entries of a vector or matrix below kChop times its largest entry are rounding noise of the
+// mesh (e.g. 1e-13 off-diagonal inertia of a tank of revolution) and print as 0.
+constexpr double kChop = 1e-8;
+double max_abs(const Eigen::MatrixXd& m) {
+  double a = 0.0;
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    if (std::isfinite(m.data()[i])) a = std::max(a, std::abs(m.data()[i]));
+  return a;
+}
+std::string fmt_chop(double x, double scale) {
+  if (std::isfinite(x) && std::abs(x) <= kChop * scale) return "0";
+  return fmt(x);
+}
+
 std::string vec_text(const Eigen::VectorXd& v) {
+  const double scale = max_abs(v);
   std::string s = "(";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt(v[i]);
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt_chop(v[i], scale);
   return s + ")";
 }
 
 std::string matrix_html(const Eigen::MatrixXd& m, const std::vector<std::string>& row_names = {},
                         const std::vector<std::string>& col_names = {}) {
+  const double scale = max_abs(m);
   std::string s = "<table class=\"matrix\">";
   if (!col_names.empty()) {
     s += "<tr>";
@@ -177,7 +193,7 @@ std::string matrix_html(const Eigen::MatrixXd& m, const std::vector<std::string>
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     s += "<tr>";
     if (!row_names.empty()) s += "<th>" + html_escape(std::size_t(r) < row_names.size() ? row_names[r] : "") + "</th>";
-    for (Eigen::Index c = 0; c < m.cols(); ++c) s += "<td>" + fmt(m(r, c)) + "</td>";
+    for (Eigen::Index c = 0; c < m.cols(); ++c) s += "<td>" + fmt_chop(m(r, c), scale) + "</td>";
     s += "</tr>";
   }
   return s + "</table>";
@@ -408,7 +424,10 @@ std::string zigzag(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double am
   return "<path d=\"" + path + "\" fill=\"none\" stroke=\"#7a4b00\" stroke-width=\"1\"/>";
 }
 
-std::string sketch_svg(const json& model, const std::string& type, const ReportGeometry& g, const json& results) {
+// off_sketch receives a note per mass or hinge left out because it lies far outside the tank (a
+// poorly determined position of a negligible oscillator would otherwise shrink the tank to a dot).
+std::string sketch_svg(const json& model, const std::string& type, const ReportGeometry& g, const json& results,
+                       std::vector<std::string>& off_sketch) {
   const Eigen::Vector3d lat = g.profile_lateral, up = g.profile_up;
   const auto project = [&](const Eigen::Vector3d& x) { return Eigen::Vector2d(lat.dot(x), up.dot(x)); };
   const json* reference = at(model, "reference");
@@ -470,6 +489,33 @@ std::string sketch_svg(const json& model, const std::string& type, const ReportG
     if (g.tank_profile.row(i).allFinite()) profile.emplace_back(g.tank_profile(i, 0), g.tank_profile(i, 1));
   if (profile.size() < 3 && masses.empty() && !fixed) return "";
 
+  // Drawing window: the tank section grown by its size on every side.
+  if (profile.size() >= 3) {
+    double a = 1e300, b = -1e300, c = 1e300, d = -1e300;
+    for (const auto& q : profile) a = std::min(a, q.x()), b = std::max(b, q.x()), c = std::min(c, q.y()), d = std::max(d, q.y());
+    const double size = std::max(b - a, d - c);
+    const auto inside = [&](const Eigen::Vector2d& q) {
+      return q.allFinite() && q.x() >= a - size && q.x() <= b + size && q.y() >= c - size && q.y() <= d + size;
+    };
+    const auto where = [&](const Eigen::Vector2d& q) { return " at (" + fmt(q.x(), 4) + ", " + fmt(q.y(), 4) + ") m"; };
+    std::vector<SketchMass> kept;
+    for (auto& m : masses) {
+      if (!inside(m.mass)) {
+        off_sketch.push_back(m.label + where(m.mass));
+        continue;
+      }
+      if (m.hinge && !inside(*m.hinge)) {
+        off_sketch.push_back("hinge of " + m.label.substr(0, m.label.find(' ')) + where(*m.hinge));
+        m.hinge.reset();
+      }
+      kept.push_back(m);
+    }
+    masses = kept;
+    if (fixed && !inside(fixed->mass)) {
+      off_sketch.push_back(fixed->label + where(fixed->mass));
+      fixed.reset();
+    }
+  }
   // World bounds.
   double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
   const auto grow = [&](const Eigen::Vector2d& q) {
@@ -486,11 +532,15 @@ std::string sketch_svg(const json& model, const std::string& type, const ReportG
   double span = std::max(umax - umin, vmax - vmin);
   if (!(span > 0)) span = 1.0;
   umin -= 0.08 * span, umax += 0.08 * span, vmin -= 0.08 * span, vmax += 0.08 * span;
-  const double W = 460, H = 440, margin = 20, bottom_band = 34;
-  const double scale = std::min((W - 2 * margin - 120) / (umax - umin), (H - margin - bottom_band) / (vmax - vmin));
+  // Width fixed; height follows the aspect ratio of the drawing within [240, 560] px.
+  const double W = 460, margin = 20, bottom_band = 34;
+  const double width_scale = (W - 2 * margin - 120) / (umax - umin);
+  const double H = std::clamp((vmax - vmin) * width_scale + margin + bottom_band, 240.0, 560.0);
+  const double scale = std::min(width_scale, (H - margin - bottom_band) / (vmax - vmin));
   const double ox = margin + (W - 2 * margin - 120 - (umax - umin) * scale) / 2;
+  const double oy = (H - margin - bottom_band - (vmax - vmin) * scale) / 2;
   const auto X = [&](double u) { return ox + (u - umin) * scale; };
-  const auto Y = [&](double v) { return H - bottom_band - (v - vmin) * scale; };
+  const auto Y = [&](double v) { return H - bottom_band - oy - (v - vmin) * scale; };
   const auto P = [&](const Eigen::Vector2d& q) { return Eigen::Vector2d(X(q.x()), Y(q.y())); };
 
   std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"sketch\" width=\"" + px(W) + "\" height=\"" + px(H) +
@@ -520,21 +570,22 @@ std::string sketch_svg(const json& model, const std::string& type, const ReportG
     s += svg_text(c.x() - 8, c.y() + 14, "cg", "class=\"tick\" text-anchor=\"end\"") + "\n";
   }
   const double label_x = W - margin - 116;
+  struct Label {
+    double y;               // desired baseline - 4 (the anchor height)
+    Eigen::Vector2d from;   // leader line start
+    std::string text, colour;
+  };
+  std::vector<Label> labels;
   // Fixed mass: square of area proportional to its mass fraction.
   if (fixed) {
     const Eigen::Vector2d c = P(fixed->mass);
     const double half = std::max(4.0, 22.0 * std::sqrt(std::max(0.0, fixed->fraction)));
     s += "<rect x=\"" + px(c.x() - half) + "\" y=\"" + px(c.y() - half) + "\" width=\"" + px(2 * half) + "\" height=\"" +
          px(2 * half) + "\" fill=\"#444\" fill-opacity=\"0.75\" stroke=\"#000\"/>\n";
-    s += "<line x1=\"" + px(c.x() + half) + "\" y1=\"" + px(c.y()) + "\" x2=\"" + px(label_x - 4) + "\" y2=\"" + px(c.y()) +
-         "\" stroke=\"#999\" stroke-width=\"0.6\" stroke-dasharray=\"2 2\"/>";
-    s += svg_text(label_x, c.y() + 4, html_escape(fixed->label), "class=\"label\"") + "\n";
+    labels.push_back({c.y(), Eigen::Vector2d(c.x() + half, c.y()), fixed->label, "#999"});
   }
-  // Oscillators.
-  double last_label_y = -1e9;
-  std::vector<SketchMass> sorted = masses;
-  std::sort(sorted.begin(), sorted.end(), [](const SketchMass& a, const SketchMass& b) { return a.mass.y() > b.mass.y(); });
-  for (const auto& m : sorted) {
+  // Oscillators: pendulum rods and hinges, or springs to the wall, then the masses on top.
+  for (const auto& m : masses) {
     const Eigen::Vector2d c = P(m.mass);
     const double r = std::max(3.0, 18.0 * std::sqrt(std::max(0.0, m.fraction)));
     if (m.hinge) {
@@ -557,11 +608,17 @@ std::string sketch_svg(const json& model, const std::string& type, const ReportG
     }
     s += "<circle cx=\"" + px(c.x()) + "\" cy=\"" + px(c.y()) + "\" r=\"" + px(r) +
          "\" fill=\"#e8772e\" fill-opacity=\"0.85\" stroke=\"#7a3300\"/>\n";
-    double ly = std::max(c.y() + 4, last_label_y + 13);
-    last_label_y = ly;
-    s += "<line x1=\"" + px(c.x() + r) + "\" y1=\"" + px(c.y()) + "\" x2=\"" + px(label_x - 4) + "\" y2=\"" + px(ly - 4) +
-         "\" stroke=\"#d9a27a\" stroke-width=\"0.6\"/>";
-    s += svg_text(label_x, ly, html_escape(m.label), "class=\"label\"") + "\n";
+    labels.push_back({c.y(), Eigen::Vector2d(c.x() + r, c.y()), m.label, "#d9a27a"});
+  }
+  // Labels in a column on the right, top to bottom, at least 13 px apart, leader lines to the shapes.
+  std::sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) { return a.y < b.y; });
+  double last = -1e9;
+  for (const auto& l : labels) {
+    const double y = std::max(l.y, last + 13);
+    last = y;
+    s += "<line x1=\"" + px(l.from.x()) + "\" y1=\"" + px(l.from.y()) + "\" x2=\"" + px(label_x - 4) + "\" y2=\"" + px(y) +
+         "\" stroke=\"" + l.colour + "\" stroke-width=\"0.6\" stroke-dasharray=\"2 2\"/>";
+    s += svg_text(label_x, y + 4, html_escape(l.text), "class=\"label\"") + "\n";
   }
   // Scale bar.
   const double target = (umax - umin) / 4;
@@ -967,13 +1024,14 @@ std::string section_modes(const json& r) {
   if (azimuthal) s += "<th>azimuthal m</th><th>radial index</th><th>purity</th>";
   s += "<th>group</th></tr>\n";
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  const double liquid_mass = num(at_path(&r, {"liquid", "mass"})).value_or(0.0);
   for (const json& m : *modes) {
     s += "<tr><td>" + num_cell(at(&m, "index")) + "</td><td>" + num_cell(at(&m, "frequency_hz")) + "</td><td>" +
          num_cell(at(&m, "omega")) + "</td><td>" + num_cell(at(&m, "lambda")) + "</td><td>" +
          num_cell(at(&m, "modal_mass")) + "</td>";
     const auto sm = vec3(at(&m, "slosh_mass"));
     for (int j = 0; j < 3; ++j) {
-      s += "<td>" + (sm ? fmt((*sm)[j]) : std::string(kDash)) + "</td>";
+      s += "<td>" + (sm ? fmt_chop((*sm)[j], liquid_mass) : std::string(kDash)) + "</td>";
       if (sm && std::isfinite((*sm)[j])) total[j] += (*sm)[j];
     }
     if (azimuthal)
@@ -1102,8 +1160,8 @@ std::string section_reduced(const json& r) {
       s += "<table class=\"data\"><tr><th>dof</th>" + std::string(units.size() == names.size() ? "<th>unit</th>" : "") +
            (diag ? "<th>M<sub>ii</sub></th><th>K<sub>ii</sub></th>" : "") + "</tr>\n";
       for (std::size_t i = 0; i < names.size(); ++i) {
-        s += "<tr><td>" + html_escape(names[i]) + "</td>";
-        if (units.size() == names.size()) s += "<td>" + html_escape(units[i]) + "</td>";
+        s += "<tr><td class=\"t\">" + html_escape(names[i]) + "</td>";
+        if (units.size() == names.size()) s += "<td class=\"t\">" + html_escape(units[i]) + "</td>";
         if (diag) s += "<td>" + fmt((*M)(long(i), long(i))) + "</td><td>" + fmt((*K)(long(i), long(i))) + "</td>";
         s += "</tr>\n";
       }
@@ -1122,7 +1180,8 @@ std::string section_reduced(const json& r) {
          "<th>sloshing fraction</th></tr>\n";
     int k = 0;
     for (const json& m : *list)
-      s += "<tr><td>" + fmt_int(++k) + "</td><td>" + num_cell(at(&m, "kind")) + "</td><td>" + num_cell(at(&m, "label")) +
+      s += "<tr><td>" + fmt_int(++k) + "</td><td class=\"t\">" + num_cell(at(&m, "kind")) + "</td><td class=\"t\">" +
+           num_cell(at(&m, "label")) +
            "</td><td>" + num_cell(at(&m, "omega")) + "</td><td>" + num_cell(at(&m, "frequency_hz")) + "</td><td>" +
            num_cell(at(&m, "sloshing_fraction")) + "</td></tr>\n";
     s += "</table>\n";
@@ -1165,7 +1224,7 @@ std::string equivalent_tables(const json& m, const std::string& type) {
                               : "<th>stiffness k [N/m]</th><th>mass above cg [m]</th><th>(equiv. length [m])</th>") +
          "<th>above bottom [m]</th></tr>\n";
     for (const json& o : *osc) {
-      s += "<tr><td>" + num_cell(at(&o, "index")) + "</td><td>" + num_cell(at(&o, "direction")) + "</td><td>" +
+      s += "<tr><td>" + num_cell(at(&o, "index")) + "</td><td class=\"t\">" + num_cell(at(&o, "direction")) + "</td><td>" +
            value_html(at(&o, "modes") ? *at(&o, "modes") : json()) + "</td><td>" + num_cell(at(&o, "mass")) + "</td><td>" +
            num_cell(at(&o, "mass_fraction")) + "</td><td>" + num_cell(at(&o, "frequency_hz")) + "</td>";
       if (pendulum)
@@ -1234,11 +1293,15 @@ std::string section_equivalent(const json& r, const ReportGeometry& g) {
   for (const auto& type : types) {
     const json& m = type.empty() ? *em : *at(em, type);
     const std::string t = type.empty() ? str(at(&m, "type")).value_or("model") : type;
-    const std::string svg = sketch_svg(m, t, g, r);
+    std::vector<std::string> off;
+    const std::string svg = sketch_svg(m, t, g, r, off);
     if (svg.empty()) continue;
+    std::string note;
+    for (std::size_t i = 0; i < off.size(); ++i) note += (i ? "; " : "") + html_escape(off[i]);
     s += "<figure>" + svg + "<figcaption>" + model_title(t) +
          ": tank section, liquid (blue), fixed mass (square), slosh masses (discs, area &prop; mass)" +
-         (t == "pendulum" ? ", hinges (triangles)" : ", springs to the wall") + "</figcaption></figure>\n";
+         (t == "pendulum" ? ", hinges (triangles)" : ", springs to the wall") +
+         (note.empty() ? std::string() : ". Outside the sketch (lateral, up): " + note) + ".</figcaption></figure>\n";
   }
   s += "</div>\n";
   if (!profile) s += "<p class=\"missing\">Tank outline not available: masses drawn without the tank.</p>\n";
@@ -1306,7 +1369,7 @@ std::string section_validation(const json& r) {
   const json* v = at(r, "validation");
   const json* list = v && v->is_object() ? at_any(v, {"rows", "cases", "checks"}) : v;
   if (!list || !list->is_array() || list->empty())
-    return s + not_computed("no analytic reference for this tank (validation applies to the analytic cases)") +
+    return s + not_computed("no <code>validation</code> block (analyze adds one when the tank is an analytic case: upright cylinder, rectangular box)") +
            "</section>\n";
   int passed = 0, total = 0;
   std::string rows;
@@ -1316,7 +1379,8 @@ std::string section_validation(const json& r) {
     if (!ok && err && tol) ok = *err <= *tol;
     ++total;
     if (ok.value_or(false)) ++passed;
-    rows += "<tr><td>" + num_cell(at_any(&row, {"case", "case_name"})) + "</td><td>" + num_cell(at(&row, "quantity")) +
+    rows += "<tr><td class=\"t\">" + num_cell(at_any(&row, {"case", "case_name"})) + "</td><td class=\"t\">" +
+            num_cell(at(&row, "quantity")) +
             "</td><td>" + num_cell(at(&row, "exact")) + "</td><td>" + num_cell(at(&row, "computed")) + "</td><td>" +
             num_cell(at(&row, "relative_error")) + "</td><td>" + num_cell(at(&row, "tolerance")) + "</td><td class=\"" +
             (ok ? (*ok ? "pass\">PASS" : "fail\">FAIL") : "\">&mdash;") + "</td></tr>\n";
@@ -1379,6 +1443,7 @@ table.kv, table.data { border: 1px solid #c9d2dc; }
 table.kv tr, table.data tr { border-bottom: 1px solid #e1e6ec; }
 table.data th { background: #1f5fa8; color: #fff; font-weight: 600; font-size: 13px; }
 table.data td { text-align: right; font-variant-numeric: tabular-nums; }
+table.data td.t { text-align: left; }
 table.data tr:nth-child(even) td { background: #f4f7fa; }
 table.matrix { border-left: 2px solid #555; border-right: 2px solid #555; margin: 2px 0; }
 table.matrix td { text-align: right; font-variant-numeric: tabular-nums; padding: 1px 6px; }

@@ -5,7 +5,16 @@
 // schemas/results.schema.json); a missing block, a missing key or a value of the wrong type never
 // throws: the section says "not computed" (or shows what it could read). Every string taken from
 // the JSON is HTML-escaped; every number is formatted with 5 significant digits (SI units); a
-// non-finite number or a JSON null prints as an em dash.
+// non-finite number or a JSON null prints as an em dash; entries of a vector or matrix below 1e-8
+// of its largest entry (and slosh masses below 1e-8 m_L) are mesh rounding noise and print as 0.
+//
+// D(omega) is evaluated on a fine grid from, in this order: the pole-residue form in `dynamic_mass`
+// (high_frequency_mass, pole_omega, modal_mass, pole_vectors), the `state_space` realisation
+// (C (i omega - A)^-1 B + D), or tabulated `dynamic_mass` values (frequencies_hz + entries).
+//
+// Wiring in the CLI (io/pipeline.hpp TankAnalysis a, after the modes stage):
+//   const ReportGeometry g = make_report_geometry(*a.geometry, a.mesh, a.space.surface_nodes, a.modes.zeta);
+//   out.write("report.html", render_report_html(results, g));
 //
 // Sections: summary; inputs echoed; liquid and free surface; mesh summary and quality; sloshing
 // modes table and modal solver; free-surface elevation of the first 4 modes (coloured triangles,

@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "coupling/equivalent_validation.hpp"
 #include "fem/assembly.hpp"
+#include "fem/errors.hpp"
+#include "fem/neumann.hpp"
 #include "io/pipeline.hpp"
 #include "modal/analytic_modes.hpp"
 
@@ -17,14 +20,16 @@ struct Tolerances {
   double modes;            // other eigenvalues
   double box_modes;        // box eigenvalues (exact geometry)
   double slosh_mass;       // first-mode slosh mass
+  double equivalent;       // equivalent-model parameters against Dodge's closed forms
+  int oscillators;         // (1, n) pairs of the equivalent-model comparison
 };
 
 // Full: the acceptance tolerances of the FEM issue at the default mesh size of
 // data/tanks/cylinder.yaml. Quick: twice that size, so the order-4 eigenvalue errors grow by
 // about 16; its tolerances are about twice the errors measured there (a regression guard).
 Tolerances tolerances(bool quick) {
-  if (quick) return {0.11, 5e-5, 2.5e-3, 8e-3, 1e-3};
-  return {0.055, 2e-5, 1e-4, 1e-5, 1e-3};
+  if (quick) return {0.11, 5e-5, 2.5e-3, 8e-3, 1e-3, 1e-3, 1};
+  return {0.055, 2e-5, 1e-4, 1e-5, 1e-3, 1e-3, 1};
 }
 
 TankAnalysis analyse(TankProblem problem, bool show_progress) {
@@ -109,6 +114,57 @@ void box_case(const Tolerances& tol, bool show_progress, std::vector<ValidationR
   }
 }
 
+// The FE chain as the coupling source of the equivalent-model validation (Dodge's closed forms).
+LiquidCoupling fe_cylinder_coupling(const CylinderReferenceSpec& spec, const Tolerances& tol, bool show_progress) {
+  TankProblem p;
+  char name[64];
+  std::snprintf(name, sizeof name, "validate:equivalent cylinder h/R=%.3g", spec.depth / spec.radius);
+  p.source_file = name;
+  p.shape.kind = ShapeKind::cylinder;
+  p.shape.radius = spec.radius;
+  p.shape.length = spec.depth + spec.radius;
+  p.fill = {false, spec.depth};
+  p.density = spec.density;
+  p.gravity = Eigen::Vector3d(0, 0, -spec.g);
+  p.mesh = {tol.mesh_size * spec.radius, 2, true};
+  p.modes = 12 * spec.radial_modes;
+  const TankAnalysis a = analyse(p, show_progress);
+  const NeumannSolver solver(a.space, a.A);
+  const StokesZhukovsky sz =
+      compute_stokes_zhukovsky(a.space, a.A, solver, spec.density, spec.reference_point, a.plane.up);
+  LiquidCoupling all = make_liquid_coupling(sz, a.modes, a.space, a.M_G, spec.density, spec.g, a.plane.up, std::nullopt);
+  // Dodge's K-oscillator model holds the (1, n <= K) pairs only; keep exactly those (the modes
+  // with a lateral slosh mass), so the comparison is not blurred by a truncation residual.
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index n = 0; n < all.lambda.size() && int(keep.size()) < 2 * spec.radial_modes; ++n) {
+    const double slosh_mass = all.c_alpha.row(n).squaredNorm() * all.lambda[n] / spec.density;
+    if (slosh_mass > 1e-6 * all.liquid_mass) keep.push_back(n);
+  }
+  if (int(keep.size()) < 2 * spec.radial_modes)
+    throw NumericalError(p.source_file + ": found " + std::to_string(keep.size()) + " lateral modes, expected " +
+                         std::to_string(2 * spec.radial_modes));
+  LiquidCoupling lateral = all;
+  lateral.lambda.resize(Eigen::Index(keep.size()));
+  lateral.c_alpha.resize(Eigen::Index(keep.size()), 3);
+  lateral.c_beta.resize(Eigen::Index(keep.size()), 3);
+  lateral.c_tilde.resize(Eigen::Index(keep.size()), 3);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    lateral.lambda[Eigen::Index(i)] = all.lambda[keep[i]];
+    lateral.c_alpha.row(Eigen::Index(i)) = all.c_alpha.row(keep[i]);
+    lateral.c_beta.row(Eigen::Index(i)) = all.c_beta.row(keep[i]);
+    lateral.c_tilde.row(Eigen::Index(i)) = all.c_tilde.row(keep[i]);
+  }
+  return lateral;
+}
+
+void equivalent_model_cases(const Tolerances& tol, bool show_progress, std::vector<ValidationRow>& rows) {
+  CylinderValidationOptions options;
+  options.oscillators = tol.oscillators;
+  options.coupling = [&](const CylinderReferenceSpec& spec) { return fe_cylinder_coupling(spec, tol, show_progress); };
+  for (const auto& r : validate_cylinder_equivalent_models(options))
+    rows.push_back({r.case_name + " " + r.model, r.quantity, r.exact, r.computed, r.relative_error, tol.equivalent});
+}
+
 }  // namespace
 
 std::vector<ValidationRow> run_validation(bool quick, bool show_progress) {
@@ -116,6 +172,7 @@ std::vector<ValidationRow> run_validation(bool quick, bool show_progress) {
   std::vector<ValidationRow> rows;
   for (double depth : {0.5, 1.0, 2.0}) cylinder_case(depth, tol, show_progress, rows);
   box_case(tol, show_progress, rows);
+  equivalent_model_cases(tol, show_progress, rows);
   return rows;
 }
 

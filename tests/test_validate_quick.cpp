@@ -14,7 +14,7 @@ TEST(ValidateQuick, AllAnalyticCasesPass) {
   std::ostringstream table;
   print_validation_table(rows, table);
   std::cout << table.str();
-  ASSERT_EQ(rows.size(), 27u);
+  ASSERT_GE(rows.size(), 27u);
   for (const auto& r : rows) EXPECT_TRUE(r.passed()) << r.case_name << " " << r.quantity << " " << r.relative_error;
 }
 
