@@ -147,6 +147,38 @@ void snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
   }
 }
 
+// The tagged boundary must be a closed, oriented 2-manifold: every edge in two facets with
+// opposite directions and the facets around every vertex one connected fan. Mesh_3 breaks this
+// (pockets at a vertex) when the liquid is thinner than the mesh size.
+void check_boundary_manifold(const LiquidMesh& mesh) {
+  const auto fail = [](const std::string& what) {
+    throw NumericalError("the liquid boundary mesh is not a closed manifold surface (" + what +
+                         "); the liquid layer is probably thinner than mesh.size: reduce mesh.size");
+  };
+  std::map<std::pair<int, int>, int> directed;
+  std::map<int, std::vector<Eigen::Index>> around;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.facets(f, k), b = mesh.facets(f, (k + 1) % 3);
+      if (++directed[{a, b}] > 1) fail("an edge is used twice in the same direction");
+      around[a].push_back(f);
+    }
+  for (const auto& [edge, count] : directed)
+    if (!directed.count({edge.second, edge.first})) fail("an open edge");
+  for (const auto& [v, facets] : around) {
+    DisjointSets fan(int(facets.size()));
+    for (std::size_t i = 0; i < facets.size(); ++i)
+      for (std::size_t j = i + 1; j < facets.size(); ++j) {
+        int shared = 0;
+        for (int p = 0; p < 3; ++p)
+          for (int q = 0; q < 3; ++q) shared += mesh.facets(facets[i], p) == mesh.facets(facets[j], q);
+        if (shared == 2) fan.unite(int(i), int(j));
+      }
+    for (std::size_t i = 1; i < facets.size(); ++i)
+      if (fan.find(int(i)) != fan.find(0)) fail("a non-manifold vertex");
+  }
+}
+
 double tet_volume6(const Eigen::MatrixX3d& V, const Eigen::Vector4i& t) {
   const Eigen::Vector3d a = V.row(t[0]);
   return (Eigen::Vector3d(V.row(t[1])) - a).cross(Eigen::Vector3d(V.row(t[2])) - a).dot(Eigen::Vector3d(V.row(t[3])) - a);
@@ -206,7 +238,7 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   TriangleSurface wall;
   geometry.tessellate(0.5 * options.size, wall.V, wall.F);
   report("clipping by the free-surface plane");
-  if (has_free_surface) keep_vertices_off_plane(wall, plane, 1e-4 * options.size);
+  if (has_free_surface) keep_vertices_off_plane(wall, plane, 0.02 * options.size);
   const TriangleSurface liquid_boundary = has_free_surface ? clip_below_plane(wall, plane) : wall;
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 
@@ -229,6 +261,7 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   }
   if (has_free_surface && surface_facets == 0)
     throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
+  check_boundary_manifold(mesh);
   snap_boundary(mesh, geometry);
   for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
     if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))

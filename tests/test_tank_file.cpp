@@ -173,7 +173,7 @@ TEST(TankFile, ExampleValues) {
   EXPECT_EQ(cylinder.fill.value, 1.0);
   EXPECT_EQ(cylinder.density, 1000.0);
   EXPECT_EQ(cylinder.gravity, Eigen::Vector3d(0, 0, -9.81));
-  EXPECT_EQ(cylinder.mesh.size, 0.1);
+  EXPECT_EQ(cylinder.mesh.size, 0.055);
   EXPECT_EQ(cylinder.mesh.order, 2);
   EXPECT_TRUE(cylinder.mesh.curved);
   EXPECT_EQ(cylinder.modes, 10);
@@ -290,9 +290,18 @@ const BadTank kBadTanks[] = {
     {"empty_file", "", {"document: file is empty"}},
     {"two_documents", kMinimal + "---\n" + kMinimal, {"2 YAML documents"}},
     {"root_is_list", "- tank\n- fill\n", {"document: a list of 2 items is not a map", "tank, fill, liquid"}},
-    {"excitation_rejected",
+    {"excitation_without_type",
      kMinimal + "excitation: {kind: sine}\n",
-     {"excitation: unknown key", "tank, fill, liquid"}},
+     {"excitation.type: missing"}},
+    {"excitation_bad_type",
+     kMinimal + "excitation: {type: impulse, point: [0, 0, 0]}\n",
+     {"excitation.type", "step, sine_sweep or table"}},
+    {"excitation_sweep_without_duration",
+     kMinimal + "excitation: {type: sine_sweep, point: [0, 0, 0], amplitude: [1, 0, 0], f0: 0.1, f1: 1}\n",
+     {"excitation.duration: missing"}},
+    {"simulation_negative_step",
+     kMinimal + "simulation: {time_step: -0.01, end_time: 1}\n",
+     {"simulation.time_step", "> 0"}},
     {"unknown_nested_key",
      kMinimal + "mesh: {sise: 0.1}\n",
      {"mesh.sise: unknown key", "size, order, curved"}},
