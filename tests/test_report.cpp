@@ -33,6 +33,8 @@
 #include "fem/liquid_mesh.hpp"
 #include "io/report_html.hpp"
 
+#include "tests/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,28 +48,7 @@ const std::string kPython = "/usr/bin/python3";
 const std::string kChromium = "/usr/bin/chromium";
 const std::string kHostile = "</td><script>alert(\"x&y\")</script><b onclick='z'>";
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "sloshfem_report_XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(path_ / name, std::ios::binary) << bytes;
-    return file(name);
-  }
-
- private:
-  fs::path path_;
-};
+using TempDir = sloshfem::test_support::TempDir;
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

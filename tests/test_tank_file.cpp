@@ -19,6 +19,8 @@
 #include "io/surface_file.hpp"
 #include "io/tank_file.hpp"
 
+#include "tests/temp_dir.hpp"
+
 namespace sloshfem {
 namespace {
 
@@ -26,30 +28,7 @@ namespace fs = std::filesystem;
 
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
-// A fresh directory per test, so that parallel ctest runs never share files.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "sloshfem_tank_XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const fs::path file = path_ / name;
-    std::ofstream(file, std::ios::binary) << bytes;
-    return file.string();
-  }
-
- private:
-  fs::path path_;
-};
+using TempDir = sloshfem::test_support::TempDir;
 
 // Asserts that `read` throws an InputError whose single-line message starts with the file name
 // and contains every needle.
