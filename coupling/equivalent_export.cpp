@@ -87,7 +87,14 @@ nlohmann::json equivalent_model_json(const EquivalentModelFit& fit) {
                    {"hinge_height_above_bottom", opt(m.above_bottom(o.hinge_height))},
                    {"lateral_offset", o.lateral_offset},
                    {"mass_position", vec(o.mass_position)},
-                   {"hinge_position", vec(o.hinge_position)}});
+                   {"hinge_position", vec(o.hinge_position)},
+                   {"omega_y", o.omega_y},
+                   {"frequency_hz_y", o.omega_y / (2.0 * std::numbers::pi)},
+                   {"stiffness_y", o.stiffness_y},
+                   {"length_y", o.length_y},
+                   {"hinge_height_y_above_cg", o.hinge_height_y},
+                   {"hinge_height_y_above_bottom", opt(m.above_bottom(o.hinge_height_y))},
+                   {"hinge_position_y", vec(o.hinge_position_y)}});
   }
   j["oscillators"] = osc;
   nlohmann::json params = nlohmann::json::array();
@@ -115,6 +122,9 @@ nlohmann::json equivalent_model_json(const EquivalentModelFit& fit) {
               {"max_grid_error", s.max_grid_error},
               {"max_check_error", s.max_check_error},
               {"closed_form_check_error", s.closed_form_check_error},
+              {"unrepresentable_fraction", s.unrepresentable_fraction},
+              {"max_check_error_full", s.max_check_error_full},
+              {"max_check_error_lateral_pitch", s.max_check_error_lateral_pitch},
               {"fixed_frequencies", s.fixed_frequencies},
               {"high_frequency_error", s.high_frequency_error},
               {"static_error", s.static_error},
@@ -138,7 +148,8 @@ std::string equivalent_model_csv(const EquivalentModel& m) {
   std::string out =
       "index,type,direction,modes,mass [kg],mass_fraction,omega [rad/s],frequency [Hz],stiffness [N/m],length [m],"
       "mass_height_above_cg [m],hinge_height_above_cg [m],mass_height_above_bottom [m],hinge_height_above_bottom [m],"
-      "lateral_offset [m],axis_x,axis_y,axis_z\n";
+      "lateral_offset [m],axis_x,axis_y,axis_z,omega_y [rad/s],stiffness_y [N/m],length_y [m],"
+      "hinge_height_y_above_cg [m]\n";
   auto num = [&](double v) {
     out += ',';
     csv::append_number(out, v);
@@ -166,6 +177,10 @@ std::string equivalent_model_csv(const EquivalentModel& m) {
     num(o.axis.x());
     num(o.axis.y());
     num(o.axis.z());
+    num(o.omega_y);
+    num(o.stiffness_y);
+    num(o.length_y);
+    num(o.hinge_height_y);
     out += '\n';
   }
   return out;
@@ -201,11 +216,19 @@ std::string equivalent_model_table(const EquivalentModel& m) {
                   fmt_opt("%.6g", m.above_bottom(o.mass_height)).c_str(),
                   fmt_opt("%.6g", m.above_bottom(o.hinge_height)).c_str());
     r += buf;
+    if (o.direction == "xy" && o.omega_y != o.omega) {
+      std::snprintf(buf, sizeof buf, "  %3s %-3s %-7s %12s %9s %11.6g %9.5g %12.6g %10.6g %11s %11.6g %10s %10s\n", "", "(y)",
+                    "", "", "", o.omega_y, o.omega_y / (2.0 * std::numbers::pi), o.stiffness_y, o.length_y, "",
+                    o.hinge_height_y, "", fmt_opt("%.6g", m.above_bottom(o.hinge_height_y)).c_str());
+      r += buf;
+    }
   }
   if (m.type == EquivalentModelType::kSpringMass)
     r += "  Spring-mass: mass at h_mass on spring k (L = g/omega^2 and the hinge are the equivalent pendulum's)\n";
   else
     r += "  Pendulum: rod L hinged at h_hinge, mass at h_mass = h_hinge - L (k = m g/L is the equivalent spring)\n";
+  r += "  xy: one mass moving in the plane normal to up; a (y) row gives the lateral_y frequency when a mesh split "
+       "the pair\n";
   return r;
 }
 

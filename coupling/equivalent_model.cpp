@@ -90,7 +90,7 @@ struct Layout {
   std::vector<Eigen::Vector3d> dirs;  // e (one) or (lateral_x, lateral_y)
   Eigen::Vector3d eperp = Eigen::Vector3d::Zero();  // up x e, offset direction (one-direction)
   std::string label;
-  int size() const { return pair ? 3 : 4; }
+  int size() const { return 4; }
 };
 
 struct Context {
@@ -102,12 +102,17 @@ struct Context {
 
 // Physical values of an oscillator from its dimensionless parameters:
 // spring-mass p = (m/m_L, omega/sqrt(g/l), h_mass/l, offset/l) (k = m omega^2 follows, positive with m
-// and omega), pendulum p = (m/m_L, L/l, h_hinge/l, offset/l). The frequency is a parameter of its own
-// (not k with m) so that its bounds are box bounds: see the pole cells in fit_equivalent_model.
+// and omega), pendulum p = (m/m_L, L/l, h_hinge/l, offset/l). A pair ("xy") has no offset; its p[3] is
+// the frequency of the second direction (omega_y/sqrt(g/l) or L_y/l): a mesh splits the cos/sin
+// partners of a tank of revolution slightly, and one mass with two springs (a pendulum on a gimbal
+// whose two swing axes sit at heights L_x and L_y above the mass) keeps both frequencies exact. The
+// frequency is a parameter of its own (not k with m) so that its bounds are box bounds: see the
+// pole cells in fit_equivalent_model.
 template <typename T>
 struct Phys {
-  T m, w2, L;
-  Vec3<T> r;  // mass rest position relative to x_F
+  T m;
+  std::array<T, 2> w2, L;  // per direction of motion (one-direction: both the same)
+  Vec3<T> r;               // mass rest position relative to x_F
 };
 
 template <typename T>
@@ -117,14 +122,15 @@ Phys<T> physical(const Context& c, const Layout& lay, const T* p) {
   const T h = p[2] * c.ell;
   Vec3<T> lateral = Vec3<T>::Zero();
   if (!lay.pair) lateral = lay.eperp.cast<T>() * (p[3] * c.ell);
+  const T second = lay.pair ? p[3] : p[1];
   if (c.type == EquivalentModelType::kSpringMass) {
-    o.w2 = p[1] * p[1] * c.wref2;
-    o.L = c.g / o.w2;
+    o.w2 = {p[1] * p[1] * c.wref2, second * second * c.wref2};
+    o.L = {c.g / o.w2[0], c.g / o.w2[1]};
     o.r = c.up.cast<T>() * h + lateral;
   } else {
-    o.L = p[1] * c.ell;
-    o.w2 = c.g / o.L;
-    o.r = c.up.cast<T>() * (h - o.L) + lateral;
+    o.L = {p[1] * c.ell, second * c.ell};
+    o.w2 = {c.g / o.L[0], c.g / o.L[1]};
+    o.r = c.up.cast<T>() * (h - o.L[0]) + lateral;
   }
   return o;
 }
@@ -145,16 +151,15 @@ Mat6<T> contribution(const Context& c, const Layout& lay, const Phys<T>& o, doub
   C.template topRightCorner<3, 3>() = o.m * (Et * X);
   C.template bottomLeftCorner<3, 3>() = -o.m * (X * Et);
   C.template bottomRightCorner<3, 3>() = -o.m * (X * P.cast<T>() * X);
-  if (!infinite) {
-    const T f = o.m * o.w2 / (o.w2 - T(omega2));
-    const Vec3<T> hinge = o.r + c.up.cast<T>() * o.L;
-    for (const auto& e : lay.dirs) {
+  if (!infinite)
+    for (size_t k = 0; k < lay.dirs.size(); ++k) {
+      const T f = o.m * o.w2[k] / (o.w2[k] - T(omega2));
+      const Vec3<T> hinge = o.r + c.up.cast<T>() * o.L[k];
       Eigen::Matrix<T, 6, 1> V;
-      V.template head<3>() = e.cast<T>();
-      V.template tail<3>() = hinge.cross(e.cast<T>());
+      V.template head<3>() = lay.dirs[k].cast<T>();
+      V.template tail<3>() = hinge.cross(lay.dirs[k].cast<T>());
       C += f * (V * V.transpose());
     }
-  }
   return C;
 }
 
@@ -162,9 +167,9 @@ Mat6<T> contribution(const Context& c, const Layout& lay, const Phys<T>& o, doub
 template <typename T>
 Mat3<T> static_contribution(const Context& c, const Layout& lay, const Phys<T>& o) {
   Mat3<T> K = Mat3<T>::Zero();
-  for (const auto& e : lay.dirs) {
-    const Eigen::Vector3d q = e.cross(c.up);
-    K -= (o.m * c.g * o.L) * (q * q.transpose()).cast<T>();
+  for (size_t k = 0; k < lay.dirs.size(); ++k) {
+    const Eigen::Vector3d q = lay.dirs[k].cross(c.up);
+    K -= (o.m * c.g * o.L[k]) * (q * q.transpose()).cast<T>();
   }
   return K;
 }
@@ -216,7 +221,7 @@ class GridResidual final : public ceres::CostFunction {
       for (int j = 0; j < size; ++j) p[j] = J(parameters[i][j], j);
       for (int j = size; j < 4; ++j) p[j] = J(0.0);
       const Phys<J> o = physical<J>(c, lay, p);
-      if (!ceres::isfinite(o.w2) || !(o.m.a > 0.0)) return false;
+      if (!ceres::isfinite(o.w2[0]) || !ceres::isfinite(o.w2[1]) || !(o.m.a > 0.0)) return false;
       if (is_static) {
         const Mat3<J> K = static_contribution<J>(c, lay, o);
         for (int l = 0; l < nr; ++l) {
@@ -226,7 +231,8 @@ class GridResidual final : public ceres::CostFunction {
             for (int j = 0; j < size; ++j) jacobians[i][l * size + j] = weight_ * v.v[j] / scale[l];
         }
       } else {
-        if (kind_ == RowKind::kFrequency && std::abs(o.w2.a - omega2_) <= 1e-14 * o.w2.a) return false;
+        for (const J& w2 : o.w2)
+          if (kind_ == RowKind::kFrequency && std::abs(w2.a - omega2_) <= 1e-14 * w2.a) return false;
         const Mat6<J> C = contribution<J>(c, lay, o, omega2_, kind_ == RowKind::kHighFrequency);
         for (int l = 0; l < nr; ++l) {
           const J& v = C(entries6()[l].a, entries6()[l].b);
@@ -305,7 +311,8 @@ Matrix6d scaled(const Context& c, const Matrix6d& D) {
 // Everything the closed form, the fit and the report share.
 struct Setup {
   Context ctx;
-  DynamicMassModel dm;
+  DynamicMassModel dm;                   // D of the reduced model
+  DynamicMassModel target;               // its part point-mass lateral oscillators can carry (the fit's target)
   Matrix6d A = Matrix6d::Identity();     // to the cg
   std::vector<double> pole_omega;        // significant poles of D, ascending
   std::vector<int> lateral, nonlateral;  // mode indices
@@ -324,8 +331,24 @@ Eigen::Vector3d lateral_axis(const Eigen::Vector3d& up) {
   return ex.normalized();
 }
 
-Matrix6d reference_about_cg(const Setup& s, double omega) {
-  return s.A.transpose() * dynamic_mass(s.dm, omega) * s.A;
+Matrix6d about_cg(const Setup& s, const DynamicMassModel& dm, double omega) {
+  return s.A.transpose() * dynamic_mass(dm, omega) * s.A;
+}
+Matrix6d reference_about_cg(const Setup& s, double omega) { return about_cg(s, s.target, omega); }
+
+// The lateral and pitch entries of a 6 x 6 matrix about x_F, the ones Dodge's models carry: in the
+// frame (lateral_x, lateral_y, up), D_xx, D_yy, D_x,theta_y, D_y,theta_x (both triangles),
+// D_theta_x theta_x, D_theta_y theta_y; the other entries of that 4 x 4 block couple the two
+// lateral planes (zero by symmetry for tanks of revolution and boxes).
+Eigen::Matrix4d lateral_pitch_entries(const Context& c, const Matrix6d& D) {
+  Eigen::Matrix<double, 6, 4> P = Eigen::Matrix<double, 6, 4>::Zero();
+  P.block<3, 1>(0, 0) = c.ex;
+  P.block<3, 1>(0, 1) = c.ey;
+  P.block<3, 1>(3, 2) = c.ex;
+  P.block<3, 1>(3, 3) = c.ey;
+  Eigen::Matrix4d mask = Eigen::Matrix4d::Identity();
+  mask(0, 3) = mask(3, 0) = mask(1, 2) = mask(2, 1) = 1.0;
+  return (P.transpose() * D * P).cwiseProduct(mask);
 }
 
 double pole_weight(const Setup& s, double omega) {
@@ -421,18 +444,29 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
       const ModeValues u = mode_values(m);
       const double gap = std::abs(r.omega(m) - r.omega(n)) / r.omega(n);
       const bool orthogonal = std::abs(u.e.dot(v.e)) <= 0.2;
-      const bool equal_mass = std::abs(u.mass - v.mass) <= 0.1 * std::max(u.mass, v.mass);
-      if (gap <= opt.degenerate_tolerance && orthogonal && equal_mass) {
+      // One mass at one height stands for both members: only when they agree to 1e-6, else two
+      // one-direction oscillators (exact) are kept.
+      const bool equal_mass = std::abs(u.mass - v.mass) <= 1e-6 * std::max(u.mass, v.mass) &&
+                              std::abs(u.mass_height - v.mass_height) <= 1e-6 * c.ell;
+      // A split pair keeps one frequency per direction, so its members must move along lateral_x
+      // and lateral_y (to 1e-4 rad: the misalignment goes to the unrepresentable part of D, which
+      // is reported); an exactly degenerate pair is isotropic and may point anywhere.
+      const bool v_is_x = std::abs(v.e.dot(c.ex)) >= std::abs(v.e.dot(c.ey));
+      const ModeValues& vx = v_is_x ? v : u;
+      const ModeValues& vy = v_is_x ? u : v;
+      const bool aligned = gap <= 1e-12 || (std::abs(vx.e.dot(c.ey)) <= 1e-4 && std::abs(vy.e.dot(c.ex)) <= 1e-4);
+      if (gap <= opt.degenerate_tolerance && orthogonal && equal_mass && aligned) {
         Layout lay;
         lay.pair = true;
-        lay.modes = {n, m};
+        lay.modes = v_is_x ? std::vector<int>{n, m} : std::vector<int>{m, n};
         lay.dirs = {c.ex, c.ey};
         lay.label = "xy";
         if (gap > 0.0)
-          s.notes.push_back(format("modes %d and %d merged into one \"xy\" oscillator: omega %.9g and %.9g rad/s "
-                                   "(relative gap %.2e); its fitted omega is a compromise",
-                                   n + 1, m + 1, r.omega(n), r.omega(m), gap));
-        groups.push_back({lay, {v, u}});
+          s.notes.push_back(format("modes %d and %d form one \"xy\" oscillator with one frequency per direction: "
+                                   "omega %.9g and %.9g rad/s (relative gap %.2e), slosh masses %.9g and %.9g kg "
+                                   "(one mass: their mean)",
+                                   n + 1, m + 1, r.omega(n), r.omega(m), gap, v.mass, u.mass));
+        groups.push_back({lay, {vx, vy}});
         ++i;
         continue;
       }
@@ -449,6 +483,60 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
     lay.label = is_x ? "x" : "y";
     groups.push_back({lay, {v}});
   }
+  // A pair has one mass at the mass-weighted mean height (and no offset); frequencies stay per direction.
+  struct GroupMass {
+    double mass, height, offset;
+  };
+  auto group_mass = [](const std::vector<ModeValues>& vals) {
+    GroupMass g{0.0, 0.0, 0.0};
+    double msum = 0.0;
+    for (const auto& v : vals) {
+      msum += v.mass;
+      g.height += v.mass * v.mass_height;
+      g.offset += v.mass * v.mass_offset;
+    }
+    g.mass = msum / vals.size();
+    g.height /= msum;
+    g.offset /= msum;
+    return g;
+  };
+
+  // The fit's target: the reduced model restricted to what the oscillators can represent. A
+  // one-direction mode keeps the horizontal part of c_alpha (along its e) and the part of c_beta
+  // normal to e; the moment about e itself (roll about the force direction: zero where symmetry or
+  // the closed forms apply, mesh noise on a tank of revolution) is removed. A pair's members get the
+  // pair's mean mass and height and the directions lateral_x, lateral_y exactly. c_tilde is
+  // c_alpha x up / rho. Modes without lateral slosh mass are removed. Fitting D itself would let these
+  // parts (1e-7..1e-5 of D on FE meshes) pull every parameter away from the exact modal values.
+  {
+    ReducedModel rep = r;
+    rep.c_alpha.setZero();
+    rep.c_beta.setZero();
+    rep.c_tilde.setZero();
+    for (const auto& [lay, vals] : groups) {
+      const GroupMass gm = group_mass(vals);
+      for (size_t k = 0; k < lay.modes.size(); ++k) {
+        const int n = lay.modes[k];
+        const Eigen::Vector3d e = lay.dirs[k];
+        Eigen::Vector3d ca, cb;
+        if (lay.pair) {
+          const double a = std::sqrt(gm.mass * r.modal_mass(n));
+          ca = a * e;
+          cb = a * (r.ell0 + gm.height * c.up).cross(e);
+        } else {
+          const Eigen::Vector3d full = r.c_alpha.row(n).transpose();
+          ca = full - full.dot(c.up) * c.up;
+          cb = r.c_beta.row(n).transpose();
+          cb -= cb.dot(e) * e;
+        }
+        rep.c_alpha.row(n) = ca.transpose();
+        rep.c_beta.row(n) = cb.transpose();
+        rep.c_tilde.row(n) = (ca.cross(c.up) / r.density).transpose();
+      }
+    }
+    s.target = dynamic_mass_model(rep);
+  }
+
   const int keep = opt.num_oscillators < 0 ? static_cast<int>(groups.size())
                                            : std::min<int>(opt.num_oscillators, static_cast<int>(groups.size()));
   for (int i = keep; i < static_cast<int>(groups.size()); ++i)
@@ -460,37 +548,27 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
 
   // Dimensionless closed-form parameters.
   for (auto& [lay, vals] : groups) {
-    double m = 0.0, w2 = 0.0, hm = 0.0, hh = 0.0, om = 0.0, oh = 0.0;
-    for (const auto& v : vals) {
-      m += v.mass / vals.size();
-      w2 += v.w2 / vals.size();
-      hm += v.mass * v.mass_height;
-      hh += v.mass * v.hinge_height;
-      om += v.mass * v.mass_offset;
-      oh += v.mass * v.hinge_offset;
-    }
-    const double msum = m * vals.size();
-    hm /= msum;
-    hh /= msum;
-    om /= msum;
-    oh /= msum;
+    const GroupMass gm = group_mass(vals);
+    const double m = gm.mass, hm = gm.height, om = gm.offset;
+    const ModeValues& first = vals.front();
+    const ModeValues& second = vals.back();
     std::vector<double> p(lay.size());
     p[0] = m / c.mL;
     if (c.type == EquivalentModelType::kSpringMass) {
-      p[1] = std::sqrt(w2 / c.wref2);
+      p[1] = std::sqrt(first.w2 / c.wref2);
       p[2] = hm / c.ell;
-      if (!lay.pair) p[3] = om / c.ell;
+      p[3] = lay.pair ? std::sqrt(second.w2 / c.wref2) : om / c.ell;
     } else {
-      p[1] = c.g / w2 / c.ell;
-      p[2] = hh / c.ell;
-      if (!lay.pair) p[3] = oh / c.ell;
+      p[1] = first.L / c.ell;
+      p[2] = (hm + first.L) / c.ell;
+      p[3] = lay.pair ? second.L / c.ell : first.hinge_offset / c.ell;
     }
     c.layout.push_back(lay);
     s.params.push_back(p);
   }
 
   // J_0 from the rotation block of D_inf about x_F minus the oscillators' rigid rotation parts.
-  const Matrix6d Dinf = s.A.transpose() * s.dm.high_frequency_mass * s.A;
+  const Matrix6d Dinf = s.A.transpose() * s.target.high_frequency_mass * s.A;
   Eigen::Matrix3d J0 = Dinf.bottomRightCorner<3, 3>();
   for (size_t i = 0; i < c.layout.size(); ++i) {
     const Phys<double> o = physical<double>(c, c.layout[i], s.params[i].data());
@@ -525,14 +603,19 @@ EquivalentModel build_model(const Setup& s, const ReducedModel& r, const Equival
     osc.modes = lay.modes;
     osc.axis = lay.dirs[0];
     osc.mass = o.m;
-    osc.omega = std::sqrt(o.w2);
-    osc.stiffness = o.m * o.w2;
-    osc.length = o.L;
+    osc.omega = std::sqrt(o.w2[0]);
+    osc.stiffness = o.m * o.w2[0];
+    osc.length = o.L[0];
     osc.mass_height = c.up.dot(o.r);
-    osc.hinge_height = osc.mass_height + o.L;
+    osc.hinge_height = osc.mass_height + o.L[0];
     osc.lateral_offset = lay.pair ? 0.0 : lay.eperp.dot(o.r);
     osc.mass_position = c.xF + o.r;
-    osc.hinge_position = osc.mass_position + o.L * c.up;
+    osc.hinge_position = osc.mass_position + o.L[0] * c.up;
+    osc.omega_y = std::sqrt(o.w2[1]);
+    osc.stiffness_y = o.m * o.w2[1];
+    osc.length_y = o.L[1];
+    osc.hinge_height_y = osc.mass_height + o.L[1];
+    osc.hinge_position_y = osc.mass_position + o.L[1] * c.up;
     moment += o.m * o.r;
     msum += o.m;
     m.oscillators.push_back(osc);
@@ -596,9 +679,18 @@ Matrix6d rigid_parts(const EquivalentModel& model, const Eigen::Vector3d& point)
   return D;
 }
 
-std::vector<Eigen::Vector3d> directions(const EquivalentModel& model, const EquivalentOscillator& o) {
-  if (o.direction == "xy") return {model.lateral_x, model.lateral_y};
-  return {o.axis};
+// One direction of motion of an oscillator: its unit direction, frequency, length and hinge.
+struct Swing {
+  Eigen::Vector3d e;
+  double omega, length;
+  Eigen::Vector3d hinge;
+};
+
+std::vector<Swing> swings(const EquivalentModel& model, const EquivalentOscillator& o) {
+  if (o.direction == "xy")
+    return {{model.lateral_x, o.omega, o.length, o.hinge_position},
+            {model.lateral_y, o.omega_y, o.length_y, o.hinge_position_y}};
+  return {{o.axis, o.omega, o.length, o.hinge_position}};
 }
 
 }  // namespace
@@ -613,13 +705,13 @@ Matrix6d mechanical_dynamic_mass(const EquivalentModel& model, double omega, con
   Matrix6d D = rigid_parts(model, point);
   for (size_t n = 0; n < model.oscillators.size(); ++n) {
     const auto& o = model.oscillators[n];
-    const double p2 = o.omega * o.omega;
-    if (std::abs(p2 - w2) <= 1e-12 * p2)
-      throw NumericalError("mechanical dynamic mass: omega = " + std::to_string(omega) +
-                           " rad/s is the frequency of oscillator " + std::to_string(n + 1));
-    for (const auto& e : directions(model, o)) {
+    for (const Swing& swing : swings(model, o)) {
+      const double p2 = swing.omega * swing.omega;
+      if (std::abs(p2 - w2) <= 1e-12 * p2)
+        throw NumericalError("mechanical dynamic mass: omega = " + std::to_string(omega) +
+                             " rad/s is a frequency of oscillator " + std::to_string(n + 1));
       Vector6d V;
-      V << e, (o.hinge_position - point).cross(e);
+      V << swing.e, (swing.hinge - point).cross(swing.e);
       D += (o.mass * p2 / (p2 - w2)) * (V * V.transpose());
     }
   }
@@ -634,9 +726,9 @@ Matrix6d mechanical_static_stiffness(const EquivalentModel& model) {
     K.bottomRightCorner<3, 3>() = gravity_rotation_stiffness(1.0, -model.g * model.up, moment);
   }
   for (const auto& o : model.oscillators)
-    for (const auto& e : directions(model, o)) {
-      const Eigen::Vector3d q = e.cross(model.up);
-      K.bottomRightCorner<3, 3>() -= o.mass * model.g * o.length * q * q.transpose();
+    for (const Swing& swing : swings(model, o)) {
+      const Eigen::Vector3d q = swing.e.cross(model.up);
+      K.bottomRightCorner<3, 3>() -= o.mass * model.g * swing.length * q * q.transpose();
     }
   return K;
 }
@@ -704,10 +796,15 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
   if (options.initial_perturbation != 0.0) {
     const double d = options.initial_perturbation;
     int k = 0;
-    for (auto& p : params) {
+    for (size_t i = 0; i < params.size(); ++i) {
+      auto& p = params[i];
       p[0] *= 1.0 + d * pattern(k++);
       p[1] *= 1.0 + d * pattern(k++);
-      for (size_t j = 2; j < p.size(); ++j) p[j] += d * pattern(k++);
+      p[2] += d * pattern(k++);
+      if (c.layout[i].pair)
+        p[3] *= 1.0 + d * pattern(k++);
+      else
+        p[3] += d * pattern(k++);
     }
     const double jscale = std::abs(j0[0]) + std::abs(j0[1]) + std::abs(j0[2]);
     for (auto& v : j0) v += d * jscale * pattern(k++) / 3.0;
@@ -742,11 +839,11 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     for (double w : grid) add_row(RowKind::kFrequency, w, reference_about_cg(s, w), pole_weight(s, w));
     if (options.include_limits) {
       add_row(RowKind::kFrequency, 0.0, reference_about_cg(s, 0.0), 1.0);
-      add_row(RowKind::kHighFrequency, 0.0, s.A.transpose() * s.dm.high_frequency_mass * s.A, 1.0);
+      add_row(RowKind::kHighFrequency, 0.0, s.A.transpose() * s.target.high_frequency_mass * s.A, 1.0);
     }
     if (options.static_weight > 0.0) {
       // Target: the free-surface part of K_s (its K_tt part is reproduced by construction).
-      Matrix6d target = s.dm.static_stiffness;
+      Matrix6d target = s.target.static_stiffness;
       target.bottomRightCorner<3, 3>() -= reduced.rotation_stiffness;
       add_row(RowKind::kStatic, 0.0, target, options.static_weight);
     }
@@ -762,9 +859,11 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     // poles of D would be a resonance the liquid does not have).
     for (size_t i = 0; i < params.size(); ++i) {
       const auto& [cell_lo, cell_hi] = cells[i];
-      const double wc = std::sqrt(physical<double>(c, c.layout[i], s.params[i].data()).w2);
-      const double wmin = std::max(cell_lo + 1e-3 * (wc - cell_lo), 1e-9 * wc);
-      const double wmax = std::isfinite(cell_hi) ? cell_hi - 1e-3 * (cell_hi - wc) : 1e9 * wc;
+      const Phys<double> start = physical<double>(c, c.layout[i], s.params[i].data());
+      const double wc_lo = std::sqrt(std::min(start.w2[0], start.w2[1]));
+      const double wc_hi = std::sqrt(std::max(start.w2[0], start.w2[1]));
+      const double wmin = std::max(cell_lo + 1e-3 * (wc_lo - cell_lo), 1e-9 * wc_lo);
+      const double wmax = std::isfinite(cell_hi) ? cell_hi - 1e-3 * (cell_hi - wc_hi) : 1e9 * wc_hi;
       double lo = 0.0, hi = 0.0;
       if (c.type == EquivalentModelType::kSpringMass) {
         lo = wmin / std::sqrt(c.wref2);
@@ -774,16 +873,19 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
         hi = c.g / (wmin * wmin) / c.ell;
       }
       params[i][0] = std::clamp(params[i][0], options.min_mass_fraction, 1.0);
-      params[i][1] = std::clamp(params[i][1], lo, hi);
       problem.SetParameterLowerBound(blocks[i], 0, options.min_mass_fraction);
       problem.SetParameterUpperBound(blocks[i], 0, 1.0);
-      problem.SetParameterLowerBound(blocks[i], 1, lo);
-      problem.SetParameterUpperBound(blocks[i], 1, hi);
-      bounds.push_back({lo, hi});
-      if (options.fix_frequencies) {
-        params[i][1] = s.params[i][1];
-        problem.SetManifold(blocks[i], new ceres::SubsetManifold(c.layout[i].size(), {1}));
+      std::vector<int> frequency_params = {1};
+      if (c.layout[i].pair) frequency_params.push_back(3);
+      for (int j : frequency_params) {
+        params[i][j] = std::clamp(params[i][j], lo, hi);
+        problem.SetParameterLowerBound(blocks[i], j, lo);
+        problem.SetParameterUpperBound(blocks[i], j, hi);
+        if (options.fix_frequencies) params[i][j] = s.params[i][j];
       }
+      bounds.push_back({lo, hi});
+      if (options.fix_frequencies)
+        problem.SetManifold(blocks[i], new ceres::SubsetManifold(c.layout[i].size(), frequency_params));
     }
 
     ceres::Solver::Options so;
@@ -844,11 +946,16 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     const bool spring = c.type == EquivalentModelType::kSpringMass;
     for (size_t i = 0; i < params.size(); ++i) {
       const std::string id = std::to_string(i + 1);
-      const double scales[4] = {c.mL, spring ? std::sqrt(c.wref2) : c.ell, c.ell, c.ell};
-      const char* names[4] = {"m_", spring ? "omega_" : "L_", spring ? "h_" : "H_", "offset_"};
-      const char* units[4] = {"kg", spring ? "rad/s" : "m", "m", "m"};
+      const bool pair = c.layout[i].pair;
+      const double frequency_scale = spring ? std::sqrt(c.wref2) : c.ell;
+      const double scales[4] = {c.mL, frequency_scale, c.ell, pair ? frequency_scale : c.ell};
+      const char* frequency = spring ? "omega_" : "L_";
+      const char* names[4] = {"m_", frequency, spring ? "h_" : "H_",
+                              pair ? (spring ? "omega_y_" : "L_y_") : "offset_"};
+      const char* units[4] = {"kg", spring ? "rad/s" : "m", "m", pair && spring ? "rad/s" : "m"};
       for (size_t j = 0; j < params[i].size(); ++j) {
-        const bool held = options.fix_frequencies && j == 1;
+        const bool is_frequency = j == 1 || (pair && j == 3);
+        const bool held = options.fix_frequencies && is_frequency;
         EquivalentParameter ep;
         ep.name = names[j] + id;
         ep.unit = units[j];
@@ -859,7 +966,8 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
         ep.held = held;
         const double v = params[i][j];
         ep.at_bound = (j == 0 && (v <= options.min_mass_fraction * (1 + 1e-9) || v >= 1.0 - 1e-12)) ||
-                      (j == 1 && !held && (v <= bounds[i].first * (1 + 1e-9) || v >= bounds[i].second * (1 - 1e-9)));
+                      (is_frequency && !held &&
+                       (v <= bounds[i].first * (1 + 1e-9) || v >= bounds[i].second * (1 - 1e-9)));
         if (ep.at_bound) sum.warnings.push_back("parameter " + ep.name + " is at its bound (" + format("%.6g", ep.value) + " " + ep.unit + ")");
         sum.parameter_table.push_back(ep);
       }
@@ -895,7 +1003,7 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
   };
   auto off_poles = [&](double w) {
     for (const auto& o : m.oscillators)
-      if (std::abs(o.omega - w) <= 1e-9 * o.omega) return false;
+      if (std::abs(o.omega - w) <= 1e-9 * o.omega || std::abs(o.omega_y - w) <= 1e-9 * o.omega_y) return false;
     for (double p : s.pole_omega)
       if (std::abs(p - w) <= 1e-9 * p) return false;
     return true;
@@ -903,25 +1011,46 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
   for (double w : grid)
     if (off_poles(w)) sum.max_grid_error = std::max(sum.max_grid_error, mismatch(w, true));
   sum.relative_residual = den > 0.0 ? std::sqrt(num / den) : 0.0;
+  // Check frequencies: evenly spread, each kept at least 0.2 % from every pole of D (also the
+  // poles of modes too small to have an oscillator, 1e-9 m_L and below, which would otherwise
+  // dominate the comparison within a hair of their pole).
   std::vector<double> checks;
   for (int j = 0; j < options.check_points; ++j) {
-    const double w = wlo + (whi - wlo) * (j + 0.381966011250105) / options.check_points;
+    double w = wlo + (whi - wlo) * (j + 0.381966011250105) / options.check_points;
+    for (int pass = 0; pass < 3; ++pass)
+      for (Eigen::Index n = 0; n < s.dm.pole_omega.size(); ++n) {
+        const double p = s.dm.pole_omega(n);
+        if (std::abs(w - p) < 2e-3 * p) w = p * (w >= p ? 1.0 + 2e-3 : 1.0 - 2e-3);
+      }
     if (off_poles(w)) checks.push_back(w);
   }
   for (double w : checks) sum.max_check_error = std::max(sum.max_check_error, mismatch(w, false));
   for (double w : checks) {
     bool clear = true;
-    for (const auto& o : out.closed_form.oscillators) clear = clear && std::abs(o.omega - w) > 1e-9 * o.omega;
+    for (const auto& o : out.closed_form.oscillators)
+      clear = clear && std::abs(o.omega - w) > 1e-9 * o.omega && std::abs(o.omega_y - w) > 1e-9 * o.omega_y;
     if (!clear) continue;
     const Matrix6d D = scaled(c, reference_about_cg(s, w));
     const Matrix6d Dm = scaled(c, mechanical_dynamic_mass(out.closed_form, w, c.xF));
     sum.closed_form_check_error = std::max(sum.closed_form_check_error, (Dm - D).norm() / D.norm());
   }
+  // Against D itself: what the representable part leaves out, and the model's error on all entries
+  // and on the lateral and pitch entries.
+  for (double w : checks) {
+    const Matrix6d D = scaled(c, about_cg(s, s.dm, w));
+    const Matrix6d Dt = scaled(c, reference_about_cg(s, w));
+    const Matrix6d Dm = scaled(c, mechanical_dynamic_mass(m, w, c.xF));
+    sum.unrepresentable_fraction = std::max(sum.unrepresentable_fraction, (Dt - D).norm() / D.norm());
+    sum.max_check_error_full = std::max(sum.max_check_error_full, (Dm - D).norm() / D.norm());
+    const Eigen::Matrix4d B = lateral_pitch_entries(c, D);
+    sum.max_check_error_lateral_pitch =
+        std::max(sum.max_check_error_lateral_pitch, (lateral_pitch_entries(c, Dm) - B).norm() / B.norm());
+  }
   {
-    const Matrix6d Dinf = scaled(c, s.A.transpose() * s.dm.high_frequency_mass * s.A);
+    const Matrix6d Dinf = scaled(c, s.A.transpose() * s.target.high_frequency_mass * s.A);
     const Matrix6d Dm = scaled(c, mechanical_high_frequency_mass(m, c.xF));
     sum.high_frequency_error = (Dm - Dinf).norm() / Dinf.norm();
-    sum.static_error = (mechanical_static_stiffness(m) - s.dm.static_stiffness).norm() / (c.mL * c.g * c.ell);
+    sum.static_error = (mechanical_static_stiffness(m) - s.target.static_stiffness).norm() / (c.mL * c.g * c.ell);
   }
 
   // Warnings and notes: bad fits are reported, never hidden.
@@ -934,6 +1063,11 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
                                   s.dropped.empty() && s.nonlateral.empty()
                                       ? " (modes not representable by point-mass oscillators?)"
                                       : " (too few oscillators / modes not representable)"));
+  if (sum.unrepresentable_fraction > options.warning_residual)
+    sum.warnings.push_back(format("%.3e of D(omega) (relative, at the check frequencies) is not representable by "
+                                  "point-mass lateral oscillators (moments about the force direction, modes without "
+                                  "lateral slosh mass): the model's error against D is %.3e",
+                                  sum.unrepresentable_fraction, sum.max_check_error_full));
   if (!s.dropped.empty()) {
     std::string list;
     for (int n : s.dropped) list += (list.empty() ? "" : ", ") + std::to_string(n + 1);
@@ -956,6 +1090,12 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     else
       sum.notes.push_back(msg);
   }
+  for (size_t i = 0; i < m.oscillators.size(); ++i)
+    if (m.oscillators[i].mass < 1e-6 * c.mL)
+      sum.notes.push_back(format("oscillator %zu carries %.3g m_L: a mode the mesh mixed into a lateral one (or a "
+                                 "nearly symmetric one); kept so that D is reproduced near its pole, negligible in a "
+                                 "flight model",
+                                 i + 1, m.oscillators[i].mass / c.mL));
   if (m.fixed_mass < 1e-6 * c.mL)
     sum.warnings.push_back(format("fixed mass m_0 = %.6g kg is (nearly) zero: its position and I_0 are undefined", m.fixed_mass));
   if (c.layout.empty()) sum.warnings.push_back("no lateral sloshing mode: the model is the fixed part only");
@@ -1008,6 +1148,10 @@ std::string EquivalentModelSummary::FullReport() const {
   r += format("  D_inf relative error         %.6e\n", high_frequency_error);
   r += format("  K_s error / (m_L g l)        %.6e\n", static_error);
   r += format("  Closed form, check error     %.6e (the initial guess)\n", closed_form_check_error);
+  r += format("  Not representable in D       %.6e (moments about the force direction, non-lateral poles)\n",
+              unrepresentable_fraction);
+  r += format("  Error against D (check)      %.6e all entries, %.6e lateral and pitch entries\n",
+              max_check_error_full, max_check_error_lateral_pitch);
   r += format("  Closed-form height check     %.6e l (mass height from b_n vs hinge from w_n minus L_n)\n",
               max_height_consistency);
   for (size_t i = 0; i < frequency_cells.size(); ++i)

@@ -10,11 +10,20 @@
 // THE MODELS. Fixed part: mass m_0 rigidly attached at x_0 with inertia I_0 about x_0. Oscillators:
 // a point mass m_n at x_n (its rest position) that moves relative to the tank along one lateral
 // unit direction e (a one-direction oscillator, "x" or "y": non-axisymmetric tanks) or in the whole
-// plane normal to up (an isotropic two-direction oscillator, "xy": the degenerate cos/sin pair of a
-// tank of revolution, Dodge's spherical pendulum), and is rigid with the tank in the other
-// directions. Spring-mass: spring k_n, mass at height h_n. Pendulum: massless rod of length L_n
-// hinged at x_H, mass at x_n = x_H - L_n up. All the masses add up to m_L and their first moment to
-// m_L x_F (the mechanical model has the liquid's mass and static cg): m_0 and x_0 are not free.
+// plane normal to up (a two-direction oscillator, "xy": the degenerate cos/sin pair of a tank of
+// revolution, Dodge's spherical pendulum; one frequency per direction, lateral_x and lateral_y, so
+// a pair split by the mesh keeps both frequencies exact: a mass on two springs, or a pendulum on a
+// gimbal whose swing axes sit at L_x and L_y above the mass), and is rigid with the tank in the
+// other directions. Spring-mass: spring k_n, mass at height h_n. Pendulum: massless rod of length
+// L_n hinged at x_H, mass at x_n = x_H - L_n up. All the masses add up to m_L and their first moment
+// to m_L x_F (the mechanical model has the liquid's mass and static cg): m_0 and x_0 are not free.
+//
+// WHAT IS FITTED. Point-mass lateral oscillators cannot carry a moment about their own force
+// direction (roll for a force along x), nor a pole without lateral slosh mass (a yaw-only mode of a
+// box); a pair has one mass and one height. The fit's target D_rep is D with those parts removed
+// (exactly zero where symmetry or the closed forms apply; 1e-7..1e-5 of D on an unstructured mesh
+// of a tank of revolution), so the exact modal values are its optimum when every lateral mode has
+// an oscillator; the summary reports how far D_rep is from D and the model's error against D.
 //
 // DERIVATION OF D_mech (r = x - P for the moment point P, T(r) = [I, -[r x]] the 3 x 6 map from u''
 // to the acceleration of the body point r, v_e = T(r)^T e = (e, r x e), q_e = (0, e x up)).
@@ -86,6 +95,11 @@ struct EquivalentOscillator {
   double lateral_offset = 0.0;     // along up x axis from the line through x_F (one-direction only) [m]
   Eigen::Vector3d mass_position = Eigen::Vector3d::Zero();   // body frame [m]
   Eigen::Vector3d hinge_position = Eigen::Vector3d::Zero();  // body frame [m]
+  // "xy": the motion along lateral_y of the model, with its own frequency (a mesh splits the pair
+  // slightly: one mass on two springs, or a pendulum on a gimbal whose swing axes sit at two heights);
+  // one-direction oscillators: copies of omega, stiffness, length, hinge_height, hinge_position.
+  double omega_y = 0.0, stiffness_y = 0.0, length_y = 0.0, hinge_height_y = 0.0;
+  Eigen::Vector3d hinge_position_y = Eigen::Vector3d::Zero();
 };
 
 struct EquivalentModel {
@@ -127,11 +141,18 @@ struct EquivalentModelOptions {
 
   // --- Which oscillators.
   int num_oscillators = -1;              // kept in ascending frequency; -1: every lateral mode/pair [-1]
-  double min_slosh_mass_fraction = 1e-6; // a mode is lateral when |c_alpha|^2/mu >= this * m_L [1e-6]
+  double min_slosh_mass_fraction = 1e-9; // a mode is lateral when |c_alpha|^2/mu >= this * m_L [1e-9]:
+                                         // on a mesh, modes close to a lateral one (the (4,1) of a
+                                         // cylinder near its (1,2)) mix in 1e-8 of it, which D shows
+                                         // near their poles
   bool merge_degenerate_pairs = true;    // one "xy" oscillator per isotropic pair (Dodge) [true]; false:
                                          // one-direction oscillators (also exact; m_0 is then smaller)
-  double degenerate_tolerance = 1e-3;    // relative omega gap of a pair (matches the modal solver's
-                                         // axisymmetric_cluster_tolerance) [1e-3]
+  double degenerate_tolerance = 1e-3;    // largest relative omega gap of a pair (matches the modal
+                                         // solver's axisymmetric_cluster_tolerance) [1e-3]; a merged
+                                         // pair keeps one omega per direction and one mass at one
+                                         // height, so its members must also agree in slosh mass and
+                                         // height to 1e-6 (relative, and of l) and move along
+                                         // lateral_x and lateral_y to 1e-4 rad
   std::optional<Eigen::Vector3d> bottom; // lowest wetted point (body frame), for heights above bottom
 
   // --- Frequency band and weights.
@@ -146,7 +167,8 @@ struct EquivalentModelOptions {
   // (l: radius of gyration of I_l about x_F, else 1/lambda_1), times the pole weight
   // min(1, min_n |omega_n^2 - omega^2| / omega_n^2) over the significant poles of D: the pole terms
   // of both sides stay bounded and the residual near a pole measures the residue.
-  int check_points = 50;                 // off-grid frequencies of the post-fit check [50]
+  int check_points = 50;                 // off-grid frequencies of the post-fit check, each at least
+                                         // 0.2 % from every pole of D [50]
 
   // --- Solver.
   bool fit = true;                       // false: return the closed-form model (no Ceres) [true]
@@ -196,10 +218,17 @@ struct EquivalentModelSummary {
   bool converged = false;
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;  // Ceres cost (1/2 sum r^2)
-  double relative_residual = 0.0;   // sqrt(sum |r|^2 / sum |r_D|^2) on the fit grid (r_D: the same weights applied to D)
-  double max_grid_error = 0.0;      // max over the grid of |S (D_mech - D) S|_F / |S D S|_F
+  // The fit's target is D_rep, the part of D point-mass lateral oscillators can carry (lateral modes
+  // without their moment about the force direction; no poles of modes without lateral slosh mass).
+  double relative_residual = 0.0;   // sqrt(sum |r|^2 / sum |r_D|^2) on the fit grid (r_D: the same weights applied to D_rep)
+  double max_grid_error = 0.0;      // max over the grid of |S (D_mech - D_rep) S|_F / |S D_rep S|_F
   double max_check_error = 0.0;     // the same at check_points off-grid frequencies
   double closed_form_check_error = 0.0;  // the same for the closed-form model (the initial guess)
+  double unrepresentable_fraction = 0.0;  // max at the check frequencies of |S (D - D_rep) S|_F / |S D S|_F
+  double max_check_error_full = 0.0;      // max at the check frequencies of |S (D_mech - D) S|_F / |S D S|_F
+  double max_check_error_lateral_pitch = 0.0;  // the same on the lateral and pitch entries (frame lateral_x,
+                                               // lateral_y, up): D_xx, D_yy, D_x,theta_y, D_y,theta_x,
+                                               // D_theta_x theta_x, D_theta_y theta_y
   bool fixed_frequencies = false;   // options.fix_frequencies
   double high_frequency_error = 0.0;  // |S (D_mech,inf - D_inf) S|_F / |S D_inf S|_F
   double static_error = 0.0;        // |K_mech - K_s| / (m_L g l)

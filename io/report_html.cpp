@@ -1247,7 +1247,10 @@ std::string equivalent_tables(const json& m, const std::string& type) {
     add_row(fr, "iterations", at(fit, "iterations"));
     add_row(fr, "relative residual", at(fit, "relative_residual"));
     add_row(fr, "max error on the fit grid", at(fit, "max_grid_error"));
-    add_row(fr, "max error at check frequencies", at(fit, "max_check_error"));
+    add_row(fr, "max error at check frequencies (representable part of D)", at(fit, "max_check_error"));
+    add_row(fr, "part of D not representable by point masses", at(fit, "unrepresentable_fraction"));
+    add_row(fr, "max error against D, all entries", at(fit, "max_check_error_full"));
+    add_row(fr, "max error against D, lateral and pitch entries", at(fit, "max_check_error_lateral_pitch"));
     add_row(fr, "high-frequency error", at(fit, "high_frequency_error"));
     add_row(fr, "static error", at(fit, "static_error"));
     add_row(fr, "termination", at(fit, "termination"));

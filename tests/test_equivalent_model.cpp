@@ -202,15 +202,16 @@ Lagrangian mechanical_lagrangian(const EquivalentModel& m) {
   struct Dof {
     int osc;
     Eigen::Vector3d e;
+    double stiffness, length;
   };
   std::vector<Dof> dofs;
   for (size_t i = 0; i < m.oscillators.size(); ++i) {
     const auto& o = m.oscillators[i];
     if (o.direction == "xy") {
-      dofs.push_back({static_cast<int>(i), m.lateral_x});
-      dofs.push_back({static_cast<int>(i), m.lateral_y});
+      dofs.push_back({static_cast<int>(i), m.lateral_x, o.stiffness, o.length});
+      dofs.push_back({static_cast<int>(i), m.lateral_y, o.stiffness_y, o.length_y});
     } else {
-      dofs.push_back({static_cast<int>(i), o.axis});
+      dofs.push_back({static_cast<int>(i), o.axis, o.stiffness, o.length});
     }
   }
   const int n = 6 + static_cast<int>(dofs.size());
@@ -219,17 +220,14 @@ Lagrangian mechanical_lagrangian(const EquivalentModel& m) {
   auto mass_position = [&](int i, const Eigen::VectorXd& q) {
     const auto& o = m.oscillators[i];
     Eigen::Vector3d rel = Eigen::Vector3d::Zero();
-    double s2 = 0.0;
+    double lift = 0.0;  // pendulum on a gimbal: each swing s about its own axis, L above the mass
     for (size_t d = 0; d < dofs.size(); ++d)
       if (dofs[d].osc == i) {
         rel += q(6 + d) * dofs[d].e;
-        s2 += q(6 + d) * q(6 + d);
+        lift += dofs[d].length - std::sqrt(dofs[d].length * dofs[d].length - q(6 + d) * q(6 + d));
       }
-    Eigen::Vector3d body;
-    if (m.type == EquivalentModelType::kSpringMass)
-      body = o.mass_position + rel;
-    else
-      body = o.hinge_position + rel - std::sqrt(o.length * o.length - s2) * m.up;
+    Eigen::Vector3d body = o.mass_position + rel;
+    if (m.type == EquivalentModelType::kPendulum) body += lift * m.up;
     return Eigen::Vector3d(P + q.head<3>() + rotation(q.segment<3>(3)) * (body - P));
   };
   auto fixed_position = [&](const Eigen::VectorXd& q) {
@@ -241,7 +239,7 @@ Lagrangian mechanical_lagrangian(const EquivalentModel& m) {
       V += m.oscillators[i].mass * m.g * m.up.dot(mass_position(static_cast<int>(i), q));
       if (m.type == EquivalentModelType::kSpringMass)
         for (size_t d = 0; d < dofs.size(); ++d)
-          if (dofs[d].osc == static_cast<int>(i)) V += 0.5 * m.oscillators[i].stiffness * q(6 + d) * q(6 + d);
+          if (dofs[d].osc == static_cast<int>(i)) V += 0.5 * dofs[d].stiffness * q(6 + d) * q(6 + d);
     }
     return V;
   };
@@ -315,12 +313,24 @@ EquivalentModel hand_model(EquivalentModelType type) {
     o.lateral_offset = off;
     o.mass_position = m.liquid_cg + h * m.up + off * m.up.cross(axis);
     o.hinge_position = o.mass_position + o.length * m.up;
+    o.omega_y = omega;
+    o.stiffness_y = o.stiffness;
+    o.length_y = o.length;
+    o.hinge_height_y = o.hinge_height;
+    o.hinge_position_y = o.hinge_position;
     m.oscillators.push_back(o);
   };
   const Eigen::Vector3d e = (std::cos(0.5) * m.lateral_x + std::sin(0.5) * m.lateral_y);
   add("xy", m.lateral_x, 300.0, 3.5, -0.2, 0.0);
   add("x", e, 120.0, 5.0, 0.1, 0.15);
   add("y", m.up.cross(e), 40.0, 7.0, 0.25, -0.1);
+  // A pair split in frequency (as a mesh splits one): lateral_y swings at its own omega.
+  EquivalentOscillator& pair = m.oscillators.front();
+  pair.omega_y = 3.7;
+  pair.stiffness_y = pair.mass * pair.omega_y * pair.omega_y;
+  pair.length_y = kG / (pair.omega_y * pair.omega_y);
+  pair.hinge_height_y = pair.mass_height + pair.length_y;
+  pair.hinge_position_y = pair.mass_position + pair.length_y * m.up;
   m.fixed_mass = 800.0;
   m.fixed_position = m.liquid_cg + Eigen::Vector3d(0.02, -0.03, -0.1);
   m.fixed_inertia << 150, 5, -3, 5, 140, 2, -3, 2, 60;
@@ -491,7 +501,7 @@ TEST(EquivalentModel, HeldFrequenciesStayAtTheSloshingFrequencies) {
   const EquivalentModelFit fit = fit_equivalent_model(r, o);
   EXPECT_DOUBLE_EQ(fit.model.oscillators[0].omega, r.omega(0));
   EXPECT_TRUE(fit.summary.parameter_table[1].held);
-  EXPECT_EQ(fit.summary.parameters, 9);
+  EXPECT_EQ(fit.summary.parameters, 10);
   EXPECT_FALSE(fit.summary.warnings.empty());
   EXPECT_NE(fit.summary.FullReport().find("[held]"), std::string::npos);
   std::printf("held omega_1 = %.12f, residual %.3e, check %.3e\n", fit.model.oscillators[0].omega,
@@ -560,7 +570,7 @@ TEST(EquivalentModel, JsonAndCsvExports) {
   EXPECT_EQ(j["pendulum"]["oscillators"][0]["modes"], nlohmann::json::array({1, 2}));
   EXPECT_EQ(j["spring_mass"]["units"]["stiffness"], "N/m");
   EXPECT_LT(j["spring_mass"]["fit"]["relative_residual"].get<double>(), 1e-10);
-  EXPECT_EQ(j["spring_mass"]["fit"]["parameters"].size(), 15u);
+  EXPECT_EQ(j["spring_mass"]["fit"]["parameters"].size(), 18u);
   EXPECT_TRUE(j["spring_mass"]["fit"]["warnings"].empty());
 
   const std::string csv = equivalent_model_csv(spring.model);
