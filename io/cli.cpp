@@ -20,6 +20,7 @@
 #include "fem/liquid_mesh.hpp"
 #include "io/output_files.hpp"
 #include "io/pipeline.hpp"
+#include "io/progress.hpp"
 #include "io/results_json.hpp"
 #include "io/tank_file.hpp"
 #include "io/report_html.hpp"
@@ -136,16 +137,6 @@ std::string output_directory(const CommandLine& cl, const std::string& tank_file
   return (std::filesystem::path("out") / std::filesystem::path(tank_file).stem()).string();
 }
 
-// Progress lines go to stderr only when it is a terminal and --quiet is not given.
-std::function<void(const std::string&)> progress_reporter(bool quiet) {
-  if (quiet || !::isatty(STDERR_FILENO)) return {};
-  const auto start = std::chrono::steady_clock::now();
-  return [start](const std::string& message) {
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "[%7.2f s] %s\n", t, message.c_str());
-  };
-}
-
 TankAnalysis load_tank(const CommandLine& cl) {
   if (cl.positional.size() != 1) throw InputError("command line: " + cl.command + " expects one TANK.yaml argument");
   TankAnalysis a;
@@ -154,29 +145,35 @@ TankAnalysis load_tank(const CommandLine& cl) {
   return a;
 }
 
-void finish(const CommandLine& cl, OutputDirectory& out, nlohmann::json& results, const TankAnalysis& a,
-            const std::string& what) {
+// The last part of every run's progress: the output files.
+constexpr double kWritingStart = 0.95;
+
+void finish(const CommandLine& cl, ProgressDisplay& display, OutputDirectory& out, nlohmann::json& results,
+            const TankAnalysis& a, const std::string& what) {
   nlohmann::json timings;
   for (const auto& [stage, seconds] : a.timings) timings[stage] = seconds;
   results["timings"] = timings;
   out.write("results.json", results.dump(2) + "\n");
   out.commit();
+  display.finish();
   if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
 }
 
-// mesh + FE + modes (when there is a free surface) + coupling stage, shared by analyze and simulate.
-TankAnalysis analyse_tank(const CommandLine& cl, const ProgressFunction& progress, int retained_modes) {
+// mesh + FE + modes (when there is a free surface) + coupling stage, shared by analyze and simulate;
+// their progress covers [0, end] of the run, split by their typical share of the time.
+TankAnalysis analyse_tank(const CommandLine& cl, ProgressDisplay& display, int retained_modes, double end) {
   TankAnalysis a = load_tank(cl);
-  run_mesh_stage(a, progress);
-  run_fe_stage(a, progress);
-  if (a.has_free_surface) run_modes_stage(a, progress);
-  run_coupling_stage(a, progress, retained_modes);
+  run_mesh_stage(a, display.span(0, 0.3 * end));
+  run_fe_stage(a, display.span(0.3 * end, 0.4 * end));
+  if (a.has_free_surface) run_modes_stage(a, display.span(0.4 * end, 0.6 * end));
+  run_coupling_stage(a, display.span(0.6 * end, end), retained_modes);
   return a;
 }
 
 int run_analyze(const CommandLine& cl) {
-  const auto progress = progress_reporter(cl.quiet);
-  TankAnalysis a = analyse_tank(cl, progress, 0);
+  ProgressDisplay display(progress_style(cl.quiet));
+  TankAnalysis a = analyse_tank(cl, display, 0, kWritingStart);
+  display.update("writing output files", kWritingStart);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
@@ -201,23 +198,25 @@ int run_analyze(const CommandLine& cl) {
                                             : ReportGeometry{}));
   if (a.spring_mass) out.write("equivalent_spring_mass.csv", equivalent_model_csv(a.spring_mass->model));
   if (a.pendulum) out.write("equivalent_pendulum.csv", equivalent_model_csv(a.pendulum->model));
+  finish(cl, display, out, results, a,
+         "I_l / frozen inertia " + std::to_string(a.stokes_zhukovsky.inertia_ratio()) + ", reduced model N = " +
+             std::to_string(a.reduced.num_modes));
+  // After the bar's last line, which a warning would otherwise split.
   for (const auto* fit : {&a.spring_mass, &a.pendulum})
     if (*fit && !cl.quiet)
       for (const auto& warning : (*fit)->summary.warnings) std::cerr << "warning: equivalent model: " << warning << "\n";
-  finish(cl, out, results, a,
-         "I_l / frozen inertia " + std::to_string(a.stokes_zhukovsky.inertia_ratio()) + ", reduced model N = " +
-             std::to_string(a.reduced.num_modes));
   return 0;
 }
 
 int run_simulate(const CommandLine& cl) {
-  const auto progress = progress_reporter(cl.quiet);
+  ProgressDisplay display(progress_style(cl.quiet));
   if (cl.positional.size() != 1) throw InputError("command line: simulate expects one TANK.yaml argument");
   const SimulationSpec spec = read_simulation_spec(cl.positional[0]);
   if (!(spec.time_step > 0) || !(spec.end_time > 0))
     throw InputError(cl.positional[0] + ": simulation: time_step and end_time are required (expected a map "
                      "{time_step: dt, end_time: T})");
-  TankAnalysis a = analyse_tank(cl, progress, spec.modes);
+  constexpr double kIntegrationStart = 0.6;
+  TankAnalysis a = analyse_tank(cl, display, spec.modes, kIntegrationStart);
   if (!a.problem.body)
     throw InputError(cl.positional[0] + ": body: missing (expected a body block: simulate integrates the coupled "
                      "tank + liquid motion)");
@@ -227,9 +226,11 @@ int run_simulate(const CommandLine& cl) {
   options.time_step = spec.time_step;
   options.end_time = spec.end_time;
   options.output_every = spec.output_every;
-  if (progress) progress("integrating " + std::to_string(int(std::ceil(spec.end_time / spec.time_step))) + " steps");
+  display.update("integrating " + std::to_string(int(std::ceil(spec.end_time / spec.time_step))) + " steps",
+                 kIntegrationStart);
   TimeIntegrationSummary summary;
   const TimeHistory history = integrate_reduced_model(a.reduced, spec.excitations, options, &summary);
+  display.update("writing output files", kWritingStart);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   out.write("time_history.csv", time_history_csv(history));
   nlohmann::json results = results_header(a.problem);
@@ -240,7 +241,7 @@ int run_simulate(const CommandLine& cl) {
                            {"excitations", spec.excitations.size()}, {"steps", summary.steps},
                            {"gravity_stiffness", spec.gravity_stiffness}, {"csv", "time_history.csv"},
                            {"report", summary.full_report()}};
-  finish(cl, out, results, a, std::to_string(summary.steps) + " steps");
+  finish(cl, display, out, results, a, std::to_string(summary.steps) + " steps");
   return 0;
 }
 
@@ -263,13 +264,16 @@ int run_sweep_command(const CommandLine& cl) {
     }
   }
   options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  options.progress = !cl.quiet && ::isatty(STDERR_FILENO);
+  ProgressDisplay display(progress_style(cl.quiet));
+  options.progress = display.span(0, kWritingStart);
   const SweepTable table = run_sweep(a.problem, options);
+  display.update("writing output files", kWritingStart);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   out.write("sweep.csv", sweep_csv(table));
   out.write("sweep_report.html", sweep_report_html(table, a.problem, options));
   out.write("sweep.json", sweep_json(table, a.problem, options).dump(2) + "\n");
   out.commit();
+  display.finish();
   if (!cl.quiet) std::cerr << "sloshfem sweep: " << table.rows.size() << " fill levels -> " << out.directory() << "\n";
   return 0;
 }
@@ -285,32 +289,34 @@ int run_validate(const CommandLine& cl) {
 }
 
 int run_mesh(const CommandLine& cl) {
-  const auto progress = progress_reporter(cl.quiet);
+  ProgressDisplay display(progress_style(cl.quiet));
   TankAnalysis a = load_tank(cl);
-  run_mesh_stage(a, progress);
+  run_mesh_stage(a, display.span(0, kWritingStart));
+  display.update("writing output files", kWritingStart);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
   add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
-  finish(cl, out, results, a,
+  finish(cl, display, out, results, a,
          std::to_string(a.mesh_summary.tetrahedra) + " tetrahedra, min dihedral " +
              std::to_string(a.mesh_summary.min_dihedral_deg) + " deg");
   return 0;
 }
 
 int run_modes(const CommandLine& cl) {
-  const auto progress = progress_reporter(cl.quiet);
+  ProgressDisplay display(progress_style(cl.quiet));
   TankAnalysis a = load_tank(cl);
-  run_mesh_stage(a, progress);
-  run_fe_stage(a, progress);
-  run_modes_stage(a, progress);
+  run_mesh_stage(a, display.span(0, 0.45));
+  run_fe_stage(a, display.span(0.45, 0.6));
+  run_modes_stage(a, display.span(0.6, kWritingStart));
+  display.update("writing output files", kWritingStart);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   out.write("modes.vtu", mesh_to_vtu(a.mesh, mode_fields(a)));
   nlohmann::json results = results_header(a.problem);
   add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
   add_modes_block(results, a);
-  finish(cl, out, results, a,
+  finish(cl, display, out, results, a,
          std::to_string(a.quantities.lambda.size()) + " modes, first " +
              std::to_string(a.quantities.frequency_hz[0]) + " Hz");
   return 0;

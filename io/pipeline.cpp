@@ -14,8 +14,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void report(const ProgressFunction& progress, const std::string& message) {
-  if (progress) progress(message);
+void report(const ProgressFunction& progress, const std::string& stage, double fraction) {
+  if (progress) progress(stage, fraction);
+}
+
+// Share of the meshing time already spent when the mesher announces a step: Mesh_3 dominates.
+double meshing_fraction(const std::string& message) {
+  if (message.rfind("clipping", 0) == 0) return 0.1;
+  if (message.rfind("meshing the liquid volume", 0) == 0) return 0.2;
+  if (message.rfind("tagging", 0) == 0) return 0.9;
+  return 0.0;
 }
 
 }  // namespace
@@ -47,14 +55,17 @@ void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
   MeshingOptions options;
   options.size = a.problem.mesh.size;
-  options.progress = progress;
+  if (progress)
+    options.progress = [&progress](const std::string& message) {
+      progress("meshing: " + message, meshing_fraction(message));
+    };
   a.mesh = mesh_liquid(*a.geometry, a.plane, a.has_free_surface, options, a.mesh_summary);
   a.timings["mesh"] = a.mesh_summary.seconds;
 }
 
 void run_fe_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
-  report(progress, "building the P" + std::to_string(a.problem.mesh.order) + " space and assembling");
+  report(progress, "assembly (P" + std::to_string(a.problem.mesh.order) + " space)", 0.0);
   const bool curved = a.problem.mesh.order == 2 && a.problem.mesh.curved;
   a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
   a.A = stiffness_matrix(a.space);
@@ -68,8 +79,10 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
     throw InputError(a.problem.source_file + ": fill: the cavity is completely filled, it has no sloshing modes "
                      "(expected a fill below the top of the tank)");
   const auto start = std::chrono::steady_clock::now();
-  report(progress, "solving for " + std::to_string(a.problem.modes) + " sloshing modes (" +
-                       std::to_string(a.space.surface_nodes.size()) + " free-surface dofs)");
+  report(progress,
+         "factorisation and eigen-solve (" + std::to_string(a.problem.modes) + " sloshing modes, " +
+             std::to_string(a.space.surface_nodes.size()) + " free-surface dofs)",
+         0.0);
   SloshModeOptions options;
   options.count = a.problem.modes;
   options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
@@ -86,8 +99,9 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
 
 void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   const auto start = std::chrono::steady_clock::now();
-  report(progress, "solving the Stokes-Zhukovsky problems (alpha, beta)");
+  report(progress, "factorisation (Neumann problem)", 0.0);
   const NeumannSolver solver(a.space, a.A);
+  report(progress, "Stokes-Zhukovsky solves (alpha, beta)", 0.2);
   const Eigen::Vector3d xi = default_reference_point(a.space, a.problem.body);
   const double g = a.problem.gravity.norm();
   a.stokes_zhukovsky = compute_stokes_zhukovsky(a.space, a.A, solver, a.problem.density, xi, a.plane.up);
@@ -105,7 +119,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
     N = std::min(retained_modes, available);
     a.truncation_note = "N set on the command line / simulation block";
   } else if (available > 0 && a.problem.body) {
-    report(progress, "truncation study");
+    report(progress, "reduced model: truncation study", 0.5);
     N = choose_num_modes(a.coupling, {}, &a.truncation);
     a.truncation_note = a.truncation.converged
                             ? "smallest N whose first coupled frequencies change by < 1e-6 when N doubles"
@@ -114,6 +128,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
     a.truncation_note = available == 0 ? "no free surface: no sloshing modes"
                                        : "no body: the coupled problem is not posed, all computed modes kept";
   }
+  report(progress, "reduced model and coupled modes", 0.6);
   a.reduced = build_reduced_model(a.coupling, N, true);
   if (a.problem.body) {
     a.coupled_modes = compute_coupled_modes(a.reduced);
@@ -123,7 +138,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   if (N > 0) {
     a.dynamic_mass = dynamic_mass_model(a.reduced);
     a.state_space = build_state_space(*a.dynamic_mass);
-    report(progress, "fitting the equivalent mechanical models (Ceres)");
+    report(progress, "equivalent-model fits (Ceres)", 0.75);
     EquivalentModelOptions options;
     // Heights above the bottom are measured from the lowest wetted point below the liquid cg.
     const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;

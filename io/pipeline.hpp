@@ -2,7 +2,6 @@
 // FE space and operators -> sloshing modes (DESIGN.md section 4, data flow).
 #pragma once
 #include <Eigen/SparseCore>
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -11,6 +10,7 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "fem/tank.hpp"
+#include "io/progress.hpp"
 #include "coupling/coupled_modes.hpp"
 #include "coupling/dynamic_mass.hpp"
 #include "coupling/equivalent_model.hpp"
@@ -22,8 +22,6 @@
 #include "modal/sloshing_modes.hpp"
 
 namespace sloshfem {
-
-using ProgressFunction = std::function<void(const std::string&)>;
 
 // State of one tank analysis; each stage fills its part and records its wall time.
 struct TankAnalysis {
@@ -53,6 +51,8 @@ struct TankAnalysis {
   std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
   std::map<std::string, double> timings;  // stage -> seconds
 };
+
+// Each stage reports its sub-stages to `progress` (may be empty) with fractions of its own work.
 
 // Geometry, free-surface plane and liquid mesh of a parsed tank problem.
 void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);

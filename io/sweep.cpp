@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -54,8 +55,40 @@ SweepTable empty_table(const SweepOptions& options) {
   return t;
 }
 
+// Equivalent-model oscillator of one level with the shape that identifies it across levels.
+struct LevelOscillator {
+  std::string shape;  // see oscillator_shape
+  std::vector<double> values;  // frequency, slosh mass, its height, pendulum length, hinge height
+};
+
+// What one fill level contributes to its row: the columns before, at and after the oscillators.
+struct LevelResult {
+  std::vector<double> head, tail;
+  std::vector<LevelOscillator> oscillators;  // ascending frequency
+};
+
+// Shape key of each oscillator, equal for the same mode family at every fill level. Tanks of
+// revolution: azimuthal number and nodal circles of its first mode (the cos/sin partners of a pair
+// that the fit did not merge share it). Other tanks: the direction of motion and the rank among the
+// oscillators of that direction; within one symmetry class frequencies do not cross, so the rank
+// follows the mode as the fill changes, whereas the rank among all oscillators does not.
+std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const SloshModes& modes) {
+  std::vector<std::string> shapes;
+  std::map<std::string, int> rank;
+  for (const EquivalentOscillator& o : model.oscillators) {
+    if (modes.azimuthal) {
+      const int n = o.modes.front();
+      shapes.push_back("m=" + std::to_string(modes.azimuthal->m(n)) + ",circles=" +
+                       std::to_string(modes.azimuthal->radial_index(n)));
+    } else {
+      shapes.push_back(o.direction + "#" + std::to_string(rank[o.direction]++));
+    }
+  }
+  return shapes;
+}
+
 // One level of the sweep; `mesh_lock` serialises CGAL (its default random generator is shared).
-std::vector<double> run_level(const TankProblem& base, const SweepOptions& options, double fill, std::mutex& mesh_lock) {
+LevelResult run_level(const TankProblem& base, const SweepOptions& options, double fill, std::mutex& mesh_lock) {
   TankAnalysis a;
   a.problem = base;
   a.problem.fill = {options.by_fraction, fill};
@@ -66,51 +99,76 @@ std::vector<double> run_level(const TankProblem& base, const SweepOptions& optio
   run_fe_stage(a, {});
   if (a.has_free_surface) run_modes_stage(a, {});
   run_coupling_stage(a, {});
-  std::vector<double> row;
-  row.push_back(fill);
-  row.push_back(a.plane.offset - a.geometry->support_min(a.plane.up));
-  row.push_back(a.stokes_zhukovsky.liquid_mass);
+  LevelResult level;
+  level.head = {fill, a.plane.offset - a.geometry->support_min(a.plane.up), a.stokes_zhukovsky.liquid_mass};
   const double bottom = a.geometry->support_min(a.plane.up);
   const double cg_height = a.plane.up.dot(a.stokes_zhukovsky.frozen_cg) - bottom;
-  for (int k = 0; k < kOscillators; ++k) {
-    const bool present = a.spring_mass && k < int(a.spring_mass->model.oscillators.size());
-    if (!present) {
-      row.insert(row.end(), 5, kNaN);
-      continue;
-    }
-    const EquivalentOscillator& s = a.spring_mass->model.oscillators[k];
-    const EquivalentOscillator& p = a.pendulum->model.oscillators[k];
-    row.push_back(s.omega / (2 * M_PI));
-    row.push_back(s.mass);
-    row.push_back(cg_height + s.mass_height);
-    row.push_back(p.length);
-    row.push_back(cg_height + p.hinge_height);
-  }
   if (a.spring_mass) {
+    const auto shapes = oscillator_shapes(a.spring_mass->model, a.modes);
+    for (std::size_t k = 0; k < a.spring_mass->model.oscillators.size(); ++k) {
+      const EquivalentOscillator& s = a.spring_mass->model.oscillators[k];
+      const EquivalentOscillator& p = a.pendulum->model.oscillators[k];
+      level.oscillators.push_back({shapes[k],
+                                   {s.omega / (2 * M_PI), s.mass, cg_height + s.mass_height, p.length,
+                                    cg_height + p.hinge_height}});
+    }
     const EquivalentModel& m = a.spring_mass->model;
-    row.push_back(m.fixed_mass);
-    row.push_back(cg_height + m.fixed_height);
-    row.push_back(m.fixed_inertia(0, 0));
-    row.push_back(m.fixed_inertia(1, 1));
+    level.tail = {m.fixed_mass, cg_height + m.fixed_height, m.fixed_inertia(0, 0), m.fixed_inertia(1, 1)};
   } else {
-    row.insert(row.end(), 4, kNaN);
+    level.tail.assign(4, kNaN);
   }
   const auto& I = a.stokes_zhukovsky.liquid_inertia;
-  row.push_back(I(0, 0));
-  row.push_back(I(1, 1));
-  row.push_back(I(2, 2));
-  row.push_back(a.stokes_zhukovsky.frozen_inertia(0, 0));
+  level.tail.insert(level.tail.end(), {I(0, 0), I(1, 1), I(2, 2), a.stokes_zhukovsky.frozen_inertia(0, 0)});
+  return level;
+}
+
+// The table row of a level: its oscillators in the columns given by `columns` (-1: NaN), then
+// the extra-gravity frequencies of mode 1.
+std::vector<double> table_row(const LevelResult& level, const std::vector<int>& columns, const TankProblem& base,
+                              const SweepOptions& options) {
+  std::vector<double> row = level.head;
+  for (int index : columns) {
+    if (index < 0)
+      row.insert(row.end(), 5, kNaN);
+    else
+      row.insert(row.end(), level.oscillators[index].values.begin(), level.oscillators[index].values.end());
+  }
+  row.insert(row.end(), level.tail.begin(), level.tail.end());
   // omega^2 = g lambda with lambda purely geometric: frequencies scale as sqrt(g), masses,
   // heights and lengths L = g / omega^2 do not.
-  const double g0 = base.gravity.norm();
-  const double f1 = a.spring_mass && !a.spring_mass->model.oscillators.empty()
-                        ? a.spring_mass->model.oscillators[0].omega / (2 * M_PI)
-                        : kNaN;
-  for (double g : options.gravity_levels) row.push_back(f1 * std::sqrt(g / g0));
+  const double f1 = row[level.head.size()];
+  for (double g : options.gravity_levels) row.push_back(f1 * std::sqrt(g / base.gravity.norm()));
   return row;
 }
 
+void report_levels(const SweepOptions& options, std::size_t done) {
+  const std::size_t total = options.fills.size();
+  options.progress("sweep: " + std::to_string(done) + " of " + std::to_string(total) + " fill levels done",
+                   total ? double(done) / double(total) : 1.0);
+}
+
 }  // namespace
+
+std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::vector<std::string>>& shapes,
+                                                         int columns) {
+  std::vector<std::string> column_shapes;
+  for (const auto& level : shapes) {
+    for (const std::string& shape : level)
+      if (int(column_shapes.size()) < columns &&
+          std::find(column_shapes.begin(), column_shapes.end(), shape) == column_shapes.end())
+        column_shapes.push_back(shape);
+    if (!column_shapes.empty()) break;
+  }
+  std::vector<std::vector<int>> matched;
+  for (const auto& level : shapes) {
+    matched.emplace_back(columns, -1);
+    for (std::size_t c = 0; c < column_shapes.size(); ++c) {
+      const auto at = std::find(level.begin(), level.end(), column_shapes[c]);  // the first of a split pair
+      if (at != level.end()) matched.back()[c] = int(at - level.begin());
+    }
+  }
+  return matched;
+}
 
 std::vector<double> parse_fill_range(const std::string& text) {
   const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
@@ -128,26 +186,46 @@ std::vector<double> parse_fill_range(const std::string& text) {
 
 SweepTable run_sweep(const TankProblem& base, const SweepOptions& options) {
   SweepTable table = empty_table(options);
-  table.rows.resize(options.fills.size());
-  std::mutex mesh_lock, error_lock;
-  std::atomic<std::size_t> next{0}, done{0};
+  std::vector<LevelResult> levels(options.fills.size());
+  std::mutex mesh_lock, error_lock, progress_lock;
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  if (options.progress) report_levels(options, 0);
   std::exception_ptr failure;
   auto worker = [&] {
     for (std::size_t i = next++; i < options.fills.size(); i = next++) {
       try {
-        table.rows[i] = run_level(base, options, options.fills[i], mesh_lock);
+        levels[i] = run_level(base, options, options.fills[i], mesh_lock);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_lock);
         if (!failure) failure = std::current_exception();
         next = options.fills.size();
       }
-      if (options.progress) std::fprintf(stderr, "[sweep] %zu / %zu fill levels\n", ++done, options.fills.size());
+      if (options.progress) {
+        // Under a lock so that the counts reach the display in order.
+        const std::lock_guard<std::mutex> lock(progress_lock);
+        report_levels(options, ++done);
+      }
     }
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
+  std::vector<std::vector<std::string>> shapes;
+  for (const LevelResult& level : levels) {
+    shapes.emplace_back();
+    for (const LevelOscillator& o : level.oscillators) shapes.back().push_back(o.shape);
+  }
+  const auto columns = match_oscillators_by_shape(shapes, kOscillators);
+  // The shapes of the columns, read back from the levels that have them.
+  for (int c = 0; c < kOscillators; ++c)
+    for (std::size_t i = 0; i < levels.size(); ++i)
+      if (columns[i][c] >= 0) {
+        table.mode_shapes.push_back(shapes[i][columns[i][c]]);
+        break;
+      }
+  for (std::size_t i = 0; i < levels.size(); ++i) table.rows.push_back(table_row(levels[i], columns[i], base, options));
   return table;
 }
 
@@ -164,6 +242,9 @@ std::string sweep_csv(const SweepTable& table) {
 }
 
 nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, const SweepOptions& options) {
+  nlohmann::json shapes = nlohmann::json::object();
+  for (std::size_t k = 0; k < table.mode_shapes.size(); ++k)
+    shapes["lateral_mode" + std::to_string(k + 1)] = table.mode_shapes[k];
   nlohmann::json columns = nlohmann::json::object();
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     nlohmann::json values = nlohmann::json::array();
@@ -175,8 +256,11 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
           {"by", options.by_fraction ? "fraction" : "height"},
           {"gravity", base.gravity.norm()},
           {"g_scaling", "frequencies scale as sqrt(g); masses, heights and pendulum lengths do not"},
-          {"mode_matching", "columns follow the equivalent-model oscillators: lateral modes (non-zero slosh mass) "
-                            "in ascending frequency, degenerate pairs merged; non-lateral modes never enter"},
+          {"mode_matching", "columns follow the equivalent-model oscillators (lateral modes, non-zero slosh mass, "
+                            "degenerate pairs merged) matched by shape across fill levels: azimuthal number and "
+                            "nodal circles in a tank of revolution, otherwise direction of motion and rank among "
+                            "the oscillators of that direction; columns are the first shapes of the lowest level"},
+          {"mode_shapes", shapes},
           {"columns", columns}};
 }
 
@@ -187,7 +271,8 @@ std::string sweep_report_html(const SweepTable& table, const TankProblem& base, 
           "text{font-size:11px}</style></head><body><h1>Fill-level sweep</h1>";
   html << "<p>Tank file: " << base.source_file << ". Apparent acceleration " << format(base.gravity.norm())
        << " m/s<sup>2</sup>. Frequencies scale as &radic;g; masses, heights and pendulum lengths do not depend on g."
-       << " Modes are matched by shape: the columns follow the lateral (slosh-mass carrying) modes in order.</p>";
+       << " Modes are matched by shape across fill levels (azimuthal number and nodal circles in a tank of"
+          " revolution, direction of motion otherwise), not by their rank in frequency.</p>";
   const double W = 360, H = 220, L = 60, R = 15, T = 25, B = 40;
   for (std::size_t c = 1; c < table.columns.size(); ++c) {
     std::vector<std::pair<double, double>> points;

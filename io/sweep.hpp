@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fem/tank.hpp"
+#include "io/progress.hpp"
 
 namespace sloshfem {
 
@@ -14,7 +15,7 @@ struct SweepOptions {
   bool by_fraction = true;            // fills are volume fractions (true) or heights [m]
   std::vector<double> gravity_levels;  // extra apparent accelerations [m/s^2] for the frequency table
   int threads = 2;                    // worker threads (meshing itself is serialised)
-  bool progress = false;
+  ProgressFunction progress;          // called as fill levels complete ("k of n", k / n)
 };
 
 // Parses "A:B:STEP" (inclusive, STEP > 0) into fill values; InputError naming --fill otherwise.
@@ -25,7 +26,15 @@ std::vector<double> parse_fill_range(const std::string& text);
 struct SweepTable {
   std::vector<std::string> columns, units;
   std::vector<std::vector<double>> rows;  // NaN: not defined at that level
+  std::vector<std::string> mode_shapes;   // shape key of lateral_mode1.. (see match_oscillators_by_shape)
 };
+
+// Mode matching across fill levels: shapes[i] are the shape keys of level i's oscillators (levels in
+// ascending fill, oscillators in ascending frequency). Columns are the first `columns` distinct shapes
+// of the lowest level that has any; returns, per level and column, the index of the level's first
+// oscillator of that shape, -1 when it has none.
+std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::vector<std::string>>& shapes,
+                                                         int columns);
 
 // Runs the chain (mesh, modes, Stokes-Zhukovsky, reduced model, equivalent models) at every fill.
 SweepTable run_sweep(const TankProblem& base, const SweepOptions& options);

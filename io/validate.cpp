@@ -36,7 +36,7 @@ TankAnalysis analyse(TankProblem problem, bool show_progress) {
   TankAnalysis a;
   a.problem = std::move(problem);
   ProgressFunction progress;
-  if (show_progress) progress = [](const std::string& m) { std::fprintf(stderr, "  %s\n", m.c_str()); };
+  if (show_progress) progress = [](const std::string& stage, double) { std::fprintf(stderr, "  %s\n", stage.c_str()); };
   run_mesh_stage(a, progress);
   run_fe_stage(a, progress);
   run_modes_stage(a, progress);

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs the missing Debian 12 packages (idempotent, non-interactive), then configures and
-# builds sloshfem in build/ (Release with assertions kept on).
+# builds sloshfem in build/ (Release with assertions kept on). chromium (headless, for the report
+# screenshot test) needs none of its recommends; fonts-liberation gives it the usual sans fonts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make pkg-config libeigen3-dev libsuitesparse-dev libcgal-dev libceres-dev libspectra-dev
-          libyaml-cpp-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-jsonschema)
+          libyaml-cpp-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-jsonschema
+          zlib1g-dev chromium fonts-liberation)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
