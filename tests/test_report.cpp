@@ -786,7 +786,11 @@ TEST(ReportHtml, HeadlessChromiumRendersAnAnalyzeReport) {
                                          .c_str());
   ASSERT_EQ(dom_status, 0) << read_file(dom_log);
   const std::string page = read_file(dom);
-  for (const auto& title : kSectionTitles) EXPECT_NE(page.find(title), std::string::npos) << title << " not in the DOM";
+  for (std::string title : kSectionTitles) {
+    // The serialised DOM has characters where the source has entities.
+    if (const auto at = title.find("&omega;"); at != std::string::npos) title.replace(at, 7, "\u03c9");
+    EXPECT_NE(page.find(title), std::string::npos) << title << " not in the DOM";
+  }
   EXPECT_GE(count(page, "<table"), 6u) << "inputs, liquid, mesh, modes, inertia, reduced model tables";
   EXPECT_GE(count(page, "<svg"), 3u) << "free-surface, D(omega) and profile plots";
   EXPECT_GE(count(page, "<polygon") + count(page, "<path") + count(page, "<polyline"), 50u);
