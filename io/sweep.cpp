@@ -141,6 +141,7 @@ std::vector<double> table_row(const LevelResult& level, const std::vector<int>& 
   return row;
 }
 
+// Tells options.progress that `done` of the fill levels are complete.
 void report_levels(const SweepOptions& options, std::size_t done) {
   const std::size_t total = options.fills.size();
   options.progress("sweep: " + std::to_string(done) + " of " + std::to_string(total) + " fill levels done",
