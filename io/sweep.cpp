@@ -72,11 +72,15 @@ struct LevelResult {
 // that the fit did not merge share it). Other tanks: the direction of motion and the rank among the
 // oscillators of that direction; within one symmetry class frequencies do not cross, so the rank
 // follows the mode as the fill changes, whereas the rank among all oscillators does not.
+// Oscillators below 1e-6 m_L (modes a mesh mixes into lateral ones) get no key: they never take a
+// column nor a rank.
 std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const SloshModes& modes) {
   std::vector<std::string> shapes;
   std::map<std::string, int> rank;
   for (const EquivalentOscillator& o : model.oscillators) {
-    if (modes.azimuthal) {
+    if (o.mass < 1e-6 * model.liquid_mass) {
+      shapes.emplace_back();
+    } else if (modes.azimuthal) {
       const int n = o.modes.front();
       shapes.push_back("m=" + std::to_string(modes.azimuthal->m(n)) + ",circles=" +
                        std::to_string(modes.azimuthal->radial_index(n)));
@@ -155,7 +159,7 @@ std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::
   std::vector<std::string> column_shapes;
   for (const auto& level : shapes) {
     for (const std::string& shape : level)
-      if (int(column_shapes.size()) < columns &&
+      if (!shape.empty() && int(column_shapes.size()) < columns &&
           std::find(column_shapes.begin(), column_shapes.end(), shape) == column_shapes.end())
         column_shapes.push_back(shape);
     if (!column_shapes.empty()) break;

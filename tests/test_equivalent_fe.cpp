@@ -24,7 +24,7 @@ TankAnalysis analyse(const std::string& yaml, int modes) {
   a.problem = read_tank_file(tmp.write("tank.yaml", yaml));
   a.problem.modes = modes;
   a.problem.body.reset();
-  const ProgressFunction quiet = [](const std::string&) {};
+  const ProgressFunction quiet = [](const std::string&, double) {};
   run_mesh_stage(a, quiet);
   run_fe_stage(a, quiet);
   run_modes_stage(a, quiet);

@@ -55,6 +55,17 @@ TEST(SweepModeMatching, SplitPairsAndFewerShapesThanColumns) {
   EXPECT_EQ(match_oscillators_by_shape({}, 3).size(), 0u);
 }
 
+TEST(SweepModeMatching, NegligibleOscillatorsTakeNoColumn) {
+  // A mode the mesh mixed into a lateral one (empty key, below 1e-6 m_L) sits between two real ones.
+  const std::vector<std::vector<std::string>> shapes = {
+      {"m=1,circles=0", "", "m=1,circles=1"},
+      {"m=1,circles=0", "m=1,circles=1", ""},
+  };
+  const auto columns = match_oscillators_by_shape(shapes, 3);
+  EXPECT_EQ(columns[0], (std::vector<int>{0, 2, -1}));
+  EXPECT_EQ(columns[1], (std::vector<int>{0, 1, -1}));
+}
+
 std::string binary() {
   const char* bin = std::getenv("SLOSHFEM_BIN");
   return bin ? bin : "";
@@ -117,7 +128,9 @@ TEST(SweepCapsule, NineFillFractionsGiveSmoothFirstModeCurves) {
     EXPECT_GT(mass[i], 0.0);
     EXPECT_LT(mass[i], liquid[i]);
     // Rises with the depth and with the narrowing top dome; flat (to mesh noise) in the barrel.
-    if (i > 0) EXPECT_GT(f[i], f[i - 1] * (1 - 1e-3)) << "level " << i;
+    if (i > 0) {
+      EXPECT_GT(f[i], f[i - 1] * (1 - 1e-3)) << "level " << i;
+    }
     if (fill[i] > 0.35 && fill[i] < 0.85) {
       EXPECT_NEAR(f[i], f_barrel, 5e-3 * f_barrel) << "level " << i;
       EXPECT_NEAR(mass[i], mass_barrel, 2e-2 * mass_barrel) << "level " << i;
