@@ -397,10 +397,11 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
     const double residue = (wc.head<3>().squaredNorm() + wc.tail<3>().squaredNorm() / (c.ell * c.ell)) /
                            (r.modal_mass(n) * c.mL);
     const bool lateral = s.mode_mass[n] >= opt.min_slosh_mass_fraction * c.mL;
-    if (residue >= opt.min_slosh_mass_fraction) sig_poles.push_back(r.omega(n));
+    const bool significant = residue >= opt.min_pole_residue;
+    if (significant || lateral) sig_poles.push_back(r.omega(n));
     if (lateral)
       s.lateral.push_back(n);
-    else if (residue >= opt.min_slosh_mass_fraction)
+    else if (significant)
       s.nonlateral.push_back(n);
   }
   std::sort(sig_poles.begin(), sig_poles.end());

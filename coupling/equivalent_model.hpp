@@ -145,6 +145,9 @@ struct EquivalentModelOptions {
                                          // on a mesh, modes close to a lateral one (the (4,1) of a
                                          // cylinder near its (1,2)) mix in 1e-8 of it, which D shows
                                          // near their poles
+  double min_pole_residue = 1e-6;        // a mode without lateral slosh mass is reported as not
+                                         // representable when its scaled residue |w_n|^2 / (mu m_L)
+                                         // (moments divided by l) is at least this [1e-6]
   bool merge_degenerate_pairs = true;    // one "xy" oscillator per isotropic pair (Dodge) [true]; false:
                                          // one-direction oscillators (also exact; m_0 is then smaller)
   double degenerate_tolerance = 1e-3;    // largest relative omega gap of a pair (matches the modal
