@@ -61,6 +61,7 @@ nlohmann::json equivalent_model_json(const EquivalentModelFit& fit) {
   j["total_mass"] = m.total_mass();
   j["fixed"] = {{"mass", m.fixed_mass},
                 {"mass_fraction", m.fixed_mass / m.liquid_mass},
+                {"plane_mass", {m.plane_fixed_mass.x(), m.plane_fixed_mass.y()}},
                 {"position", vec(m.fixed_position)},
                 {"height_above_cg", m.fixed_height},
                 {"height_above_bottom", opt(m.above_bottom(m.fixed_height))},

@@ -265,30 +265,40 @@ class GridResidual final : public ceres::CostFunction {
   double weight_;
 };
 
-// m_0 >= 0: penalty * max(0, sum_n m_n / m_L - 1) (zero, hence harmless, whenever m_0 > 0).
-class MassSumPenalty final : public ceres::CostFunction {
+// Positive fixed mass in each lateral plane: penalty * max(0, sum_n m_n (e_n . e)^2 / m_L - 1) for
+// e = lateral_x, lateral_y (an "xy" oscillator counts fully in both). This is what D_inf > 0 asks
+// of the translation block m_L I - sum_n m_n E_n; the 3-D m_0 = m_L - sum m_n may be negative when
+// one-direction oscillators of both directions carry more than half of m_L each (a shallow box, or
+// a pair the mesh split). Zero, hence harmless, while both plane masses are positive.
+class PlaneMassPenalty final : public ceres::CostFunction {
  public:
-  MassSumPenalty(const Context* ctx, double penalty) : ctx_(ctx), penalty_(penalty) {
-    set_num_residuals(1);
+  PlaneMassPenalty(const Context* ctx, double penalty) : ctx_(ctx), penalty_(penalty) {
+    set_num_residuals(2);
     for (const auto& lay : ctx->layout) mutable_parameter_block_sizes()->push_back(lay.size());
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    double sum = 0.0;
-    const int nb = static_cast<int>(ctx_->layout.size());
-    for (int i = 0; i < nb; ++i) sum += parameters[i][0];
-    const bool active = sum > 1.0;
-    residuals[0] = active ? penalty_ * (sum - 1.0) : 0.0;
+    const Context& c = *ctx_;
+    const int nb = static_cast<int>(c.layout.size());
+    double sum[2] = {0.0, 0.0};
+    for (int i = 0; i < nb; ++i)
+      for (int k = 0; k < 2; ++k) sum[k] += parameters[i][0] * weight(c.layout[i], k);
+    for (int k = 0; k < 2; ++k) residuals[k] = sum[k] > 1.0 ? penalty_ * (sum[k] - 1.0) : 0.0;
     if (jacobians)
       for (int i = 0; i < nb; ++i)
         if (jacobians[i]) {
-          const int size = ctx_->layout[i].size();
-          std::fill(jacobians[i], jacobians[i] + size, 0.0);
-          jacobians[i][0] = active ? penalty_ : 0.0;
+          const int size = c.layout[i].size();
+          std::fill(jacobians[i], jacobians[i] + 2 * size, 0.0);
+          for (int k = 0; k < 2; ++k) jacobians[i][k * size] = sum[k] > 1.0 ? penalty_ * weight(c.layout[i], k) : 0.0;
         }
     return true;
   }
 
  private:
+  double weight(const Layout& lay, int k) const {
+    if (lay.pair) return 1.0;
+    const double d = lay.dirs[0].dot(k == 0 ? ctx_->ex : ctx_->ey);
+    return d * d;
+  }
   const Context* ctx_;
   double penalty_;
 };
@@ -622,9 +632,15 @@ EquivalentModel build_model(const Setup& s, const ReducedModel& r, const Equival
     m.oscillators.push_back(osc);
   }
   m.fixed_mass = c.mL - msum;
+  m.plane_fixed_mass = Eigen::Vector2d::Constant(c.mL);
+  for (const auto& o : m.oscillators)
+    for (int k = 0; k < 2; ++k) {
+      const double d = o.direction == "xy" ? 1.0 : o.axis.dot(k == 0 ? c.ex : c.ey);
+      m.plane_fixed_mass(k) -= o.mass * d * d;
+    }
   m.fixed_inertia_about_cg = j0_matrix(j0.data(), c.mL * c.ell * c.ell);
   const Eigen::Vector3d p0 = -moment;  // m_0 r_0
-  if (m.fixed_mass > 1e-12 * c.mL) {
+  if (std::abs(m.fixed_mass) > 1e-12 * c.mL) {
     const Eigen::Vector3d r0 = p0 / m.fixed_mass;
     m.fixed_position = c.xF + r0;
     m.fixed_inertia =
@@ -850,7 +866,7 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     }
     if (!c.layout.empty()) {
       std::vector<double*> osc_blocks(blocks.begin(), blocks.end() - 1);
-      problem.AddResidualBlock(new MassSumPenalty(&c, 1e4), nullptr, osc_blocks);
+      problem.AddResidualBlock(new PlaneMassPenalty(&c, 1e4), nullptr, osc_blocks);
     }
     // Bounds: m_n / m_L in [min_mass_fraction, 1]; omega_n (spring-mass) or L_n = g / omega_n^2
     // (pendulum) inside the pole cell of the oscillator, the open interval between the fit
@@ -1097,8 +1113,12 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
                                  "nearly symmetric one); kept so that D is reproduced near its pole, negligible in a "
                                  "flight model",
                                  i + 1, m.oscillators[i].mass / c.mL));
-  if (m.fixed_mass < 1e-6 * c.mL)
+  if (std::abs(m.fixed_mass) < 1e-6 * c.mL)
     sum.warnings.push_back(format("fixed mass m_0 = %.6g kg is (nearly) zero: its position and I_0 are undefined", m.fixed_mass));
+  else if (m.fixed_mass < 0.0)
+    sum.notes.push_back(format("m_0 = %.6g kg < 0: one-direction oscillators of both lateral directions count in the 3-D "
+                               "mass; what moves rigidly with the tank in each lateral plane is %.6g kg (x) and %.6g kg (y)",
+                               m.fixed_mass, m.plane_fixed_mass.x(), m.plane_fixed_mass.y()));
   if (c.layout.empty()) sum.warnings.push_back("no lateral sloshing mode: the model is the fixed part only");
   if (sum.fitted && sum.jacobian_condition > 1e10)
     sum.warnings.push_back(format("Jacobian condition number %.3e: some parameters are poorly identified", sum.jacobian_condition));

@@ -114,7 +114,10 @@ struct EquivalentModel {
   Eigen::Vector3d load_point = Eigen::Vector3d::Zero();      // xi: D_mech force at it, moments about it
   bool gravity_stiffness = false;                            // K_mech carries K_tt (mirrors the reduced model)
 
-  double fixed_mass = 0.0;                                   // m_0 = m_L - sum m_n [kg]
+  double fixed_mass = 0.0;                                   // m_0 = m_L - sum m_n [kg] (negative when one-direction
+                                                             // oscillators of both directions carry most of m_L)
+  Eigen::Vector2d plane_fixed_mass = Eigen::Vector2d::Zero(); // per lateral plane (lateral_x, lateral_y): m_L minus the
+                                                             // oscillator mass moving along it, the planar (Dodge) m_0 [kg]
   Eigen::Vector3d fixed_position = Eigen::Vector3d::Zero();  // x_0 (body frame) [m]
   double fixed_height = 0.0;                                 // h_0 = up . (x_0 - x_F) [m]
   Eigen::Matrix3d fixed_inertia = Eigen::Matrix3d::Zero();   // I_0 about x_0 [kg m^2] (may be indefinite)

@@ -81,11 +81,27 @@ std::vector<EquivalentValidationRow> validate_cylinder_equivalent_models(const C
       fo.type = type;
       fo.num_oscillators = K;
       fo.bottom = Eigen::Vector3d::Zero();
+      // A pair split by the mesh is two one-direction oscillators: allow both per pair. Dodge's
+      // model is planar, so its values are compared with the x-plane of ours: the "x" or "xy"
+      // oscillator of each pair, the fixed mass of that plane (what moves rigidly in x: m_0 plus
+      // the "y" oscillators) with its height and pitch inertia.
+      fo.num_oscillators = 2 * K;
       const EquivalentModelFit fit = fit_equivalent_model(reduced, fo);
       const EquivalentModel& m = fit.model;
-      if (static_cast<int>(m.oscillators.size()) < K)
-        throw NumericalError(std::string("cylinder validation: ") + name + " gave " +
-                             std::to_string(m.oscillators.size()) + " oscillators, expected " + std::to_string(K));
+      std::vector<const EquivalentOscillator*> plane;
+      for (const auto& o : m.oscillators)
+        if (o.direction != "y" && o.mass >= 1e-6 * m.liquid_mass && static_cast<int>(plane.size()) < K) plane.push_back(&o);
+      if (static_cast<int>(plane.size()) < K)
+        throw NumericalError(std::string("cylinder validation: ") + name + " gave " + std::to_string(plane.size()) +
+                             " oscillators in the x plane, expected " + std::to_string(K));
+      double plane_fixed = m.liquid_mass, plane_moment = 0.0;
+      for (const auto* o : plane) {
+        plane_fixed -= o->mass;
+        plane_moment -= o->mass * o->mass_height;
+      }
+      const double plane_height = plane_moment / plane_fixed;
+      const double plane_pitch =
+          mechanical_high_frequency_mass(m, m.liquid_cg)(4, 4) - plane_fixed * plane_height * plane_height;
       const bool spring = type == EquivalentModelType::kSpringMass;
       auto add = [&](const std::string& q, const std::string& unit, double exact, double computed, double scale) {
         EquivalentValidationRow r;
@@ -99,7 +115,7 @@ std::vector<EquivalentValidationRow> validate_cylinder_equivalent_models(const C
         rows.push_back(r);
       };
       for (int n = 0; n < K; ++n) {
-        const auto& o = m.oscillators[n];
+        const auto& o = *plane[n];
         const std::string id = std::to_string(n + 1);
         add("omega_" + id, "rad/s", w[n], o.omega, w[0]);
         add("m_" + id + "/m_L", "-", mf[n], o.mass / m.liquid_mass, 1e-12);
@@ -113,10 +129,10 @@ std::vector<EquivalentValidationRow> validate_cylinder_equivalent_models(const C
           add("hinge_" + id + " above bottom", "m", hn[n] + Ln[n] + 0.5 * h, m.above_bottom(o.hinge_height).value(), R);
         }
       }
-      add("m_0/m_L", "-", m0, m.fixed_mass / m.liquid_mass, 1e-12);
-      add("h_0 above cg", "m", h0, m.fixed_height, R);
-      add("h_0 above bottom", "m", h0 + 0.5 * h, m.above_bottom(m.fixed_height).value(), R);
-      add("I_0 pitch (about x_0)", "kg m^2", I0, m.fixed_inertia(1, 1), mL_exact * R * R);
+      add("m_0/m_L", "-", m0, plane_fixed / m.liquid_mass, 1e-12);
+      add("h_0 above cg", "m", h0, plane_height, R);
+      add("h_0 above bottom", "m", h0 + 0.5 * h, m.above_bottom(plane_height).value(), R);
+      add("I_0 pitch (about x_0)", "kg m^2", I0, plane_pitch, mL_exact * R * R);
       add("I_0 yaw (about x_0)", "kg m^2", 0.0, m.fixed_inertia(2, 2), mL_exact * R * R);
       add("sum of masses / m_L", "-", 1.0, m.total_mass() / m.liquid_mass, 1.0);
       add("m_L", "kg", mL_exact, m.liquid_mass, 1e-12);

@@ -10,6 +10,9 @@
 //   I_F       = rho pi R^5 [H^3/12 - 3H/4 + 16 sum_s tanh(k_s H/2)/(k_s^3 (k_s^2 - 1))], H = h/R,
 // the Stokes-Zhukovsky pitch inertia about the cg (summed over 2000 roots here). The truncated
 // forms (K oscillators, the dropped slosh mass in m_0) are those of the exact K-oscillator model.
+// Dodge's model is planar: it is compared with the x plane of ours (the "xy" or "x" oscillator of
+// each pair; m_0, h_0 and I_0 of what moves rigidly in x, which includes the "y" oscillators of
+// pairs that a mesh split).
 #pragma once
 #include <Eigen/Core>
 #include <functional>

@@ -18,6 +18,7 @@
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
+#include "io/analytic_validation.hpp"
 #include "io/output_files.hpp"
 #include "io/pipeline.hpp"
 #include "io/progress.hpp"
@@ -184,6 +185,7 @@ int run_analyze(const CommandLine& cl) {
     add_modes_block(results, a);
   }
   add_coupling_blocks(results, a);
+  if (const auto rows = analytic_case_rows(a); !rows.empty()) results["validation"] = validation_json(rows);
   if (!a.truncation.rows.empty()) out.write("truncation.csv", a.truncation.csv());
   if (a.dynamic_mass) out.write("dynamic_mass.csv", dynamic_mass_csv(*a.dynamic_mass, dynamic_mass_grid(*a.dynamic_mass, 400)));
   if (a.state_space) {

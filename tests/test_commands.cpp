@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -63,6 +64,35 @@ TEST(Commands, AnalyzeWritesEveryBlockAndTable) {
   // Sum of the equivalent model's masses is the liquid mass.
   const auto& spring = r["equivalent_model"]["spring_mass"];
   ASSERT_TRUE(spring.is_object());
+  fs::remove_all(out);
+}
+
+// An analytic tank gets a validation block (shown in the report): modes by shape, slosh mass and
+// the equivalent models against Dodge; a tank that is not one gets none.
+TEST(Commands, AnalyzeValidatesAnalyticTanks) {
+  const fs::path out = fresh_dir("analyze_validation");
+  ASSERT_EQ(run("analyze " + data("cylinder.yaml") + " --size 0.2 --quiet --out " + out.string()), 0);
+  const nlohmann::json r = read_json(out / "results.json");
+  ASSERT_TRUE(r.contains("validation"));
+  EXPECT_EQ(r["validation"]["case"], "cylinder h/R=1");
+  std::map<std::string, nlohmann::json> rows;
+  for (const auto& row : r["validation"]["rows"]) rows[row["quantity"]] = row;
+  for (const char* q : {"lambda(1,1) [mode 1]", "slosh mass m1/mL (1,1)", "spring-mass omega_1", "spring-mass m_1/m_L",
+                        "spring-mass h_1 above cg [m]", "pendulum L_1 [m]", "pendulum hinge_1 above cg [m]"}) {
+    ASSERT_TRUE(rows.count(q)) << q;
+    // h = 0.2 is coarse: 1e-2 still separates a right comparison from a wrong formula or mode.
+    EXPECT_LT(double(rows[q]["relative_error"]), 1e-2) << q;
+  }
+  EXPECT_NEAR(double(rows["spring-mass m_1/m_L"]["exact"]), 0.432196687, 1e-8);
+  // lambda(1,1) at h = 0.2 misses the default-mesh target 2e-5, and says so.
+  EXPECT_FALSE(bool(rows["lambda(1,1) [mode 1]"]["passed"]));
+  std::ifstream html(out / "report.html");
+  const std::string report((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("spring-mass omega_1"), std::string::npos);
+  fs::remove_all(out);
+
+  ASSERT_EQ(run("analyze " + data("sphere.yaml") + " --size 0.3 --quiet --out " + out.string()), 0);
+  EXPECT_FALSE(read_json(out / "results.json").contains("validation"));
   fs::remove_all(out);
 }
 

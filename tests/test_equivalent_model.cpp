@@ -551,6 +551,28 @@ TEST(EquivalentModel, OneDirectionOscillatorsForPairsAreAlsoExact) {
   EXPECT_NEAR(fit.model.fixed_mass, r.liquid_mass - slosh, 1e-9);  // = m_L - 2 sum m_n: a different, exact model
 }
 
+// At h/R = 0.5 the (1,1) members carry 0.66 m_L each: as two one-direction oscillators (a pair a
+// mesh split) the 3-D m_0 is negative while each plane keeps 0.34 m_L rigid. A penalty on m_0 >= 0
+// pulled the fit to m_1 = 0.5 m_L; the positivity that D_inf asks for is per plane.
+TEST(EquivalentModel, SplitHeavyPairKeepsItsMassesWithNegativeFixedMass) {
+  const ReducedModel r = build_reduced_model(cylinder(0.5), 6, true);
+  EquivalentModelOptions o;
+  o.merge_degenerate_pairs = false;
+  o.initial_perturbation = 1e-3;
+  const EquivalentModelFit fit = fit_equivalent_model(r, o);
+  ASSERT_EQ(fit.model.oscillators.size(), 6u);
+  for (size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(fit.model.oscillators[i].mass, fit.closed_form.oscillators[i].mass, 1e-8 * r.liquid_mass) << i;
+  EXPECT_NEAR(fit.model.oscillators[0].mass / r.liquid_mass, 0.660108467, 1e-8);
+  EXPECT_LT(fit.model.fixed_mass, 0.0);
+  double plane = r.liquid_mass;
+  for (const auto& osc : fit.model.oscillators)
+    if (osc.direction == "x") plane -= osc.mass;
+  EXPECT_NEAR(fit.model.plane_fixed_mass.x(), plane, 1e-9 * r.liquid_mass);
+  EXPECT_GT(fit.model.plane_fixed_mass.x(), 0.3 * r.liquid_mass);
+  EXPECT_LE(fit.summary.max_check_error, 1e-9);
+}
+
 TEST(EquivalentModel, JsonAndCsvExports) {
   const ReducedModel r = build_reduced_model(cylinder(1.0), 6, true);
   EquivalentModelOptions o;
