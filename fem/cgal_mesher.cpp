@@ -65,6 +65,30 @@ TriangleSurface from_surface_mesh(const SurfaceMesh& mesh) {
   return s;
 }
 
+// A SizeField scaled by a constant, in the form Mesh_3 criteria accept as a field.
+struct ScaledField {
+  const SizeField* size;
+  double scale;
+  double operator()(const Point& p, int, const Domain::Index&) const {
+    return scale * (*size)(Eigen::Vector3d(p.x(), p.y(), p.z()));
+  }
+};
+
+Criteria make_criteria(const MeshingOptions& options, const SizeField& size) {
+  if (!size) {
+    // Constant bounds, not a constant field: keeps the uniform meshes identical to before
+    // graded sizing existed.
+    const double h = options.size;
+    return Criteria(params::edge_size = h, params::facet_angle = 25.0, params::facet_size = h,
+                    params::facet_distance = options.facet_distance_ratio * h,
+                    params::cell_radius_edge_ratio = options.radius_edge_ratio, params::cell_size = h);
+  }
+  const ScaledField h{&size, 1.0};
+  return Criteria(params::edge_size = h, params::facet_angle = 25.0, params::facet_size = h,
+                  params::facet_distance = ScaledField{&size, options.facet_distance_ratio},
+                  params::cell_radius_edge_ratio = options.radius_edge_ratio, params::cell_size = h);
+}
+
 }  // namespace
 
 TriangleSurface clip_below_plane(const TriangleSurface& surface, const SurfacePlane& plane) {
@@ -86,7 +110,7 @@ TriangleSurface clip_below_plane(const TriangleSurface& surface, const SurfacePl
 
 RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
                                   const std::vector<std::vector<Eigen::Vector3d>>& features,
-                                  const MeshingOptions& options) {
+                                  const MeshingOptions& options, const SizeField& size) {
   SurfaceMesh mesh = to_surface_mesh(surface);
   Domain domain(mesh);
   std::vector<std::vector<Point>> polylines;
@@ -97,10 +121,7 @@ RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
   }
   domain.add_features(polylines.begin(), polylines.end());
 
-  const double h = options.size;
-  Criteria criteria(params::edge_size = h, params::facet_angle = 25.0, params::facet_size = h,
-                    params::facet_distance = options.facet_distance_ratio * h,
-                    params::cell_radius_edge_ratio = options.radius_edge_ratio, params::cell_size = h);
+  const Criteria criteria = make_criteria(options, size);
   CGAL::get_default_random() = CGAL::Random(options.seed);
   // time_limit = 0 means no limit; left out, CGAL defaults it to the refinement's own wall time,
   // which makes the optimised mesh depend on the machine's load.

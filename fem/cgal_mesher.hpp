@@ -2,6 +2,7 @@
 // code lives in fem/cgal_mesher.cpp, one translation unit, because Mesh_3 is slow to compile.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "fem/liquid_mesh.hpp"
@@ -24,10 +25,14 @@ struct RawTetMesh {
 // Part of the closed surface below {up . x = offset}, closed by the planar cap.
 TriangleSurface clip_below_plane(const TriangleSurface& surface, const SurfacePlane& plane);
 
+// Target edge length at a point.
+using SizeField = std::function<double(const Eigen::Vector3d&)>;
+
 // Tetrahedral mesh of the volume bounded by the closed surface with the polylines protected
-// as 1D features (each polyline a list of points; closed ones repeat their first point).
+// as 1D features (each polyline a list of points; closed ones repeat their first point). Edge,
+// facet and cell sizes follow `size` when it is set, else the uniform options.size.
 RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
                                   const std::vector<std::vector<Eigen::Vector3d>>& features,
-                                  const MeshingOptions& options);
+                                  const MeshingOptions& options, const SizeField& size);
 
 }  // namespace sloshfem

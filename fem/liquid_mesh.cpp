@@ -11,6 +11,7 @@
 
 #include "fem/cgal_mesher.hpp"
 #include "fem/errors.hpp"
+#include "fem/mesh_sizing.hpp"
 
 namespace sloshfem {
 namespace {
@@ -117,6 +118,24 @@ std::vector<std::vector<Eigen::Vector3d>> feature_polylines(const TriangleSurfac
     if (rim || sharp) features.insert(edge);
   }
   return chain_polylines(s.V, features);
+}
+
+// Length of the rim of the clipped surface: the edges between cap and wall triangles.
+double rim_length(const TriangleSurface& s, const SurfacePlane& plane, double tol) {
+  std::map<std::pair<int, int>, int> cap_count, count;
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+    const bool cap = on_free_surface(s.V, s.F.row(f), plane, tol);
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      const auto edge = std::make_pair(std::min(a, b), std::max(a, b));
+      ++count[edge];
+      cap_count[edge] += cap;
+    }
+  }
+  double length = 0.0;
+  for (const auto& [edge, n] : count)
+    if (n == 2 && cap_count[edge] == 1) length += (s.V.row(edge.first) - s.V.row(edge.second)).norm();
+  return length;
 }
 
 // Vertices of the tagged boundary go onto the exact wall and the plane; rim vertices (both)
@@ -232,18 +251,39 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   if (options.size > 0.5 * geometry.size_scale())
     throw InputError("mesh.size: " + std::to_string(options.size) + " is too large for a tank of size " +
                      std::to_string(geometry.size_scale()) + " (expected at most half the tank's bounding-box diagonal)");
+  if (options.graded_modes > 0 && options.surface_size > options.size)
+    throw InputError("mesh.surface_size: " + std::to_string(options.surface_size) +
+                     " is larger than mesh.size " + std::to_string(options.size) + " (expected at most mesh.size)");
   const double tol = 1e-9 * geometry.size_scale();
+  const bool graded = has_free_surface && options.graded_modes > 0;
 
-  report("tessellating the tank wall");
-  TriangleSurface wall;
-  geometry.tessellate(0.5 * options.size, wall.V, wall.F);
-  report("clipping by the free-surface plane");
-  if (has_free_surface) keep_vertices_off_plane(wall, plane, 0.02 * options.size);
-  const TriangleSurface liquid_boundary = has_free_surface ? clip_below_plane(wall, plane) : wall;
+  // Wall tessellated at `spacing`, cut by the plane, with its feature polylines.
+  const auto liquid_boundary_at = [&](double spacing) {
+    report("tessellating the tank wall");
+    TriangleSurface wall;
+    geometry.tessellate(spacing, wall.V, wall.F);
+    report("clipping by the free-surface plane");
+    if (has_free_surface) keep_vertices_off_plane(wall, plane, 0.04 * spacing);
+    return has_free_surface ? clip_below_plane(wall, plane) : wall;
+  };
+  TriangleSurface liquid_boundary = liquid_boundary_at(0.5 * options.size);
+  SizeField size;
+  summary.surface_size = summary.bulk_size = options.size;
+  if (graded) {
+    // The grading's wavenumbers need the perimeter of Gamma0 (the rim of the bulk-size
+    // tessellation); where the mesh is finer than that tessellation, the wall is tessellated
+    // again at the surface size so that the rim and the wall are as fine as the mesh there.
+    const DepthGrading grading =
+        depth_grading(options.graded_modes, free_surface_section(geometry, plane).area,
+                      rim_length(liquid_boundary, plane, tol), options.size, options.surface_size);
+    if (grading.surface_size < 0.5 * options.size) liquid_boundary = liquid_boundary_at(grading.surface_size);
+    summary.surface_size = grading.surface_size;
+    size = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
+  }
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 
   report("meshing the liquid volume (CGAL Mesh_3)");
-  RawTetMesh raw = mesh_polyhedral_volume(liquid_boundary, features, options);
+  RawTetMesh raw = mesh_polyhedral_volume(liquid_boundary, features, options, size);
 
   report("tagging and snapping the boundary");
   LiquidMesh mesh;

@@ -23,7 +23,11 @@ struct LiquidMesh {
 
 // Meshing options (defaults in brackets) and what the run reports back.
 struct MeshingOptions {
-  double size = 0.1;                 // target edge length h [from mesh.size]
+  double size = 0.1;                 // target edge length h, the largest when graded [from mesh.size]
+  // > 0: grade the size from the free surface for the first `graded_modes` sloshing modes
+  // (fem/mesh_sizing.hpp); 0: uniform `size`. No effect without a free surface.
+  int graded_modes = 0;
+  double surface_size = 0.0;         // graded: edge length on Gamma0, 0 automatic [from mesh.surface_size]
   double facet_distance_ratio = 0.02; // surface approximation bound as a fraction of h [0.02]
   double radius_edge_ratio = 2.0;    // cell shape bound [2]
   int seed = 0;                      // CGAL random seed, fixed for determinism [0]
@@ -33,6 +37,7 @@ struct MeshingOptions {
 
 struct MeshingSummary {
   double seconds = 0.0;
+  double surface_size = 0.0, bulk_size = 0.0;  // edge lengths used on Gamma0 and in the bulk (equal: uniform)
   int tetrahedra = 0, vertices = 0, boundary_facets = 0, free_surface_facets = 0;
   double min_dihedral_deg = 0.0, max_dihedral_deg = 0.0;
   double max_plane_deviation = 0.0;   // max |up.x - offset| over Gamma0 vertices (after snapping)

@@ -44,10 +44,14 @@ struct RigidBody {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about cg, body axes
 };
 
+// Tank files without mesh.size get the automatic graded sizing (graded, size 0, surface_size 0);
+// mesh.size alone means a uniform mesh, as before grading existed (io/tank_file.cpp).
 struct MeshOptions {
-  double size = 0.1;   // target edge length [m]
-  int order = 2;       // 1 or 2
-  bool curved = true;  // P2 isoparametric wall edges
+  double size = 0.1;          // target edge length, the largest one when graded [m]; 0: automatic
+  int order = 2;              // 1 or 2
+  bool curved = true;         // P2 isoparametric wall edges
+  bool graded = false;        // grade the size from the free surface (fem/mesh_sizing.hpp)
+  double surface_size = 0.0;  // graded: edge length on the free surface [m]; 0: automatic
 };
 
 struct TankProblem {

@@ -44,7 +44,8 @@ constexpr const char* kUsage =
     "  validate [--quick]               analytic benchmark table; exit 1 if a case fails\n"
     "options (override the tank file):\n"
     "  --out DIR           output directory (default: out/<tank name>)\n"
-    "  --size H            mesh size [m]\n"
+    "  --size H            uniform mesh size [m] (the bulk size with --surface-size)\n"
+    "  --surface-size S    mesh graded from the free surface, edge length S there [m]\n"
     "  --order 1|2         finite-element order\n"
     "  --modes N           number of sloshing modes\n"
     "  --fill-height H     liquid depth along gravity [m]\n"
@@ -61,7 +62,7 @@ struct CommandLine {
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
-  static const std::vector<std::string> valued = {"--out", "--size", "--order", "--modes", "--fill-height",
+  static const std::vector<std::string> valued = {"--out", "--size", "--surface-size", "--order", "--modes", "--fill-height",
                                                   "--fill-fraction", "--fill", "--by", "--gravity-levels"};
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
@@ -110,6 +111,13 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem) {
   if (auto it = cl.options.find("--size"); it != cl.options.end()) {
     problem.mesh.size = parse_number("--size", it->second);
     if (!(problem.mesh.size > 0)) throw InputError("command line: --size: expected a number > 0");
+    problem.mesh.graded = false;
+  }
+  // After --size: both together give a graded mesh with bulk size H.
+  if (auto it = cl.options.find("--surface-size"); it != cl.options.end()) {
+    problem.mesh.surface_size = parse_number("--surface-size", it->second);
+    if (!(problem.mesh.surface_size > 0)) throw InputError("command line: --surface-size: expected a number > 0");
+    problem.mesh.graded = true;
   }
   if (auto it = cl.options.find("--order"); it != cl.options.end()) {
     problem.mesh.order = parse_integer("--order", it->second);

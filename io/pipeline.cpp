@@ -1,10 +1,12 @@
 #include "io/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "fem/assembly.hpp"
 #include "fem/errors.hpp"
+#include "fem/mesh_sizing.hpp"
 #include "fem/neumann.hpp"
 
 namespace sloshfem {
@@ -40,15 +42,26 @@ void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
     throw InputError("command line: " + a.problem.fill_source + ": " +
                      (at == std::string::npos ? message : message.substr(at + key.size())));
   }
+  MeshOptions& mesh = a.problem.mesh;
+  if (mesh.size == 0.0) {
+    const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
+    mesh.size = std::max(automatic_bulk_size(a.geometry->size_scale(), depth), mesh.surface_size);
+  }
+  if (mesh.graded && mesh.surface_size > mesh.size)
+    throw InputError(a.problem.source_file + ": mesh.surface_size: " + std::to_string(mesh.surface_size) +
+                     " is larger than mesh.size " + std::to_string(mesh.size) + " (expected at most mesh.size)");
   if (a.problem.mesh.size > 0.5 * a.geometry->size_scale())
     throw InputError(a.problem.source_file + ": mesh.size: " + std::to_string(a.problem.mesh.size) +
                      " is too large for this tank (expected at most half its bounding-box diagonal, " +
                      std::to_string(0.5 * a.geometry->size_scale()) + " m)");
   a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
   MeshingOptions options;
-  options.size = a.problem.mesh.size;
+  options.size = mesh.size;
+  options.graded_modes = mesh.graded ? a.problem.modes : 0;
+  options.surface_size = mesh.surface_size;
   options.progress = progress;
   a.mesh = mesh_liquid(*a.geometry, a.plane, a.has_free_surface, options, a.mesh_summary);
+  mesh.surface_size = a.mesh_summary.surface_size;
   a.timings["mesh"] = a.mesh_summary.seconds;
 }
 

@@ -938,6 +938,7 @@ std::string section_inputs(const json& r) {
   std::vector<Row> rows;
   const std::map<std::string, std::string> units = {{"density", "kg/m&sup3;"}, {"gravity", "m/s&sup2;"},
                                                     {"mesh.size", "m"},       {"fill.height", "m"},
+                                                    {"mesh.surface_size", "m"},
                                                     {"origin", "m"},          {"radius", "m"},
                                                     {"length", "m"}};
   flatten(*input, "", rows);
@@ -993,7 +994,8 @@ std::string section_mesh(const json& r) {
   add_row(rows, "vertices", at(mesh, "vertices"));
   add_row(rows, "boundary facets", at(mesh, "boundary_facets"));
   add_row(rows, "free-surface facets", at(mesh, "free_surface_facets"));
-  add_row(rows, "target size h", at(mesh, "size"), "m");
+  add_row(rows, "target size h (bulk)", at(mesh, "size"), "m");
+  add_row(rows, "size on the free surface", at(mesh, "surface_size"), "m");
   add_row(rows, "element order", at(mesh, "order"));
   add_row(rows, "curved (isoparametric P2)", at(mesh, "curved"));
   add_row(rows, "degrees of freedom", at(mesh, "dofs"));

@@ -65,7 +65,12 @@ nlohmann::json results_header(const TankProblem& problem) {
                           {"fill", {{problem.fill.by_fraction ? "fraction" : "height", problem.fill.value}}},
                           {"density", problem.density},
                           {"gravity", to_json(problem.gravity)},
-                          {"mesh", {{"size", problem.mesh.size}, {"order", problem.mesh.order}, {"curved", problem.mesh.curved}}},
+                          {"mesh",
+                           {{"size", problem.mesh.size},
+                            {"graded", problem.mesh.graded},
+                            {"surface_size", problem.mesh.surface_size},
+                            {"order", problem.mesh.order},
+                            {"curved", problem.mesh.curved}}},
                           {"modes", problem.modes}};
   return {{"schema", "sloshfem.results/1"}, {"software", {{"name", "sloshfem"}, {"version", SLOSHFEM_VERSION}}},
           {"input", input}};
@@ -102,7 +107,8 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
   }
   results["free_surface"] = surface;
   const auto [dofs, surface_dofs] = dof_counts(mesh, problem.mesh.order);
-  results["mesh"] = {{"size", problem.mesh.size},
+  results["mesh"] = {{"size", summary.bulk_size},
+                     {"surface_size", summary.surface_size},
                      {"tetrahedra", summary.tetrahedra},
                      {"vertices", summary.vertices},
                      {"boundary_facets", summary.boundary_facets},

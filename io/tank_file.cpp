@@ -57,6 +57,15 @@ std::string child(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
 
+// Sizing of a tank file without mesh.size: graded, bulk and surface sizes chosen at meshing.
+MeshOptions automatic_mesh_options() {
+  MeshOptions m;
+  m.size = 0.0;
+  m.graded = true;
+  m.surface_size = 0.0;
+  return m;
+}
+
 std::string element(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 bool contains(const Keys& keys, std::string_view key) { return std::ranges::find(keys, key) != keys.end(); }
@@ -146,7 +155,8 @@ class TankParser {
              "a non-zero apparent acceleration [gx, gy, gz] in m/s^2");
     }
     if (const YAML::Node b = root["body"]) problem.body = body(b);
-    if (const YAML::Node m = root["mesh"]) problem.mesh = mesh(m);
+    const YAML::Node m = root["mesh"];
+    problem.mesh = m ? mesh(m) : automatic_mesh_options();
     if (const YAML::Node a = root["analysis"]) {
       check_map(a, "analysis", {"modes"}, "a map {modes: N}");
       if (const YAML::Node n = a["modes"]) {
@@ -486,11 +496,23 @@ class TankParser {
     return b;
   }
 
+  // mesh.size alone: uniform, as before grading existed; no mesh.size or a surface_size: graded
+  // from the free surface (fem/mesh_sizing.hpp), automatic where a size is not given.
   MeshOptions mesh(const YAML::Node& node) const {
-    check_map(node, "mesh", {"size", "order", "curved"}, "a map {size, order, curved}");
-    MeshOptions m;
-    if (const YAML::Node size = node["size"])
+    const std::string expected = "a map {size, surface_size, order, curved}";
+    check_map(node, "mesh", {"size", "surface_size", "order", "curved"}, expected);
+    MeshOptions m = automatic_mesh_options();
+    if (const YAML::Node size = node["size"]) {
       m.size = positive(size, "mesh.size", "a target edge length > 0 in m");
+      m.graded = false;
+    }
+    if (const YAML::Node surface = node["surface_size"]) {
+      const std::string what = "an edge length at the free surface > 0 in m, at most mesh.size, or auto";
+      m.graded = true;
+      if (!(is_plain(surface) && surface.Scalar() == "auto")) m.surface_size = positive(surface, "mesh.surface_size", what);
+      if (m.size > 0 && m.surface_size > m.size)
+        fail("mesh.surface_size", describe(surface) + " is larger than mesh.size " + describe(node["size"]), what);
+    }
     if (const YAML::Node order = node["order"]) {
       const long long o = integer(order, "mesh.order", "1 (linear) or 2 (quadratic)");
       if (o != 1 && o != 2)

@@ -22,14 +22,17 @@ struct Tolerances {
   double slosh_mass;       // first-mode slosh mass
   double equivalent;       // equivalent-model parameters against Dodge's closed forms
   int oscillators;         // (1, n) pairs of the equivalent-model comparison
+  bool box_graded;         // box on the default graded sizing instead of the uniform mesh_size
 };
 
 // Full: the acceptance tolerances of the FEM issue at the default mesh size of
 // data/tanks/cylinder.yaml. Quick: twice that size, so the order-4 eigenvalue errors grow by
 // about 16; its tolerances are about twice the errors measured there (a regression guard).
+// The full box case runs on the default sizing, graded from the free surface, which is what
+// meets 1e-5 (issue 3); uniform 0.055 gives up to 3e-4.
 Tolerances tolerances(bool quick) {
-  if (quick) return {0.11, 5e-5, 2.5e-3, 8e-3, 1e-3, 1e-3, 1};
-  return {0.055, 2e-5, 1e-4, 1e-5, 1e-3, 1e-3, 1};
+  if (quick) return {0.11, 5e-5, 2.5e-3, 8e-3, 1e-3, 1e-3, 1, false};
+  return {0.055, 2e-5, 1e-4, 1e-5, 1e-3, 1e-3, 1, true};
 }
 
 TankAnalysis analyse(TankProblem problem, bool show_progress) {
@@ -98,7 +101,7 @@ void box_case(const Tolerances& tol, bool show_progress, std::vector<ValidationR
   p.shape.kind = ShapeKind::box;
   p.shape.size = Eigen::Vector3d(a_len, b_len, 1.0);
   p.fill = {false, depth};
-  p.mesh = {tol.mesh_size, 2, false};
+  p.mesh = {tol.box_graded ? 0.0 : tol.mesh_size, 2, false, tol.box_graded, 0.0};
   p.modes = 8;
   if (show_progress) std::fprintf(stderr, "%s\n", name.c_str());
   const TankAnalysis a = analyse(p, show_progress);

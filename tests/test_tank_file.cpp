@@ -213,7 +213,10 @@ TEST(TankFile, Defaults) {
   EXPECT_EQ(p.shape.origin, Eigen::Vector3d::Zero());
   EXPECT_EQ(p.shape.axis, Eigen::Vector3d::UnitZ());
   EXPECT_EQ(p.gravity, Eigen::Vector3d(0, 0, -9.81));
-  EXPECT_EQ(p.mesh.size, 0.1);
+  // No mesh.size: the automatic graded sizing (sizes chosen when meshing).
+  EXPECT_EQ(p.mesh.size, 0.0);
+  EXPECT_TRUE(p.mesh.graded);
+  EXPECT_EQ(p.mesh.surface_size, 0.0);
   EXPECT_EQ(p.mesh.order, 2);
   EXPECT_TRUE(p.mesh.curved);
   EXPECT_EQ(p.modes, 10);
@@ -231,9 +234,33 @@ TEST(TankFile, Defaults) {
   EXPECT_EQ(q.shape.top.height_ratio, 1.0);
   EXPECT_EQ(q.fill.value, 1.0);
   EXPECT_EQ(q.density, 1000.0);
-  EXPECT_EQ(q.mesh.size, 0.1);
+  EXPECT_EQ(q.mesh.size, 0.0);
+  EXPECT_TRUE(q.mesh.graded);
   EXPECT_EQ(q.mesh.order, 1);
   EXPECT_FALSE(q.mesh.curved);
+}
+
+// mesh.size alone is uniform (its meaning before grading); surface_size, a number or auto, grades.
+TEST(TankFile, MeshSizingKeys) {
+  const TempDir dir;
+  const auto mesh_of = [&](const std::string& name, const std::string& block) {
+    return read_tank_file(dir.write(name + ".yaml", kMinimal + block)).mesh;
+  };
+  const MeshOptions uniform = mesh_of("uniform", "mesh: {size: 0.08}\n");
+  EXPECT_EQ(uniform.size, 0.08);
+  EXPECT_FALSE(uniform.graded);
+  const MeshOptions surface = mesh_of("surface", "mesh: {surface_size: 0.02}\n");
+  EXPECT_EQ(surface.size, 0.0);
+  EXPECT_TRUE(surface.graded);
+  EXPECT_EQ(surface.surface_size, 0.02);
+  const MeshOptions both = mesh_of("both", "mesh: {size: 0.1, surface_size: 0.03}\n");
+  EXPECT_EQ(both.size, 0.1);
+  EXPECT_TRUE(both.graded);
+  EXPECT_EQ(both.surface_size, 0.03);
+  const MeshOptions automatic = mesh_of("auto", "mesh: {size: 0.1, surface_size: auto}\n");
+  EXPECT_EQ(automatic.size, 0.1);
+  EXPECT_TRUE(automatic.graded);
+  EXPECT_EQ(automatic.surface_size, 0.0);
 }
 
 TEST(TankFile, MissingFile) {
@@ -283,7 +310,7 @@ const BadTank kBadTanks[] = {
      {"simulation.time_step", "> 0"}},
     {"unknown_nested_key",
      kMinimal + "mesh: {sise: 0.1}\n",
-     {"mesh.sise: unknown key", "size, order, curved"}},
+     {"mesh.sise: unknown key", "size, surface_size, order, curved"}},
     {"duplicate_key", kMinimal + "liquid: {density: 900}\n", {"liquid: duplicate key"}},
     {"tank_not_map", "tank: cylinder\n" + kFill + kLiquid, {"tank: cylinder is not a map"}},
     {"negative_radius",
@@ -351,6 +378,11 @@ const BadTank kBadTanks[] = {
     {"gravity_infinite", kMinimal + "gravity: [0, 0, -.inf]\n", {"gravity[2]: -.inf is not finite"}},
     {"gravity_map", kMinimal + "gravity: {z: -9.81}\n", {"gravity: a map is not a list"}},
     {"mesh_size_zero", kMinimal + "mesh: {size: 0}\n", {"mesh.size: 0 is not positive"}},
+    {"mesh_surface_size_zero", kMinimal + "mesh: {surface_size: 0}\n", {"mesh.surface_size: 0 is not positive", "or auto"}},
+    {"mesh_surface_size_word", kMinimal + "mesh: {surface_size: fine}\n", {"mesh.surface_size: fine is not a number"}},
+    {"mesh_surface_size_above_size",
+     kMinimal + "mesh: {size: 0.05, surface_size: 0.1}\n",
+     {"mesh.surface_size: 0.1 is larger than mesh.size 0.05", "at most mesh.size"}},
     {"mesh_order_three", kMinimal + "mesh: {order: 3}\n", {"mesh.order: 3 is not 1 or 2"}},
     {"mesh_order_fraction", kMinimal + "mesh: {order: 1.5}\n", {"mesh.order: 1.5 is not an integer"}},
     {"mesh_curved_word",

@@ -1,0 +1,48 @@
+// Mesh size graded with depth below the free surface. The sloshing modes decay like
+// exp(-k d) at depth d (wavenumber k), so P2 eigenvalue errors come from a layer a few 1/k
+// thick under Gamma0: the mesh is fine there and coarsens below.
+//
+// Error model (uniform P2 meshes of Mesh_3, box 1.2 x 0.8 x 0.5, measured): the relative
+// eigenvalue error of a mode of wavenumber k is about kErrorCoefficient (k h)^4. Its density
+// with depth is ~ h(d)^4 exp(-2 k d). The grading h(d) = h_s exp(k d / 4) keeps the integrated
+// error at twice the uniform-h_s value (exponent 4/4 - 2 = -1 instead of -2) while the volume
+// node count, ~ int h^-3, no longer grows with the depth. Over the requested modes (k_1..k_N)
+// the size is the smallest of these laws, with h_s = c / k for each mode.
+#pragma once
+
+namespace sloshfem {
+
+// Eigenvalue target of the automatic grading (relative) and the error model above.
+inline constexpr double kGradingTarget = 1e-5;
+inline constexpr double kErrorCoefficient = 9e-3;
+
+// Sizing of a graded mesh: edge length surface_size on Gamma0, growing with depth for the
+// wavenumbers [k_min, k_max], never above bulk_size.
+struct DepthGrading {
+  double bulk_size = 0.0;
+  double surface_size = 0.0;
+  double k_min = 0.0, k_max = 0.0;
+};
+
+// Wavenumber of the n-th sloshing mode (n >= 1) of a free surface of the given area and
+// perimeter, by Weyl's law with the Neumann boundary term: A k^2 / (4 pi) + P k / (4 pi) = n + 1
+// (the constant mode is counted). Within a few % for the cylinder and the box.
+double weyl_wavenumber(int n, double area, double perimeter);
+
+// k h at which kErrorCoefficient (k h)^4, doubled by the grading, is half of kGradingTarget.
+double surface_size_times_wavenumber();
+
+// Grading that resolves the first `modes` sloshing modes of a free surface (area, perimeter):
+// surface_size <= 0 chooses surface_size_times_wavenumber() / k_N; the result's surface_size
+// never exceeds bulk_size.
+DepthGrading depth_grading(int modes, double area, double perimeter, double bulk_size, double surface_size);
+
+// Edge length at depth d >= 0 below the free surface:
+// min(bulk, min over k in [k_min, k_max] of surface_size (k_max / k) exp(k d / 4)).
+double graded_size(const DepthGrading& grading, double depth);
+
+// Bulk size of the automatic sizing: 5% of the tank's bounding-box diagonal, and at most a
+// quarter of the liquid depth so that the layer is several cells thick.
+double automatic_bulk_size(double size_scale, double liquid_depth);
+
+}  // namespace sloshfem
