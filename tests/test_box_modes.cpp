@@ -84,7 +84,7 @@ void check_box(const std::string& name, TankProblem problem) {
   }
 }
 
-// data/tanks/box.yaml: 2 x 1 box, 0.5 m deep, 10 modes, default sizing ((2,0)/(0,1) degenerate).
+// data/tanks/box.yaml as bundled: 2 x 1 box, 0.5 m deep, 6 modes, default sizing ((2,0)/(0,1) degenerate).
 TEST(BoxModes, BundledBoxDefaultSizingWithin1e5) {
   check_box("data/tanks/box.yaml", read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/box.yaml"));
 }
