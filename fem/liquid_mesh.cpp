@@ -257,7 +257,7 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   const double tol = 1e-9 * geometry.size_scale();
   const bool graded = has_free_surface && options.graded_modes > 0;
 
-  // Wall tessellated at `spacing`, cut by the plane, with its feature polylines.
+  // Wall tessellated at `spacing` and cut by the plane.
   const auto liquid_boundary_at = [&](double spacing) {
     report("tessellating the tank wall");
     TriangleSurface wall;

@@ -117,6 +117,9 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem) {
   if (auto it = cl.options.find("--surface-size"); it != cl.options.end()) {
     problem.mesh.surface_size = parse_number("--surface-size", it->second);
     if (!(problem.mesh.surface_size > 0)) throw InputError("command line: --surface-size: expected a number > 0");
+    if (problem.mesh.size > 0 && problem.mesh.surface_size > problem.mesh.size)
+      throw InputError("command line: --surface-size: " + it->second + " is larger than mesh.size " +
+                       std::to_string(problem.mesh.size) + " (expected at most mesh.size)");
     problem.mesh.graded = true;
   }
   if (auto it = cl.options.find("--order"); it != cl.options.end()) {

@@ -349,6 +349,8 @@ std::vector<BadInput> bad_inputs() {
   add("empty_file", "", {"@"});
   add("bad_size_option", b, {"command line", "--size"}, {"--size", "-0.1"});
   add("size_option_not_number", b, {"command line", "--size"}, {"--size", "fine"});
+  add("bad_surface_size_option", b, {"command line", "--surface-size"}, {"--surface-size", "0"});
+  add("surface_size_above_size", b, {"command line", "--surface-size", "at most mesh.size"}, {"--surface-size", "0.5"});
   add("bad_order_option", b, {"command line", "--order"}, {"--order", "3"});
   add("bad_fraction_option", b, {"fill"}, {"--fill-fraction", "1.5"});
   add("fill_height_option_above_top", b, {"fill"}, {"--fill-height", "5"});

@@ -661,6 +661,74 @@ TEST(LiquidMesh, DeterministicVertexArrays) {
 }
 
 // ------------------------------------------------------------------------------------------
+// Graded sizing (fem/mesh_sizing.hpp)
+
+// Mean edge length of the free-surface facets and of the tetrahedra whose centroid lies in the
+// deepest `fraction` of the liquid depth.
+std::pair<double, double> surface_and_deep_edge_lengths(const Meshed& m, double fraction) {
+  const auto length = [&](int a, int b) { return (m.mesh.vertices.row(a) - m.mesh.vertices.row(b)).norm(); };
+  double surface = 0, deep = 0;
+  int n_surface = 0, n_deep = 0;
+  for (Eigen::Index f = 0; f < m.mesh.facets.rows(); ++f)
+    if (m.mesh.facet_tags[f] == int(BoundaryTag::free_surface))
+      for (int k = 0; k < 3; ++k, ++n_surface) surface += length(m.mesh.facets(f, k), m.mesh.facets(f, (k + 1) % 3));
+  const double bottom = m.geometry->support_min(m.plane.up), depth = m.plane.offset - bottom;
+  for (Eigen::Index t = 0; t < m.mesh.tetrahedra.rows(); ++t) {
+    Vector3d c = Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) c += m.mesh.vertices.row(m.mesh.tetrahedra(t, k)).transpose() / 4.0;
+    if (m.plane.up.dot(c) - bottom > fraction * depth) continue;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j, ++n_deep) deep += length(m.mesh.tetrahedra(t, i), m.mesh.tetrahedra(t, j));
+  }
+  return {surface / n_surface, deep / n_deep};
+}
+
+TEST(LiquidMesh, GradedFromTheFreeSurfaceAndDeterministic) {
+  // Tilted sphere: curved wall, rim on a curved wall, Gamma0 not horizontal in the body frame.
+  const auto graded = [] {
+    Meshed m;
+    m.geometry = TankGeometry::create(sphere(1.0), "test");
+    m.plane = free_surface_plane(*m.geometry, gravity_tilted(25), fraction(0.5), "test");
+    m.size = 0.2;
+    MeshingOptions options;
+    options.size = m.size;
+    options.graded_modes = 4;
+    options.surface_size = 0.06;
+    m.mesh = mesh_liquid(*m.geometry, m.plane, true, options, m.summary);
+    return m;
+  };
+  const Meshed a = graded(), b = graded();
+  const Errors e = errors(a);
+  const auto [surface, deep] = surface_and_deep_edge_lengths(a, 0.25);
+  std::printf("graded sphere: %d tetrahedra, surface edges %.4f, deep edges %.4f, volume error %.2e\n",
+              a.summary.tetrahedra, surface, deep, e.volume);
+  EXPECT_EQ(a.summary.surface_size, 0.06);
+  EXPECT_EQ(a.summary.bulk_size, 0.2);
+  EXPECT_LT(surface, 1.2 * 0.06);
+  EXPECT_GT(deep, 2.0 * surface) << "the mesh coarsens with depth";
+  EXPECT_LT(e.volume, 5e-3);
+  EXPECT_EQ(e.bad_tags, 0);
+  EXPECT_LE(e.plane, 1e-12 * a.geometry->size_scale());
+  EXPECT_GE(a.summary.min_dihedral_deg, 5.0);
+  ASSERT_EQ(a.mesh.vertices.rows(), b.mesh.vertices.rows());
+  ASSERT_EQ(a.mesh.tetrahedra.rows(), b.mesh.tetrahedra.rows());
+  EXPECT_EQ(std::memcmp(a.mesh.vertices.data(), b.mesh.vertices.data(), sizeof(double) * a.mesh.vertices.size()), 0);
+  EXPECT_TRUE(a.mesh.tetrahedra == b.mesh.tetrahedra);
+}
+
+// A surface size above the bulk size is an input error, not a silently uniform mesh.
+TEST(LiquidMesh, SurfaceSizeAboveBulkSizeIsRejected) {
+  const auto geometry = TankGeometry::create(sphere(1.0), "test");
+  const SurfacePlane plane = free_surface_plane(*geometry, Vector3d(0, 0, -9.81), fraction(0.5), "test");
+  MeshingOptions options;
+  options.size = 0.2;
+  options.graded_modes = 4;
+  options.surface_size = 0.3;
+  MeshingSummary summary;
+  EXPECT_THROW(mesh_liquid(*geometry, plane, true, options, summary), InputError);
+}
+
+// ------------------------------------------------------------------------------------------
 // Regression cases found while writing these tests
 
 // Rim vertices (on the wall and on Gamma0) must lie on the exact wall too, not only on the
