@@ -125,8 +125,7 @@ std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& a) {
 
 nlohmann::json validation_json(const std::vector<ValidationRow>& rows) {
   nlohmann::json list = nlohmann::json::array();
-  bool passed = true;
-  for (const auto& r : rows) {
+  for (const auto& r : rows)
     list.push_back({{"case", r.case_name},
                     {"quantity", r.quantity},
                     {"exact", r.exact},
@@ -134,12 +133,7 @@ nlohmann::json validation_json(const std::vector<ValidationRow>& rows) {
                     {"relative_error", r.relative_error},
                     {"tolerance", r.tolerance},
                     {"passed", r.passed()}});
-    passed = passed && r.passed();
-  }
-  return {{"case", rows.empty() ? "" : rows.front().case_name},
-          {"note", "tolerances: the accuracy targets of the default mesh (data/tanks/cylinder.yaml)"},
-          {"rows", list},
-          {"passed", passed}};
+  return list;
 }
 
 }  // namespace sloshfem

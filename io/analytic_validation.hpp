@@ -17,7 +17,7 @@ namespace sloshfem {
 // not an analytic case or has no free surface.
 std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& analysis);
 
-// {"case", "rows": [{case, quantity, exact, computed, relative_error, tolerance, passed}], "passed"}.
+// The `validation` block: [{case, quantity, exact, computed, relative_error, tolerance, passed}].
 nlohmann::json validation_json(const std::vector<ValidationRow>& rows);
 
 }  // namespace sloshfem

@@ -73,10 +73,10 @@ TEST(Commands, AnalyzeValidatesAnalyticTanks) {
   const fs::path out = fresh_dir("analyze_validation");
   ASSERT_EQ(run("analyze " + data("cylinder.yaml") + " --size 0.2 --quiet --out " + out.string()), 0);
   const nlohmann::json r = read_json(out / "results.json");
-  ASSERT_TRUE(r.contains("validation"));
-  EXPECT_EQ(r["validation"]["case"], "cylinder h/R=1");
+  ASSERT_TRUE(r.contains("validation") && r["validation"].is_array() && !r["validation"].empty());
+  EXPECT_EQ(r["validation"][0]["case"], "cylinder h/R=1");
   std::map<std::string, nlohmann::json> rows;
-  for (const auto& row : r["validation"]["rows"]) rows[row["quantity"]] = row;
+  for (const auto& row : r["validation"]) rows[row["quantity"]] = row;
   for (const char* q : {"lambda(1,1) [mode 1]", "slosh mass m1/mL (1,1)", "spring-mass omega_1", "spring-mass m_1/m_L",
                         "spring-mass h_1 above cg [m]", "pendulum L_1 [m]", "pendulum hinge_1 above cg [m]"}) {
     ASSERT_TRUE(rows.count(q)) << q;

@@ -624,7 +624,10 @@ TEST_P(AnalyzeResults, ValidateAgainstTheSchema) {
   if (!have_jsonschema()) GTEST_SKIP() << kPython << " has no jsonschema module (apt-get install python3-jsonschema)";
   TempDir tmp;
   const std::string tank = kSourceDir + "/data/tanks/" + GetParam() + ".yaml";
-  const double size = 3 * sloshfem::read_tank_file(tank).mesh.size;
+  // A file on the automatic (graded) sizing has no mesh.size: 0.3 m is as coarse for the bundled
+  // tanks (1 to 4 m across).
+  const double file_size = sloshfem::read_tank_file(tank).mesh.size;
+  const double size = file_size > 0.0 ? 3 * file_size : 0.3;
   const std::string out = tmp.file("analyze"), log = tmp.file("analyze.log");
   const int status = run(quote(binary()) + " analyze " + quote(tank) + " --size " + std::to_string(size) +
                              " --quiet --out " + quote(out),
