@@ -247,7 +247,7 @@ class GridResidual final : public ceres::CostFunction {
       if (!std::isfinite(residuals[l])) return false;
     }
     if (jacobians && jacobians[nb]) {
-      std::fill(jacobians[nb], jacobians[nb] + 6 * nr, 0.0);
+      std::fill(jacobians[nb], jacobians[nb] + std::ptrdiff_t(6) * nr, 0.0);
       if (!is_static)
         for (int l = 0; l < nr; ++l) {
           const int a = entries6()[l].a, b = entries6()[l].b;
@@ -287,8 +287,9 @@ class PlaneMassPenalty final : public ceres::CostFunction {
       for (int i = 0; i < nb; ++i)
         if (jacobians[i]) {
           const int size = c.layout[i].size();
-          std::fill(jacobians[i], jacobians[i] + 2 * size, 0.0);
-          for (int k = 0; k < 2; ++k) jacobians[i][k * size] = sum[k] > 1.0 ? penalty_ * weight(c.layout[i], k) : 0.0;
+          std::fill(jacobians[i], jacobians[i] + std::ptrdiff_t(2) * size, 0.0);
+          for (int k = 0; k < 2; ++k)
+            jacobians[i][std::ptrdiff_t(k) * size] = sum[k] > 1.0 ? penalty_ * weight(c.layout[i], k) : 0.0;
         }
     return true;
   }
@@ -848,6 +849,7 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
   if (options.fit) {
     ceres::Problem problem;
     std::vector<double*> blocks;
+    blocks.reserve(params.size() + 1);
     for (auto& p : params) blocks.push_back(p.data());
     blocks.push_back(j0.data());
     auto add_row = [&](RowKind kind, double omega, const Matrix6d& target, double weight) {
@@ -945,15 +947,15 @@ EquivalentModelFit fit_equivalent_model(const ReducedModel& reduced, const Equiv
     for (int j = 0; j < Jn.cols(); ++j)
       if (colnorm(j) > 0.0) Jn.col(j) /= colnorm(j);
     const Eigen::JacobiSVD<Eigen::MatrixXd> svn(Jn);
-    const Eigen::VectorXd sv = svn.singularValues();
+    const Eigen::VectorXd& sv = svn.singularValues();
     sum.jacobian_condition = sv.size() && sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1)
                                                                    : std::numeric_limits<double>::infinity();
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jm, Eigen::ComputeThinV);
-    const Eigen::VectorXd s2 = svd.singularValues();
+    const Eigen::VectorXd& s2 = svd.singularValues();
     Eigen::VectorXd inv = Eigen::VectorXd::Zero(s2.size());
     for (int k = 0; k < s2.size(); ++k)
       if (s2(k) > 1e-14 * s2(0)) inv(k) = 1.0 / (s2(k) * s2(k));
-    const Eigen::MatrixXd V = svd.matrixV();
+    const Eigen::MatrixXd& V = svd.matrixV();
     const Eigen::VectorXd cov_diag = (V * inv.asDiagonal() * V.transpose()).diagonal();
     const int dof = std::max(1, crs.num_rows - crs.num_cols);
     const double sigma = std::sqrt(2.0 * cost / dof);

@@ -348,7 +348,8 @@ std::string elevation_svg(const ReportGeometry& g, Eigen::Index mode, int id) {
     }
     if (!ok) continue;
     const std::string colour = diverging(mean / zmax);
-    s += "<polygon points=\"" + points + "\" fill=\"" + colour + "\" stroke=\"" + colour + "\"/>\n";
+    s.append("<polygon points=\"").append(points).append("\" fill=\"").append(colour);
+    s.append("\" stroke=\"").append(colour).append("\"/>\n");
   }
   s += "</g>\n";
   // Legend: colour bar normalised by max |elevation|.

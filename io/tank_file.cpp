@@ -257,7 +257,6 @@ class TankParser {
     return e;
   }
 
- private:
   [[noreturn]] void fail(const std::string& path, const std::string& problem,
                          const std::string& expected) const {
     throw InputError(file_ + ": " + (path.empty() ? "document" : path) + ": " + problem + " (expected " +
@@ -357,7 +356,7 @@ class TankParser {
 
   Eigen::Vector3d positive_vector3(const YAML::Node& node, const std::string& path) const {
     const std::string expected = "a list of 3 numbers > 0";
-    const Eigen::Vector3d v = vector3(node, path, expected);
+    Eigen::Vector3d v = vector3(node, path, expected);
     for (std::size_t i = 0; i < 3; ++i)
       if (v[static_cast<Eigen::Index>(i)] <= 0.0)
         fail(element(path, i), describe(node[i]) + " is not positive", "a number > 0");
