@@ -32,8 +32,9 @@ double neumann_defect(const Eigen::Ref<const Eigen::VectorXd>& b) {
   return total > 0.0 ? std::abs(b.sum()) / total : 0.0;
 }
 
-NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A)
-    : factor_(matching_stiffness(A, space), space.surface_nodes),
+NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
+                             PinnedStiffnessFactor::Ordering ordering)
+    : factor_(matching_stiffness(A, space), space.surface_nodes, ordering),
       surface_nodes_(space.surface_nodes),
       surface_mass_(free_surface_mass_restricted(space)),
       gauge_(gauge_weights(space, surface_mass_)),

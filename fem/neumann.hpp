@@ -21,8 +21,10 @@ double neumann_defect(const Eigen::Ref<const Eigen::VectorXd>& b);
 // int_Omega0 u = 0 (completely filled cavity).
 class NeumannSolver {
  public:
-  // space: the FE space; A  #N x #N stiffness_matrix(space) (connected mesh).
-  NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A);
+  // space: the FE space; A  #N x #N stiffness_matrix(space) (connected mesh). ordering: free
+  // when free_surface_schur() is not needed (a faster factorisation, see PinnedStiffnessFactor).
+  NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
+                PinnedStiffnessFactor::Ordering ordering = PinnedStiffnessFactor::Ordering::surface_last);
 
   // Inputs: b  #N x k Neumann loads (neumann_load). Output: u  #N x k, A u = b, gauged.
   // Throws NumericalError("incompatible Neumann data: ...") when a column has

@@ -16,8 +16,10 @@ namespace {
 
 using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
-// Interior nodes first in their natural order, then the Gamma0 nodes in the given order.
-Permutation surface_last(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& surface_nodes) {
+// Interior nodes first in their natural order, then the Gamma0 nodes in the given order; the
+// identity when the Gamma0 nodes need not be last (CHOLMOD orders them with the rest).
+Permutation surface_last(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& surface_nodes,
+                         bool keep_last) {
   const auto n = static_cast<int>(A.rows());
   if (A.cols() != n || n == 0)
     throw std::invalid_argument("PinnedStiffnessFactor: stiffness is " + std::to_string(A.rows()) + " x " +
@@ -29,11 +31,11 @@ Permutation surface_last(const Eigen::SparseMatrix<double>& A, const Eigen::Vect
     if (node < 0 || node >= n || position[node] >= 0)
       throw std::invalid_argument("PinnedStiffnessFactor: surface node " + std::to_string(node) +
                                   " is out of range or repeated");
-    position[node] = n - nG + k;
+    position[node] = keep_last ? n - nG + k : node;
   }
   int next = 0;
   for (int i = 0; i < n; ++i)
-    if (position[i] < 0) position[i] = next++;
+    if (position[i] < 0) position[i] = keep_last ? next++ : i;
   Permutation P(n);
   for (int i = 0; i < n; ++i) P.indices()(i) = position[i];
   return P;
@@ -60,11 +62,13 @@ Eigen::SparseMatrix<double> pinned_permuted(const Eigen::SparseMatrix<double>& A
 }  // namespace
 
 PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& A,
-                                             const Eigen::VectorXi& surface_nodes)
-    : permutation_(surface_last(A, surface_nodes)),
+                                             const Eigen::VectorXi& surface_nodes, Ordering ordering)
+    : permutation_(surface_last(A, surface_nodes, ordering == Ordering::surface_last)),
+      surface_last_(ordering == Ordering::surface_last),
       pinned_(surface_nodes.size() > 0 ? surface_nodes(0) : 0),
       shift_(mean_diagonal(A)),
-      factor_(pinned_permuted(A, permutation_, pinned_, shift_), static_cast<int>(surface_nodes.size())) {}
+      factor_(pinned_permuted(A, permutation_, pinned_, shift_),
+              surface_last_ ? static_cast<int>(surface_nodes.size()) : 0) {}
 
 Eigen::MatrixXd PinnedStiffnessFactor::solve(const Eigen::MatrixXd& B) const {
   if (B.rows() != permutation_.size())
@@ -74,6 +78,8 @@ Eigen::MatrixXd PinnedStiffnessFactor::solve(const Eigen::MatrixXd& B) const {
 }
 
 Eigen::MatrixXd PinnedStiffnessFactor::schur() const {
+  if (!surface_last_)
+    throw std::logic_error("PinnedStiffnessFactor::schur: factor built without the Gamma0 tail (Ordering::free)");
   const Eigen::MatrixXd L = factor_.trailing_factor();
   const auto nG = static_cast<int>(L.rows());
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nG, nG);

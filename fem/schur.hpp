@@ -17,14 +17,18 @@ namespace sloshfem {
 // A u = b with u_g = 0: the pinned solution, without changing the size or pattern of A.
 // The rank-one term lives in the Gamma0 block only, so A_II is untouched and the trailing
 // block of the factor satisfies L_GG L_GG^T = S + c e_g e_g^T.
+// Without the Schur complement (Ordering::free) CHOLMOD orders every node itself: the dense
+// Gamma0 tail costs about 1.6x the factorisation time (18 s against 11 s, default cylinder).
 class PinnedStiffnessFactor {
  public:
+  enum class Ordering { surface_last, free };
   // A  #N x #N stiffness (stiffness_matrix); surface_nodes  n_G distinct node indices (may be empty).
-  PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& surface_nodes);
+  PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& surface_nodes,
+                        Ordering ordering = Ordering::surface_last);
   // X = A_c^-1 B; B, X  #N x k in node numbering.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   // S = A_GG - A_GI A_II^-1 A_IG = L_GG L_GG^T - c e_g e_g^T  (n_G x n_G dense, rows and
-  // columns in surface_nodes order, exactly symmetric).
+  // columns in surface_nodes order, exactly symmetric). std::logic_error with Ordering::free.
   Eigen::MatrixXd schur() const;
   int pinned_node() const { return pinned_; }
   double shift() const { return shift_; }
@@ -32,6 +36,7 @@ class PinnedStiffnessFactor {
 
  private:
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation_;  // node -> factor position
+  bool surface_last_;  // the Gamma0 nodes are the factor's fixed tail
   int pinned_;
   double shift_;
   CholmodFactor factor_;

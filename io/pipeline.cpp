@@ -113,7 +113,8 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
 void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   const auto start = std::chrono::steady_clock::now();
   report(progress, "factorisation (Neumann problem)", 0.0);
-  const NeumannSolver solver(a.space, a.A);
+  // Only solves are needed here (the modes are computed), so CHOLMOD orders Gamma0 freely.
+  const NeumannSolver solver(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
   report(progress, "Stokes-Zhukovsky solves (alpha, beta)", 0.2);
   const Eigen::Vector3d xi = default_reference_point(a.space, a.problem.body);
   const double g = a.problem.gravity.norm();

@@ -132,7 +132,7 @@ LiquidCoupling fe_cylinder_coupling(const CylinderReferenceSpec& spec, const Tol
   p.mesh = {tol.mesh_size * spec.radius, 2, true};
   p.modes = 12 * spec.radial_modes;
   const TankAnalysis a = analyse(p, show_progress);
-  const NeumannSolver solver(a.space, a.A);
+  const NeumannSolver solver(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
   const StokesZhukovsky sz =
       compute_stokes_zhukovsky(a.space, a.A, solver, spec.density, spec.reference_point, a.plane.up);
   LiquidCoupling all = make_liquid_coupling(sz, a.modes, a.space, a.M_G, spec.density, spec.g, a.plane.up, std::nullopt);

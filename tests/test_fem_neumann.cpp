@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include "fem/assembly.hpp"
@@ -56,6 +57,22 @@ TEST(FemNeumann, P2ReproducesQuadraticHarmonics) {
   const NeumannSolver solver(space, stiffness_matrix(space));
   EXPECT_LT(patch_error(space, solver, kLinear), 1e-10);
   for (const Harmonic& h : kQuadratics) EXPECT_LT(patch_error(space, solver, h), 1e-10);
+}
+
+// Without the Schur complement CHOLMOD may order the Gamma0 nodes anywhere: same solutions (the
+// pinned node and the gauge do not depend on the ordering), and no S.
+TEST(FemNeumann, FreeOrderingGivesTheSameSolutions) {
+  const FeSpace space = build_fe_space(test::box_mesh(1.0, 0.8, 0.6, 3, 2, 2), 2, nullptr);
+  const Eigen::SparseMatrix<double> A = stiffness_matrix(space);
+  const NeumannSolver tail(space, A);
+  const NeumannSolver free(space, A, PinnedStiffnessFactor::Ordering::free);
+  for (const Harmonic& h : kQuadratics) EXPECT_LT(patch_error(space, free, h), 1e-10);
+  Eigen::MatrixXd b(space.nodes.rows(), 3);
+  for (int j = 0; j < 3; ++j)
+    b.col(j) = neumann_load(space, FacetSelection::all, [j](const Eigen::Vector3d&, const Eigen::Vector3d& n) { return n(j); });
+  EXPECT_LT((tail.solve(b) - free.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(tail.free_surface_schur().rows(), 0);
+  EXPECT_THROW(free.free_surface_schur(), std::logic_error);
 }
 
 TEST(FemNeumann, FilledCavityUsesTheVolumeGauge) {
