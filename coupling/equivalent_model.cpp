@@ -368,6 +368,12 @@ double pole_weight(const Setup& s, double omega) {
   return w;
 }
 
+// The horizontal part of mode n's force coupling c_alpha_n (normal to up) [kg/m].
+Eigen::Vector3d lateral_coupling(const ReducedModel& r, int n, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d ca = r.c_alpha.row(n).transpose();
+  return ca - ca.dot(up) * up;
+}
+
 Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
   if (!(r.liquid_mass > 0.0) || !(r.g > 0.0)) throw InputError("equivalent model: reduced model has no liquid (m_L, g)");
   if (opt.num_oscillators < -1) throw InputError("equivalent model: num_oscillators must be >= -1");
@@ -401,9 +407,7 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
   s.mode_mass.assign(N, 0.0);
   std::vector<double> sig_poles;
   for (int n = 0; n < N; ++n) {
-    const Eigen::Vector3d ca = r.c_alpha.row(n).transpose();
-    const Eigen::Vector3d cah = ca - ca.dot(c.up) * c.up;
-    s.mode_mass[n] = cah.squaredNorm() / r.modal_mass(n);
+    s.mode_mass[n] = lateral_coupling(r, n, c.up).squaredNorm() / r.modal_mass(n);
     const Vector6d wc = s.A.transpose() * s.dm.pole_vectors.col(n);
     const double residue = (wc.head<3>().squaredNorm() + wc.tail<3>().squaredNorm() / (c.ell * c.ell)) /
                            (r.modal_mass(n) * c.mL);
@@ -426,8 +430,7 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
   };
   auto mode_values = [&](int n) {
     ModeValues v;
-    const Eigen::Vector3d ca = r.c_alpha.row(n).transpose();
-    const Eigen::Vector3d cah = ca - ca.dot(c.up) * c.up;
+    const Eigen::Vector3d cah = lateral_coupling(r, n, c.up);
     const double a = cah.norm();
     v.e = cah / a;
     v.mass = s.mode_mass[n];
@@ -536,8 +539,7 @@ Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
           ca = a * e;
           cb = a * (r.ell0 + gm.height * c.up).cross(e);
         } else {
-          const Eigen::Vector3d full = r.c_alpha.row(n).transpose();
-          ca = full - full.dot(c.up) * c.up;
+          ca = lateral_coupling(r, n, c.up);
           cb = r.c_beta.row(n).transpose();
           cb -= cb.dot(e) * e;
         }
