@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <unordered_map>
 
@@ -142,17 +143,58 @@ struct PerturbationCheckPoint {
   void end_of_perturbation_iteration(std::size_t) const { check_cancelled(cancel, "meshing"); }
 };
 
-// CGAL::perturb_mesh_3 with sliver bound 12 and no time limit, built from the same parts with the
-// check point added (perturb_mesh_3 takes no visitor).
-void perturb(Complex& c3t3, const Domain& domain, const std::atomic<bool>* cancel) {
-  const auto criterion = params::default_values_for_mesh_3::default_sliver_criterion(c3t3, 12.0);
-  using Perturber =
-      CGAL::Mesh_3::Sliver_perturber<Complex, Domain, std::decay_t<decltype(criterion)>, PerturbationCheckPoint>;
+using SliverCriterion =
+    std::decay_t<decltype(params::default_values_for_mesh_3::default_sliver_criterion(std::declval<Complex&>(), 12.0))>;
+using RandomPerturbation = CGAL::Mesh_3::Li_random_perturbation<Complex, Domain, SliverCriterion>;
+
+// CGAL's last-resort perturbation (100 random moves of a vertex, each a local re-triangulation
+// with its surface intersections) with a deterministic budget: at most `budget` vertices get
+// it. Where most slivers cannot be removed (the torus tank: 482 of 5,615 vertices, 19 s of an
+// otherwise 1.5 s mesh) the search is unbounded otherwise; on the other bundled tanks it runs on
+// 15 to 93 vertices, under the budget, so their meshes do not change.
+class BudgetedRandomPerturbation final : public RandomPerturbation {
+ public:
+  explicit BudgetedRandomPerturbation(std::size_t budget) : RandomPerturbation(100, 0.15), budget_(budget) {}
+  std::size_t used() const { return used_; }
+
+ protected:
+  std::pair<bool, Vertex_handle> do_perturb(const Vertex_handle& v, const std::vector<Cell_handle>& slivers,
+                                            Complex& c3t3, const Domain& domain, const SliverCriterion& criterion,
+                                            const FT& sliver_bound, std::vector<Vertex_handle>& modified_vertices,
+                                            bool* could_lock_zone) const override {
+    if (used_ >= budget_) return {false, v};
+    ++used_;
+    return RandomPerturbation::do_perturb(v, slivers, c3t3, domain, criterion, sliver_bound, modified_vertices,
+                                          could_lock_zone);
+  }
+
+ private:
+  std::size_t budget_;
+  mutable std::size_t used_ = 0;
+};
+
+// Vertices that may get the random perturbation, per vertex of the mesh.
+constexpr double kRandomPerturbationShare = 0.02;
+
+// CGAL::perturb_mesh_3 with sliver bound 12 and no time limit, built from the same parts (CGAL's
+// default perturbation vector, the random one budgeted) with the check point added
+// (perturb_mesh_3 takes no visitor). Returns the vertices that got the random perturbation and
+// their budget.
+std::pair<int, int> perturb(Complex& c3t3, const Domain& domain, const std::atomic<bool>* cancel) {
+  const SliverCriterion criterion = params::default_values_for_mesh_3::default_sliver_criterion(c3t3, 12.0);
+  using Perturber = CGAL::Mesh_3::Sliver_perturber<Complex, Domain, SliverCriterion, PerturbationCheckPoint>;
   Perturber perturber(c3t3, domain, criterion);
-  for (auto* perturbation : CGAL::default_perturbation_vector(c3t3, domain, criterion))
-    perturber.add_perturbation(perturbation);
+  perturber.add_perturbation(new CGAL::Mesh_3::Sq_radius_perturbation<Complex, Domain, SliverCriterion>(40, 0.05));
+  perturber.add_perturbation(new CGAL::Mesh_3::Volume_perturbation<Complex, Domain, SliverCriterion>(40, 0.05));
+  perturber.add_perturbation(
+      new CGAL::Mesh_3::Dihedral_angle_perturbation<Complex, Domain, SliverCriterion>(40, 0.05));
+  const auto vertices = double(c3t3.triangulation().number_of_vertices());
+  const auto budget = std::size_t(std::ceil(kRandomPerturbationShare * vertices));
+  auto* random = new BudgetedRandomPerturbation(budget);  // owned by the perturber
+  perturber.add_perturbation(random);
   perturber.set_time_limit(0);
   perturber(PerturbationCheckPoint{cancel});
+  return {int(random->used()), int(budget)};
 }
 
 }  // namespace
@@ -183,15 +225,16 @@ RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
       domain, criteria, params::no_perturb(), params::no_exude(),
       params::mesh_3_options(params::pointer_to_stop_atomic_boolean = const_cast<std::atomic<bool>*>(options.cancel)));
   check_cancelled(options.cancel, "meshing");
+
+  RawTetMesh out;
   if (options.optimise) {
     // time_limit = 0 means no limit; left out, CGAL defaults it to the refinement's own wall time,
     // which makes the optimised mesh depend on the machine's load.
-    perturb(c3t3, domain, options.cancel);
+    std::tie(out.randomly_perturbed_vertices, out.random_perturbation_budget) = perturb(c3t3, domain, options.cancel);
     CGAL::exude_mesh_3(c3t3, params::time_limit = 0, params::sliver_bound = 12);
     check_cancelled(options.cancel, "meshing");
   }
 
-  RawTetMesh out;
   std::unordered_map<Triangulation::Vertex_handle, int> index;
   std::vector<Eigen::Vector3d> points;
   auto vertex_id = [&](Triangulation::Vertex_handle v) {

@@ -384,6 +384,8 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
     if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))
       throw NumericalError("tetrahedron " + std::to_string(t) + " is inverted after projection onto the wall");
 
+  summary.randomly_perturbed_vertices = raw.randomly_perturbed_vertices;
+  summary.random_perturbation_budget = raw.random_perturbation_budget;
   summary.tetrahedra = int(mesh.tetrahedra.rows());
   summary.vertices = int(mesh.vertices.rows());
   summary.boundary_facets = int(mesh.facets.rows());

@@ -51,6 +51,9 @@ struct MeshingSummary {
   int boundary_components = 0;
   int first_betti_number = 0;         // > 0: multiply connected liquid domain (tunnels)
   bool simply_connected = true;
+  // Vertices that got Mesh_3's random sliver perturbation (the costly last resort), and their
+  // budget (fem/cgal_mesher.cpp).
+  int randomly_perturbed_vertices = 0, random_perturbation_budget = 0;
 };
 
 // Meshes the liquid {x in tank : up . x <= offset} of `geometry`. Throws NumericalError when

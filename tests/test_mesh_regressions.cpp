@@ -1,6 +1,9 @@
 // Regressions of the liquid mesher found while building it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <tuple>
+
 #include "fem/cgal_mesher.hpp"
 #include "fem/fe_space.hpp"
 #include "fem/geometry.hpp"
@@ -56,6 +59,37 @@ TEST(MeshRegression, OptimisedMeshIsDeterministicAndCurvable) {
     EXPECT_TRUE(first.tetrahedra == second.tetrahedra) << "size " << size;
     EXPECT_TRUE(first.vertices == second.vertices) << "size " << size;
     EXPECT_NO_THROW(build_fe_space(first, 2, geometry.get())) << "size " << size;
+  }
+}
+
+// On the half-full torus tank most slivers cannot be removed, and Mesh_3's last-resort random
+// perturbation (100 trial moves per vertex) ran on 482 of 5,615 vertices: 19 s of a 23 s mesh,
+// 43 s of `analyze data/tanks/torus.yaml`. Its budget (2 % of the vertices) now binds there, and
+// stays clear of the cylinder, whose mesh therefore did not change.
+TEST(MeshRegression, RandomSliverPerturbationStaysWithinItsBudget) {
+  TankShape torus;
+  torus.kind = ShapeKind::torus;
+  torus.major_radius = 1.2;
+  torus.minor_semi_axes = {0.3, 0.3};
+  TankShape cylinder;
+  cylinder.kind = ShapeKind::cylinder;
+  cylinder.radius = 1.0;
+  cylinder.length = 2.0;
+  for (const auto& [shape, size, binds] : {std::tuple{torus, 0.075, true}, std::tuple{cylinder, 0.1, false}}) {
+    const auto geometry = TankGeometry::create(shape);
+    const SurfacePlane plane = free_surface_plane(*geometry, {0, 0, -9.81}, FillSpec{true, 0.5});
+    MeshingOptions options;
+    options.size = size;
+    MeshingSummary summary;
+    mesh_liquid(*geometry, plane, true, options, summary);
+    EXPECT_LE(summary.random_perturbation_budget, int(std::ceil(0.02 * summary.vertices)) + 1);
+    EXPECT_GT(summary.random_perturbation_budget, 0);
+    EXPECT_LE(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+    if (binds)
+      EXPECT_EQ(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+    else
+      EXPECT_LT(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+    EXPECT_GE(summary.min_dihedral_deg, binds ? 5.0 : 10.0);
   }
 }
 
