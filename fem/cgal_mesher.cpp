@@ -147,39 +147,43 @@ using SliverCriterion =
     std::decay_t<decltype(params::default_values_for_mesh_3::default_sliver_criterion(std::declval<Complex&>(), 12.0))>;
 using RandomPerturbation = CGAL::Mesh_3::Li_random_perturbation<Complex, Domain, SliverCriterion>;
 
-// CGAL's last-resort perturbation (100 random moves of a vertex, each a local re-triangulation
-// with its surface intersections) with a deterministic budget: at most `budget` vertices get
-// it. Where most slivers cannot be removed (the torus tank: 482 of 5,615 vertices, 19 s of an
-// otherwise 1.5 s mesh) the search is unbounded otherwise; on the other bundled tanks it runs on
-// 15 to 93 vertices, under the budget, so their meshes do not change.
+// CGAL's last-resort perturbation (up to 100 random moves of a vertex, each a local
+// re-triangulation with its surface intersections) with a deterministic budget of failures: once
+// `budget` vertices have gone through all 100 moves without removing a sliver, it is not tried
+// again. Where many slivers cannot be removed (the half-full torus tank: 219 failed searches on a
+// 5,615-vertex mesh, 19 s of a 23 s mesh) the search is otherwise unbounded, since the perturber
+// retries the same vertices at each of its twelve bounds. The other bundled tanks, the internals
+// tests and the small meshes of the tests fail at most 1.3 % of their vertices, under the budget,
+// so their meshes do not change.
 class BudgetedRandomPerturbation final : public RandomPerturbation {
  public:
   explicit BudgetedRandomPerturbation(std::size_t budget) : RandomPerturbation(100, 0.15), budget_(budget) {}
-  std::size_t used() const { return used_; }
+  std::size_t failures() const { return failures_; }
 
  protected:
   std::pair<bool, Vertex_handle> do_perturb(const Vertex_handle& v, const std::vector<Cell_handle>& slivers,
                                             Complex& c3t3, const Domain& domain, const SliverCriterion& criterion,
                                             const FT& sliver_bound, std::vector<Vertex_handle>& modified_vertices,
                                             bool* could_lock_zone) const override {
-    if (used_ >= budget_) return {false, v};
-    ++used_;
-    return RandomPerturbation::do_perturb(v, slivers, c3t3, domain, criterion, sliver_bound, modified_vertices,
-                                          could_lock_zone);
+    if (failures_ >= budget_) return {false, v};
+    auto result = RandomPerturbation::do_perturb(v, slivers, c3t3, domain, criterion, sliver_bound,
+                                                 modified_vertices, could_lock_zone);
+    if (!result.first) ++failures_;
+    return result;
   }
 
  private:
   std::size_t budget_;
-  mutable std::size_t used_ = 0;
+  mutable std::size_t failures_ = 0;
 };
 
-// Vertices that may get the random perturbation, per vertex of the mesh.
-constexpr double kRandomPerturbationShare = 0.02;
+// Failed random searches allowed: this share of the vertices, and at least kRandomFailureFloor.
+constexpr double kRandomFailureShare = 0.015;
+constexpr std::size_t kRandomFailureFloor = 50;
 
 // CGAL::perturb_mesh_3 with sliver bound 12 and no time limit, built from the same parts (CGAL's
 // default perturbation vector, the random one budgeted) with the check point added
-// (perturb_mesh_3 takes no visitor). Returns the vertices that got the random perturbation and
-// their budget.
+// (perturb_mesh_3 takes no visitor). Returns the failed random searches and their budget.
 std::pair<int, int> perturb(Complex& c3t3, const Domain& domain, const std::atomic<bool>* cancel) {
   const SliverCriterion criterion = params::default_values_for_mesh_3::default_sliver_criterion(c3t3, 12.0);
   using Perturber = CGAL::Mesh_3::Sliver_perturber<Complex, Domain, SliverCriterion, PerturbationCheckPoint>;
@@ -189,12 +193,12 @@ std::pair<int, int> perturb(Complex& c3t3, const Domain& domain, const std::atom
   perturber.add_perturbation(
       new CGAL::Mesh_3::Dihedral_angle_perturbation<Complex, Domain, SliverCriterion>(40, 0.05));
   const auto vertices = double(c3t3.triangulation().number_of_vertices());
-  const auto budget = std::size_t(std::ceil(kRandomPerturbationShare * vertices));
+  const auto budget = std::max(kRandomFailureFloor, std::size_t(std::ceil(kRandomFailureShare * vertices)));
   auto* random = new BudgetedRandomPerturbation(budget);  // owned by the perturber
   perturber.add_perturbation(random);
   perturber.set_time_limit(0);
   perturber(PerturbationCheckPoint{cancel});
-  return {int(random->used()), int(budget)};
+  return {int(random->failures()), int(budget)};
 }
 
 }  // namespace
@@ -230,7 +234,7 @@ RawTetMesh mesh_polyhedral_volume(const TriangleSurface& surface,
   if (options.optimise) {
     // time_limit = 0 means no limit; left out, CGAL defaults it to the refinement's own wall time,
     // which makes the optimised mesh depend on the machine's load.
-    std::tie(out.randomly_perturbed_vertices, out.random_perturbation_budget) = perturb(c3t3, domain, options.cancel);
+    std::tie(out.failed_random_perturbations, out.random_perturbation_budget) = perturb(c3t3, domain, options.cancel);
     CGAL::exude_mesh_3(c3t3, params::time_limit = 0, params::sliver_bound = 12);
     check_cancelled(options.cancel, "meshing");
   }

@@ -20,8 +20,8 @@ struct RawTetMesh {
   Eigen::MatrixX3d V;   // #V x 3
   Eigen::MatrixX4i T;   // #T x 4 positively oriented
   Eigen::MatrixX3i F;   // #B x 3 boundary facets, outward
-  // Vertices that got Mesh_3's random sliver perturbation, and the budget of such vertices.
-  int randomly_perturbed_vertices = 0, random_perturbation_budget = 0;
+  // Vertices on which Mesh_3's random sliver perturbation failed, and the budget of such failures.
+  int failed_random_perturbations = 0, random_perturbation_budget = 0;
 };
 
 // Part of the closed surface below {up . x = offset}, closed by the planar cap.

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -102,31 +103,34 @@ void validate_mesh(const LiquidMesh& mesh) {
   }
 }
 
-// The isoparametric map of a curved element must stay invertible where the assembly samples it.
-void check_curved_jacobians(const FeSpace& space) {
-  const QuadratureRule& rule = curved_tetrahedron_rule();
-  Eigen::VectorXd N;
-  Eigen::MatrixXd dN;
-  std::vector<Eigen::MatrixXd> gradients;
-  for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
-    tetrahedron_basis(2, rule.points.row(q).transpose(), N, dN);
-    gradients.push_back(dN);
-  }
-  Eigen::Matrix<double, 10, 3> X;
-  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
-    if (!space.element_curved[t]) continue;
-    for (int a = 0; a < 10; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
-    for (std::size_t q = 0; q < gradients.size(); ++q) {
-      const Eigen::Matrix3d J = X.transpose() * gradients[q];
-      const double det = J.determinant();
-      if (!(det > 0.0))
-        throw NumericalError("build_fe_space: curved element " + std::to_string(t) +
-                             " has a non-positive Jacobian determinant (" + std::to_string(det) +
-                             ") at reference point " + vector_string(rule.points.row(q).transpose()) +
-                             " after moving its wall mid-edge nodes onto the exact wall; refine the mesh "
-                             "near the wall or disable curving");
+// Gradients of the P2 basis at the points of curved_tetrahedron_rule(), where the assembly samples
+// the isoparametric map.
+const std::vector<Eigen::MatrixXd>& curved_rule_gradients() {
+  static const std::vector<Eigen::MatrixXd> gradients = [] {
+    const QuadratureRule& rule = curved_tetrahedron_rule();
+    std::vector<Eigen::MatrixXd> out;
+    Eigen::VectorXd N;
+    Eigen::MatrixXd dN;
+    for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+      tetrahedron_basis(2, rule.points.row(q).transpose(), N, dN);
+      out.push_back(dN);
     }
+    return out;
+  }();
+  return gradients;
+}
+
+// Smallest Jacobian determinant of element t's map over those points, and the point.
+std::pair<double, int> smallest_jacobian(const FeSpace& space, Eigen::Index t) {
+  const auto& gradients = curved_rule_gradients();
+  Eigen::Matrix<double, 10, 3> X;
+  for (int a = 0; a < 10; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+  std::pair<double, int> smallest{std::numeric_limits<double>::infinity(), 0};
+  for (std::size_t q = 0; q < gradients.size(); ++q) {
+    const double det = (X.transpose() * gradients[q]).determinant();
+    if (!(det >= smallest.first)) smallest = {det, int(q)};
   }
+  return smallest;
 }
 
 }  // namespace
@@ -335,6 +339,61 @@ class WallCurving {
   double plane_tolerance_ = 0.0, move_tolerance_ = 0.0;
 };
 
+// A wall node moved onto the exact wall can fold its element where the mesh is coarse next to
+// strong wall curvature (a sphere meshed at half its radius, a cone apex): the map then has a
+// non-positive Jacobian somewhere. The moved nodes of every such element go back halfway towards
+// their chord midpoints, round after round, until no element folds; a node that would move less
+// than 1/64 of its displacement returns to the chord (straight-sided elements never fold, so this
+// ends). Rim nodes and their chord midpoints both lie in the free-surface plane, and so do the
+// points between them: Gamma0 stays flat. Edges left off the wall are counted in
+// space.partially_curved_edges; moved[e] is cleared for edges back on their chord.
+void pull_back_folded_elements(FeSpace& space, int nv, std::vector<char>& moved,
+                               const std::vector<Eigen::Vector3d>& chord_midpoint,
+                               const std::vector<Eigen::Vector3d>& wall_point) {
+  const auto ne = static_cast<int>(moved.size());
+  std::vector<double> fraction(ne, 1.0);
+  auto folded = [&](Eigen::Index t) { return !(smallest_jacobian(space, t).first > 0.0); };
+  std::vector<Eigen::Index> suspects;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
+    for (int k = 4; k < 10; ++k)
+      if (moved[space.elements(t, k) - nv]) {
+        suspects.push_back(t);
+        break;
+      }
+  constexpr double kSmallestFraction = 1.0 / 64.0;
+  for (;;) {
+    std::vector<Eigen::Index> bad;
+    for (Eigen::Index t : suspects)
+      if (folded(t)) bad.push_back(t);
+    if (bad.empty()) break;
+    std::vector<char> halve(ne, 0);
+    bool any = false;
+    for (Eigen::Index t : bad)
+      for (int k = 4; k < 10; ++k) {
+        const int e = space.elements(t, k) - nv;
+        if (moved[e]) halve[e] = 1, any = true;
+      }
+    if (!any) {
+      const auto [det, q] = smallest_jacobian(space, bad.front());
+      throw NumericalError("build_fe_space: element " + std::to_string(bad.front()) +
+                           " has a non-positive Jacobian determinant (" + std::to_string(det) +
+                           ") at reference point " + vector_string(curved_tetrahedron_rule().points.row(q).transpose()) +
+                           " with all its edges straight (a folded tetrahedron)");
+    }
+    for (int e = 0; e < ne; ++e) {
+      if (!halve[e]) continue;
+      fraction[e] *= 0.5;
+      if (fraction[e] < kSmallestFraction) {
+        fraction[e] = 0.0;
+        moved[e] = 0;
+      }
+      space.nodes.row(nv + e) = (chord_midpoint[e] + fraction[e] * (wall_point[e] - chord_midpoint[e])).transpose();
+    }
+  }
+  space.partially_curved_edges = 0;
+  for (int e = 0; e < ne; ++e) space.partially_curved_edges += fraction[e] < 1.0 ? 1 : 0;
+}
+
 // Moves the mid-edge nodes of wall edges onto the exact wall (isoparametric P2) and marks the
 // elements and facets that became curved.
 void curve_wall_edges(const LiquidMesh& mesh, const TankGeometry& geometry, const std::vector<std::int64_t>& edge_keys,
@@ -343,18 +402,33 @@ void curve_wall_edges(const LiquidMesh& mesh, const TankGeometry& geometry, cons
   const int ne = static_cast<int>(edge_keys.size());
   const WallCurving curving(mesh, geometry);
   std::vector<char> moved(ne, 0);
+  std::vector<Eigen::Vector3d> chord_midpoint(ne), wall_point(ne);
+  int unplaced = 0;
   for (int e = 0; e < ne; ++e) {
     const auto a = static_cast<int>(edge_keys[e] / nv), b = static_cast<int>(edge_keys[e] % nv);
     const bool rim = edges.on_wall[e] && edges.on_surface[e];
     if (!edges.on_wall[e] || (!rim && curving.in_plane(a) && curving.in_plane(b))) continue;
     const Eigen::Vector3d mid = space.nodes.row(nv + e).transpose();
-    const Eigen::Vector3d p = curving.wall_node(a, b, mid, edges.wall_facets[e], rim);
+    Eigen::Vector3d p;
+    try {
+      p = curving.wall_node(a, b, mid, edges.wall_facets[e], rim);
+    } catch (const NumericalError&) {
+      // No wall point belongs to this chord (a coarse edge across a thin layer whose nearest wall
+      // point is above the free surface): the edge stays straight, short of the wall like a
+      // pulled-back one.
+      ++unplaced;
+      continue;
+    }
     // Keep affine elements exactly affine when the wall is flat there.
     if ((p - mid).norm() > curving.move_tolerance()) {
       space.nodes.row(nv + e) = p.transpose();
       moved[e] = 1;
+      chord_midpoint[e] = mid;
+      wall_point[e] = p;
     }
   }
+  pull_back_folded_elements(space, nv, moved, chord_midpoint, wall_point);
+  space.partially_curved_edges += unplaced;
   for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
     for (int e = 0; e < 6; ++e)
       if (moved[space.elements(t, 4 + e) - nv]) space.element_curved[t] = 1;
@@ -362,7 +436,6 @@ void curve_wall_edges(const LiquidMesh& mesh, const TankGeometry& geometry, cons
     for (int e = 0; e < 3; ++e)
       if (moved[space.boundary_facets(f, 3 + e) - nv]) space.facet_curved[f] = 1;
   space.curved = std::find(moved.begin(), moved.end(), 1) != moved.end();
-  if (space.curved) check_curved_jacobians(space);
 }
 
 Eigen::VectorXi free_surface_nodes(const FeSpace& space) {

@@ -22,6 +22,7 @@ struct FeSpace {
   bool curved = false;              // at least one mid-edge node was moved onto the exact wall
   std::vector<char> element_curved;  // #T, 1 when the element map is not affine (a node was moved)
   std::vector<char> facet_curved;    // #B, 1 when the facet map is not affine
+  int partially_curved_edges = 0;    // wall edges whose node stopped short of the wall (folding)
 };
 
 // Builds V_h of the given order (1 or 2) on `mesh`.
@@ -34,9 +35,11 @@ struct FeSpace {
 //    moved inside the free-surface plane onto the exact rim (wall and plane intersection,
 //    rim_node), so Gamma0 stays flat while its boundary follows the tank; edges inside Gamma0
 //    stay straight.
-// Throws std::invalid_argument on an inconsistent mesh, NumericalError naming the element when a curved
-// element has a non-positive Jacobian determinant at a quadrature point of
-// curved_tetrahedron_rule(), or when a rim node cannot be placed on the rim.
+// Where a moved node folds an element (a non-positive Jacobian determinant at a quadrature point
+// of curved_tetrahedron_rule()), the element's moved nodes are pulled back towards their chord
+// midpoints until none folds; a wall edge none of whose chord points has a wetted wall point
+// stays straight. Both are counted in partially_curved_edges. Throws std::invalid_argument on an
+// inconsistent mesh.
 FeSpace build_fe_space(const LiquidMesh& mesh, int order, const TankGeometry* geometry_for_curving);
 
 // Quadrature rule on a reference simplex: the tetrahedron {xi >= 0, xi0 + xi1 + xi2 <= 1}

@@ -191,7 +191,47 @@ std::vector<std::vector<int>> rim_neighbours(const LiquidMesh& mesh) {
   return neighbours;
 }
 
-void snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
+double tet_volume6(const Eigen::MatrixX3d& V, const Eigen::Vector4i& t) {
+  const Eigen::Vector3d a = V.row(t[0]);
+  return (Eigen::Vector3d(V.row(t[1])) - a).cross(Eigen::Vector3d(V.row(t[2])) - a).dot(Eigen::Vector3d(V.row(t[3])) - a);
+}
+
+// Snapping a coarse mesh onto a strongly curved wall can invert a tetrahedron whose vertices
+// all lie on the boundary (a nearly full horizontal cylinder meshed at half its radius). The
+// snapped wall and rim vertices of every inverted tetrahedron then go halfway back towards their
+// Mesh_3 positions (a rim vertex towards that position's projection onto the free-surface plane,
+// so the rim stays in the plane), round after round, until none is inverted; a vertex that would
+// keep less than 1/64 of its move goes all the way back. Returns the vertices left off the wall.
+int pull_back_inverting_snaps(LiquidMesh& mesh, const Eigen::MatrixX3d& unsnapped, const std::vector<bool>& wall,
+                              const std::vector<bool>& surface) {
+  const Eigen::Index nv = mesh.vertices.rows();
+  const Eigen::MatrixX3d snapped = mesh.vertices;
+  std::vector<double> fraction(nv, 1.0);
+  constexpr double kSmallestFraction = 1.0 / 64.0;
+  for (;;) {
+    std::vector<char> halve(nv, 0);
+    bool inverted = false;
+    for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t) {
+      if (tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0) continue;
+      inverted = true;
+      for (int k = 0; k < 4; ++k)
+        if (const int v = mesh.tetrahedra(t, k); wall[v] && fraction[v] > 0.0) halve[v] = 1;
+    }
+    if (!inverted || std::find(halve.begin(), halve.end(), 1) == halve.end()) break;
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      if (!halve[v]) continue;
+      fraction[v] = fraction[v] * 0.5 < kSmallestFraction ? 0.0 : fraction[v] * 0.5;
+      const Eigen::Vector3d start = unsnapped.row(v);
+      const Eigen::Vector3d base = surface[v] ? snap_to_plane(mesh.plane, start) : start;
+      mesh.vertices.row(v) = (base + fraction[v] * (Eigen::Vector3d(snapped.row(v)) - base)).transpose();
+    }
+  }
+  return int(std::count_if(fraction.begin(), fraction.end(), [](double f) { return f < 1.0; }));
+}
+
+// Puts wall vertices on the exact wall, rim vertices on the rim and Gamma0 vertices in the plane.
+// Returns the wall vertices left short of the wall (pull_back_inverting_snaps).
+int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
   const Eigen::Index nv = mesh.vertices.rows();
   const double tol = 1e-9 * geometry.size_scale();
   std::vector<bool> wall(nv, false), surface(nv, false);
@@ -234,6 +274,7 @@ void snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
     }
     mesh.vertices.row(v) = x;
   }
+  return pull_back_inverting_snaps(mesh, unsnapped, wall, surface);
 }
 
 // The tagged boundary must be a closed, oriented 2-manifold: every edge in two facets with
@@ -266,11 +307,6 @@ void check_boundary_manifold(const LiquidMesh& mesh) {
     for (std::size_t i = 1; i < facets.size(); ++i)
       if (fan.find(int(i)) != fan.find(0)) fail("a non-manifold vertex");
   }
-}
-
-double tet_volume6(const Eigen::MatrixX3d& V, const Eigen::Vector4i& t) {
-  const Eigen::Vector3d a = V.row(t[0]);
-  return (Eigen::Vector3d(V.row(t[1])) - a).cross(Eigen::Vector3d(V.row(t[2])) - a).dot(Eigen::Vector3d(V.row(t[3])) - a);
 }
 
 void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
@@ -379,12 +415,12 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   if (has_free_surface && surface_facets == 0)
     throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
   check_boundary_manifold(mesh);
-  snap_boundary(mesh, geometry);
+  summary.partially_snapped_wall_vertices = snap_boundary(mesh, geometry);
   for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
     if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))
       throw NumericalError("tetrahedron " + std::to_string(t) + " is inverted after projection onto the wall");
 
-  summary.randomly_perturbed_vertices = raw.randomly_perturbed_vertices;
+  summary.failed_random_perturbations = raw.failed_random_perturbations;
   summary.random_perturbation_budget = raw.random_perturbation_budget;
   summary.tetrahedra = int(mesh.tetrahedra.rows());
   summary.vertices = int(mesh.vertices.rows());

@@ -51,9 +51,12 @@ struct MeshingSummary {
   int boundary_components = 0;
   int first_betti_number = 0;         // > 0: multiply connected liquid domain (tunnels)
   bool simply_connected = true;
-  // Vertices that got Mesh_3's random sliver perturbation (the costly last resort), and their
-  // budget (fem/cgal_mesher.cpp).
-  int randomly_perturbed_vertices = 0, random_perturbation_budget = 0;
+  // Vertices on which Mesh_3's random sliver perturbation (the costly last resort) failed, and the
+  // budget of such failures (fem/cgal_mesher.cpp).
+  int failed_random_perturbations = 0, random_perturbation_budget = 0;
+  // Wall vertices left short of the exact wall so that no tetrahedron inverts (coarse meshes on
+  // strongly curved walls; fem/liquid_mesh.cpp).
+  int partially_snapped_wall_vertices = 0;
 };
 
 // Meshes the liquid {x in tank : up . x <= offset} of `geometry`. Throws NumericalError when

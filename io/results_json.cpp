@@ -138,10 +138,12 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
                      {"boundary_components", summary.boundary_components},
                      {"first_betti_number", summary.first_betti_number},
                      {"simply_connected", summary.simply_connected},
+                     {"partially_snapped_wall_vertices", summary.partially_snapped_wall_vertices},
                      {"volume_relative_error", relative_error(discrete.volume, exact.volume)}};
 }
 
 void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
+  results["mesh"]["partially_curved_wall_edges"] = a.space.partially_curved_edges;
   const ModalQuantities& q = a.quantities;
   nlohmann::json modes = nlohmann::json::array();
   for (Eigen::Index n = 0; n < q.lambda.size(); ++n) {

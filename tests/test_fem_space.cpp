@@ -175,15 +175,35 @@ class InflatedCylinder : public test::ExactCylinder {
   }
 };
 
-TEST(FemSpace, FoldedCurvedElementThrowsNamingIt) {
+// Wall nodes pushed out to radius 3 from a coarse radius-1 mesh folded its elements, and
+// build_fe_space threw "curved element ... has a non-positive Jacobian determinant" (so did
+// `modes data/tanks/sphere.yaml --fill-fraction 0.9 --size 0.5 --method 3d`, exit 3). The
+// moved nodes of folded elements are now pulled back towards their chords until none folds.
+TEST(FemSpace, FoldingWallNodesArePulledBackUntilNoElementFolds) {
   const LiquidMesh mesh = test::cylinder_mesh(1.0, 1.0, 2, 2);
   const InflatedCylinder wall(1.0, 2.0);
-  try {
-    build_fe_space(mesh, 2, &wall);
-    FAIL() << "expected NumericalError";
-  } catch (const NumericalError& e) {
-    EXPECT_NE(std::string(e.what()).find("curved element"), std::string::npos) << e.what();
+  const FeSpace space = build_fe_space(mesh, 2, &wall);
+  EXPECT_GT(space.partially_curved_edges, 0);
+  EXPECT_TRUE(space.curved);
+  const QuadratureRule& rule = curved_tetrahedron_rule();
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;
+  double smallest = 1e300;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    Eigen::Matrix<double, 10, 3> X;
+    for (int a = 0; a < 10; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+    for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+      tetrahedron_basis(2, rule.points.row(q).transpose(), N, dN);
+      smallest = std::min(smallest, (X.transpose() * dN).determinant());
+    }
   }
+  EXPECT_GT(smallest, 0.0);
+  // Gamma0 stays in its plane z = 1.
+  for (Eigen::Index i = 0; i < space.surface_nodes.size(); ++i)
+    EXPECT_NEAR(space.nodes(space.surface_nodes(i), 2), 1.0, 1e-12);
+  // The exact-wall cylinder needs no pulling back.
+  const test::ExactCylinder exact(1.0, 2.0);
+  EXPECT_EQ(build_fe_space(mesh, 2, &exact).partially_curved_edges, 0);
 }
 
 TEST(FemSpace, InconsistentMeshIsAnArgumentError) {

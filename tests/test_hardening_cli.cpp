@@ -184,6 +184,39 @@ TEST_F(Hardening, FreeSurfaceNarrowerThanItsMeshIsRefusedBeforeMeshing) {
   EXPECT_EQ(run({"modes", slot, "--size", "0.1", "--modes", "4", "--out", tmp.file("o"), "--quiet"}, tmp).code, 0);
 }
 
+// Coarse meshes on strongly curved walls stopped with exit 3: a curved P2 element folded once its
+// wall nodes were on the exact wall (a unit sphere filled to 0.9 at size 0.5; the bundled
+// horizontal cylinder, R = 0.5, filled to 0.995, its free surface a strip of about two edges, at
+// size 0.25), or a tetrahedron inverted when its vertices were snapped onto the wall, and then a
+// wall node found no wetted wall point (the cylinder filled to 0.999 at size 0.5). The offending
+// nodes now stop short of the wall, and results.json counts them.
+TEST_F(Hardening, CoarseMeshesOnCurvedWallsSolveWithTheirShortfallCounted) {
+  const std::string tanker = kSourceDir + "/data/tanks/horizontal_cylinder.yaml";
+  const std::string sphere = tank("sphere.yaml", "tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.5}\n"
+                                                 "liquid: {density: 1000}\n");
+  struct Case {
+    std::string file, fraction, size, counter;
+  };
+  for (const Case& c : {Case{sphere, "0.9", "0.5", "partially_curved_wall_edges"},
+                        Case{tanker, "0.995", "0.25", "partially_curved_wall_edges"},
+                        Case{tanker, "0.999", "0.5", "partially_snapped_wall_vertices"}}) {
+    const std::string out = tmp.file("o" + c.fraction + c.size);
+    const Outcome r = run({"modes", c.file, "--fill-fraction", c.fraction, "--size", c.size, "--method", "3d",
+                           "--modes", "4", "--out", out, "--quiet"},
+                          tmp);
+    ASSERT_EQ(r.code, 0) << c.file << " " << c.fraction << " " << c.size << ": " << r.err;
+    const json results = json::parse(slurp(fs::path(out) / "results.json"));
+    EXPECT_GT(results.at("mesh").at(c.counter).get<int>(), 0) << c.fraction << " " << c.size;
+    for (const json& mode : results.at("modes")) EXPECT_GT(mode.at("lambda").get<double>(), 0.0);
+  }
+  // A mesh fine enough for the default accuracy needs neither.
+  const std::string out = tmp.file("fine");
+  ASSERT_EQ(run({"modes", sphere, "--method", "3d", "--modes", "4", "--out", out, "--quiet"}, tmp).code, 0);
+  const json fine = json::parse(slurp(fs::path(out) / "results.json"));
+  EXPECT_EQ(fine.at("mesh").at("partially_curved_wall_edges"), 0);
+  EXPECT_EQ(fine.at("mesh").at("partially_snapped_wall_vertices"), 0);
+}
+
 TEST_F(Hardening, PlantedLinksAreNeverFollowed) {
   const fs::path out = tmp.path() / "out";
   fs::create_directories(out);

@@ -1,6 +1,7 @@
 // Regressions of the liquid mesher found while building it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
@@ -62,10 +63,11 @@ TEST(MeshRegression, OptimisedMeshIsDeterministicAndCurvable) {
   }
 }
 
-// On the half-full torus tank most slivers cannot be removed, and Mesh_3's last-resort random
-// perturbation (100 trial moves per vertex) ran on 482 of 5,615 vertices: 19 s of a 23 s mesh,
-// 43 s of `analyze data/tanks/torus.yaml`. Its budget (2 % of the vertices) now binds there, and
-// stays clear of the cylinder, whose mesh therefore did not change.
+// On the half-full torus tank many slivers cannot be removed, and Mesh_3's last-resort random
+// perturbation (100 trial moves per vertex) failed 219 times on a 5,615-vertex mesh, retrying the
+// same vertices at each sliver bound: 19 s of a 23 s mesh, 43 s of `analyze
+// data/tanks/torus.yaml`. Its failure budget (1.5 % of the vertices, at least 50) now binds there,
+// and stays clear of the cylinder, whose mesh therefore did not change.
 TEST(MeshRegression, RandomSliverPerturbationStaysWithinItsBudget) {
   TankShape torus;
   torus.kind = ShapeKind::torus;
@@ -82,13 +84,14 @@ TEST(MeshRegression, RandomSliverPerturbationStaysWithinItsBudget) {
     options.size = size;
     MeshingSummary summary;
     mesh_liquid(*geometry, plane, true, options, summary);
-    EXPECT_LE(summary.random_perturbation_budget, int(std::ceil(0.02 * summary.vertices)) + 1);
-    EXPECT_GT(summary.random_perturbation_budget, 0);
-    EXPECT_LE(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+    // The budget counts the triangulation's vertices before the optimisers, within a few of these.
+    EXPECT_NEAR(summary.random_perturbation_budget, std::max(50.0, 0.015 * summary.vertices), 3.0)
+        << summary.vertices << " vertices";
+    EXPECT_LE(summary.failed_random_perturbations, summary.random_perturbation_budget);
     if (binds)
-      EXPECT_EQ(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+      EXPECT_EQ(summary.failed_random_perturbations, summary.random_perturbation_budget);
     else
-      EXPECT_LT(summary.randomly_perturbed_vertices, summary.random_perturbation_budget);
+      EXPECT_LT(summary.failed_random_perturbations, summary.random_perturbation_budget);
     EXPECT_GE(summary.min_dihedral_deg, binds ? 5.0 : 10.0);
   }
 }
