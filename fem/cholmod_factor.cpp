@@ -3,14 +3,21 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fem/errors.hpp"
+#include "fem/metis_lock.hpp"
 
 namespace sloshfem {
+
+std::mutex& metis_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 namespace {
 
@@ -99,7 +106,11 @@ struct CholmodFactor::Impl {
       common.postorder = 1;
       // Only the permutation is wanted: a simplicial analysis is the cheap one.
       common.supernodal = CHOLMOD_SIMPLICIAL;
-      cholmod_factor* symbolic = cholmod_l_analyze(leading.matrix, &common);
+      cholmod_factor* symbolic = nullptr;
+      {
+        const std::lock_guard<std::mutex> lock(metis_mutex());
+        symbolic = cholmod_l_analyze(leading.matrix, &common);
+      }
       common.supernodal = CHOLMOD_SUPERNODAL;
       check_status(common, "cholmod_l_analyze (leading block)");
       const auto* p = static_cast<const Long*>(symbolic->Perm);
@@ -125,6 +136,7 @@ struct CholmodFactor::Impl {
       common.postorder = 0;
       factor = cholmod_l_analyze_p(full.matrix, perm.data(), nullptr, 0, &common);
     } else {
+      const std::lock_guard<std::mutex> lock(metis_mutex());
       factor = cholmod_l_analyze(full.matrix, &common);
     }
     check_status(common, "cholmod_l_analyze");

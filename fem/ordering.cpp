@@ -3,12 +3,14 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <mutex>
 #include <numeric>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "fem/errors.hpp"
+#include "fem/metis_lock.hpp"
 
 namespace sloshfem {
 
@@ -55,6 +57,7 @@ std::vector<Long> metis_vertex_order(const Eigen::MatrixXi& elements, int vertic
   bool ok = false;
   try {
     graph = vertex_graph(elements, vertices, &common);
+    const std::lock_guard<std::mutex> lock(metis_mutex());
     ok = cholmod_l_metis(graph, nullptr, 0, /*postorder=*/1, perm.data(), &common) != 0 &&
          common.status == CHOLMOD_OK;
   } catch (...) {

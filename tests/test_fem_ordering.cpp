@@ -2,6 +2,9 @@
 // as good as CHOLMOD's own ordering of the P2 graph, and a factor that solves the same problems.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <vector>
@@ -65,6 +68,24 @@ TEST(FemOrdering, RejectsAnOrderThatIsNotAPermutation) {
   perm(1) = perm(0);
   EXPECT_THROW(CholmodFactor(A, perm), std::invalid_argument);
   EXPECT_THROW(CholmodFactor(A, perm.head(3)), std::invalid_argument);
+}
+
+// METIS's random generator is process-wide: the error estimate's coarse solve ordering at the same
+// time as the fine one interleaved their draws, and a ring-baffled tank's results.json then
+// differed from run to run in the last bits (eigenvalues 1.1e-15, slosh masses 4.2e-11 of their
+// scale). Orderings made by two threads at once must equal the one made alone.
+TEST(FemOrdering, ConcurrentOrderingsEqualTheSequentialOne) {
+  const FeSpace space = build_fe_space(test::box_mesh(1.0, 1.0, 1.0, 14, 14, 14), 1, nullptr);
+  const Eigen::VectorXi alone = vertex_graph_ordering(space);
+  std::atomic<int> differing{0};
+  auto order_repeatedly = [&] {
+    for (int k = 0; k < 10; ++k)
+      if (vertex_graph_ordering(space) != alone) ++differing;
+  };
+  std::thread first(order_repeatedly), second(order_repeatedly);
+  first.join();
+  second.join();
+  EXPECT_EQ(differing.load(), 0) << "of 20 concurrent orderings";
 }
 
 }  // namespace
