@@ -141,8 +141,9 @@ QuadratureRule gauss_jacobi_tetrahedron(int n) {
   gauss_jacobi_01(n, 1.0, tb, wb);
   gauss_jacobi_01(n, 2.0, tc, wc);
   QuadratureRule rule;
-  rule.points.resize(n * n * n, 3);
-  rule.weights.resize(n * n * n);
+  const Eigen::Index count = Eigen::Index(n) * n * n;
+  rule.points.resize(count, 3);
+  rule.weights.resize(count);
   rule.degree = 2 * n - 1;
   int q = 0;
   // Duffy map of the unit cube (a, b, c) onto the tetrahedron; its Jacobian (1 - b)(1 - c)^2
@@ -162,8 +163,9 @@ QuadratureRule gauss_jacobi_triangle(int n) {
   gauss_jacobi_01(n, 0.0, ta, wa);
   gauss_jacobi_01(n, 1.0, tb, wb);
   QuadratureRule rule;
-  rule.points.resize(n * n, 2);
-  rule.weights.resize(n * n);
+  const Eigen::Index count = Eigen::Index(n) * n;
+  rule.points.resize(count, 2);
+  rule.weights.resize(count);
   rule.degree = 2 * n - 1;
   int q = 0;
   for (int i = 0; i < n; ++i)
@@ -476,6 +478,7 @@ std::vector<std::pair<double, double>> gauss_legendre_01(int n) {
   Eigen::VectorXd t, w;
   gauss_jacobi_01(n, 0.0, t, w);
   std::vector<std::pair<double, double>> rule;
+  rule.reserve(std::size_t(n));
   for (int k = 0; k < n; ++k) rule.emplace_back(t(k), w(k));
   return rule;
 }
