@@ -20,7 +20,7 @@ struct RawTetMesh {
   Eigen::MatrixX3d V;   // #V x 3
   Eigen::MatrixX4i T;   // #T x 4 positively oriented
   Eigen::MatrixX3i F;   // #B x 3 boundary facets, outward
-  // Vertices on which Mesh_3's random sliver perturbation failed, and the budget of such failures.
+  // Failed searches of Mesh_3's random sliver perturbation, and their budget.
   int failed_random_perturbations = 0, random_perturbation_budget = 0;
 };
 

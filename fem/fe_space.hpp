@@ -22,7 +22,7 @@ struct FeSpace {
   bool curved = false;              // at least one mid-edge node was moved onto the exact wall
   std::vector<char> element_curved;  // #T, 1 when the element map is not affine (a node was moved)
   std::vector<char> facet_curved;    // #B, 1 when the facet map is not affine
-  int partially_curved_edges = 0;    // wall edges whose node stopped short of the wall (folding)
+  int partially_curved_edges = 0;    // wall edges whose node stopped short of the wall (see below)
 };
 
 // Builds V_h of the given order (1 or 2) on `mesh`.

@@ -51,8 +51,8 @@ struct MeshingSummary {
   int boundary_components = 0;
   int first_betti_number = 0;         // > 0: multiply connected liquid domain (tunnels)
   bool simply_connected = true;
-  // Vertices on which Mesh_3's random sliver perturbation (the costly last resort) failed, and the
-  // budget of such failures (fem/cgal_mesher.cpp).
+  // Failed searches of Mesh_3's random sliver perturbation (the costly last resort), and their
+  // budget (fem/cgal_mesher.cpp).
   int failed_random_perturbations = 0, random_perturbation_budget = 0;
   // Wall vertices left short of the exact wall so that no tetrahedron inverts (coarse meshes on
   // strongly curved walls; fem/liquid_mesh.cpp).
