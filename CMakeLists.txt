@@ -30,6 +30,7 @@ set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${ceres_
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(BLAS REQUIRED)  # fem/restricted_solve.cpp calls dgemm_ / dtrsm_ itself
 
 # SuiteSparse 5.12 (Debian 12) ships no CMake config.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -46,7 +47,7 @@ list(REMOVE_ITEM IO_SOURCES ${CMAKE_SOURCE_DIR}/io/main.cpp)
 add_library(sloshfem_core STATIC ${FEM_SOURCES} ${MODAL_SOURCES} ${COUPLING_SOURCES} ${IO_SOURCES})
 target_include_directories(sloshfem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(sloshfem_core PUBLIC Eigen3::Eigen CGAL::CGAL Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json
-  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} BLAS::BLAS Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(sloshfem_core PUBLIC SLOSHFEM_VERSION="${PROJECT_VERSION}")
 
 add_executable(sloshfem io/main.cpp)

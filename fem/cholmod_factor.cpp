@@ -219,6 +219,22 @@ Eigen::MatrixXd CholmodFactor::solve(const Eigen::MatrixXd& B) const {
   return X;
 }
 
+SupernodalFactorView CholmodFactor::supernodal_view() const {
+  static_assert(sizeof(Long) == sizeof(long), "SupernodalFactorView reads SuiteSparse_long as long");
+  const cholmod_factor* L = impl_->factor;
+  if (!L->is_super) throw std::logic_error("CholmodFactor::supernodal_view: the factor is not supernodal");
+  SupernodalFactorView view;
+  view.size = static_cast<long>(L->n);
+  view.supernodes = static_cast<long>(L->nsuper);
+  view.super = static_cast<const long*>(L->super);
+  view.row_start = static_cast<const long*>(L->pi);
+  view.value_start = static_cast<const long*>(L->px);
+  view.rows = static_cast<const long*>(L->s);
+  view.values = static_cast<const double*>(L->x);
+  view.permutation = static_cast<const long*>(L->Perm);
+  return view;
+}
+
 Eigen::MatrixXd CholmodFactor::trailing_factor() const {
   const int n = impl_->n, t = impl_->tail, first = n - t;
   Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(t, t);

@@ -7,6 +7,22 @@
 
 namespace sloshfem {
 
+// Read-only view of a supernodal factor in CHOLMOD's layout: supernode s holds the factor columns
+// super[s]..super[s+1]-1 as a dense column-major panel (rows x cols, leading dimension rows) at
+// values + value_start[s], whose row indices are rows[row_start[s]..row_start[s+1]-1] (the first
+// `cols` of them the panel's own columns, the others below the diagonal block, ascending).
+// permutation[k] is the unknown eliminated k-th. Valid while the CholmodFactor lives.
+struct SupernodalFactorView {
+  long size = 0;
+  long supernodes = 0;
+  const long* super = nullptr;
+  const long* row_start = nullptr;
+  const long* value_start = nullptr;
+  const long* rows = nullptr;
+  const double* values = nullptr;
+  const long* permutation = nullptr;
+};
+
 class CholmodFactor {
  public:
   // Factorises the SPD matrix A (n x n, both triangles or upper triangle stored).
@@ -33,6 +49,7 @@ class CholmodFactor {
   // Dense trailing block L_TT (fixed_tail x fixed_tail, lower triangular) of the factor in the
   // ordering above: L_TT L_TT^T = A_TT - A_TR A_RR^-1 A_RT.
   Eigen::MatrixXd trailing_factor() const;
+  SupernodalFactorView supernodal_view() const;
 
  private:
   struct Impl;

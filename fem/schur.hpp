@@ -35,6 +35,8 @@ class PinnedStiffnessFactor {
   // columns in surface_nodes order, exactly symmetric). std::logic_error with Ordering::free.
   Eigen::MatrixXd schur() const;
   int pinned_node() const { return pinned_; }
+  // Row of `node` in the factorised matrix (factor()'s numbering).
+  int factor_row(int node) const { return permutation_.indices()(node); }
   double shift() const { return shift_; }
   const CholmodFactor& factor() const { return factor_; }
 

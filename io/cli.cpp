@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "coupling/equivalent_export.hpp"
@@ -124,6 +125,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   run_guarded("input checks", [&] { check_before_meshing(a.problem); }, cl.quiet);
   a.estimate_errors = cl.command != "mesh";
   a.mesh_only = cl.command == "mesh";
+  a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
     a.memory_limit = parse_memory_size("--max-memory", it->second);
   return a;

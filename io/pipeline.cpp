@@ -11,6 +11,7 @@
 #include "fem/errors.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/neumann.hpp"
+#include "io/blas_info.hpp"
 #include "io/input_limits.hpp"
 #include "io/memory_guard.hpp"
 #include "modal/error_estimate.hpp"
@@ -80,6 +81,25 @@ void start_coarse_modes(TankAnalysis& a, double surface_size) {
   a.coarse_modes = CoarseSolve([problem = a.problem, surface_size, modes, limits](const std::atomic<bool>* cancel) {
     return solve_coarse_modes(problem, surface_size, modes, limits, cancel);
   });
+}
+
+// The pinned-Neumann factorisation of the modes stage with a.factor_blas_threads BLAS threads (see
+// TankAnalysis), the process's count restored afterwards.
+std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a) {
+  const auto factorise = [&a] {
+    return std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
+  };
+  const int previous = loaded_blas().threads;
+  a.modes_summary.factor_blas_threads = previous;
+  if (a.factor_blas_threads <= 1 || previous <= 0) return factorise();
+  a.coarse_modes.wait();
+  if (!set_blas_threads_unless_fixed(a.factor_blas_threads)) return factorise();
+  a.modes_summary.factor_blas_threads = a.factor_blas_threads;
+  struct Restore {
+    int threads;
+    ~Restore() { set_blas_threads_unless_fixed(threads); }
+  } restore{previous};
+  return factorise();
 }
 
 void estimate_mode_errors(TankAnalysis& a) {
@@ -241,11 +261,13 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
   options.cancel = a.cancel;
   check_cancelled(a.cancel, "factorisation");
   const auto factor_start = std::chrono::steady_clock::now();
-  a.neumann = std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
+  a.neumann = factorise_stiffness(a);
   const double factor_seconds = seconds_since(factor_start);
+  const int factor_threads = a.modes_summary.factor_blas_threads;
   a.modes = solve_sloshing_modes(a.neumann->factor(), a.A, a.B, a.space.surface_nodes, a.space.nodes, options,
                                  &a.modes_summary);
   a.modes_summary.factor_seconds = factor_seconds;
+  a.modes_summary.factor_blas_threads = factor_threads;
   a.modes_summary.total_seconds += factor_seconds;
   Eigen::MatrixXd surface_positions(a.space.surface_nodes.size(), 3);
   for (Eigen::Index k = 0; k < a.space.surface_nodes.size(); ++k)

@@ -51,6 +51,9 @@ class CoarseSolve {
   CoarseSolve& operator=(CoarseSolve&& other) noexcept;
   ~CoarseSolve() { cancel(); }
   bool valid() const { return result_.valid(); }
+  void wait() const {
+    if (result_.valid()) result_.wait();
+  }
   std::optional<CoarseModes> get() { return result_.get(); }  // waits for the solve
   void cancel() noexcept {
     if (cancelled_) cancelled_->store(true);
@@ -115,6 +118,11 @@ struct TankAnalysis {
   // The coarser analysis, started by the mesh stage on a second thread so that it overlaps this one;
   // empty when it fails on every ratio tried.
   CoarseSolve coarse_modes;
+  // BLAS threads of the factorisation (0: keep the process's count). The modes stage first waits for
+  // the coarse analysis, so that no other thread calls BLAS while the count changes, and always
+  // uses this count, never one that depends on whether the coarse solve happens to be done: the
+  // factor's last bits depend on the count. Set by the single-tank commands to the core count.
+  int factor_blas_threads = 0;
   // Set on the coarse analysis itself: raised when its owner gives it up, and checked by the mesh,
   // FE and modes stages at their check points (Cancelled, fem/cancellation.hpp); null: never.
   const std::atomic<bool>* cancel = nullptr;

@@ -162,7 +162,8 @@ std::string SloshModeSummary::full_report() const {
       << " degenerate groups)\n"
       << "  dofs " << dofs << ", free-surface dofs " << surface_dofs << ", shift sigma " << shift << " 1/m\n";
   if (method_used == SloshModeOptions::Method::shift_invert)
-    out << "  Lanczos restarts " << lanczos_restarts << ", operator applications " << operator_applications << "\n";
+    out << "  block Krylov: " << block_steps << " solves of " << block_size << " vectors, operator applications "
+        << operator_applications << "\n";
   out << "  max relative residual " << max_relative_residual << ", max orthonormality error "
       << max_orthonormality_error << "\n"
       << "  time: factorisation " << factor_seconds << " s, eigensolve " << eigen_seconds << " s, post-processing "
@@ -396,7 +397,7 @@ SloshModes solve_modes(const Eigen::SparseMatrix<double>& A, const Eigen::Sparse
   const Eigen::VectorXd mass_one = M_G * Eigen::VectorXd::Ones(n_G);
   const double area = mass_one.sum();
   if (!(area > 0.0)) throw std::invalid_argument("solve_sloshing_modes: free-surface mass has no positive area");
-  // |sigma| of the order of the lowest eigenvalues (~ pi / diameter) keeps Lanczos convergence fast
+  // |sigma| of the order of the lowest eigenvalues (~ pi / diameter) keeps the Krylov convergence fast
   // while A - sigma B stays well conditioned.
   const double sigma = pinned != nullptr ? 0.0 : options.shift < 0.0 ? options.shift : -1.0 / std::sqrt(area);
   summary.shift = sigma;

@@ -26,8 +26,7 @@ struct SloshModeOptions {
   // [1000] surface dofs. The dense route's full eigendecomposition grows as n_G^3: at n_G = 3000
   // it took 49 s against 1.1 s for shift_invert (10 modes, 27k dofs), at n_G = 1200 3.6 s vs 0.8 s.
   int dense_limit = 1000;
-  double tolerance = 1e-10;  // Lanczos: relative residual of the shift-inverted pairs [1e-10]
-  int max_restarts = 1000;   // Lanczos implicit restarts before failing [1000]
+  double tolerance = 1e-10;  // block Krylov: relative residual of the shift-inverted pairs [1e-10]
   double shift = 0.0;        // sigma < 0 of A - sigma B; 0: -1 / sqrt(|Gamma0|) [0]
   // Neighbouring modes whose relative eigenvalue gap is below cluster_tolerance are one degenerate
   // group [1e-8: well above the 1e-12 accuracy of both routes, well below P1/P2 discretisation
@@ -38,7 +37,7 @@ struct SloshModeOptions {
   std::optional<RevolutionAxis> axisymmetric;  // set for a tank of revolution with axis along gravity
   double axisymmetric_cluster_tolerance = 1e-3;
   int max_azimuthal = 20;  // largest azimuthal number tried by the classification [20]
-  // Raised by another thread to stop the Lanczos iterations at their next operator application
+  // Raised by another thread to stop the eigensolver at its next operator application
   // with Cancelled (fem/cancellation.hpp); null: never.
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -49,11 +48,12 @@ struct SloshModeSummary {
   int dofs = 0, surface_dofs = 0, modes = 0;
   int degenerate_groups = 0;              // groups of two or more modes
   double shift = 0.0;                     // sigma actually used
-  int lanczos_restarts = 0;               // 0 for dense_schur
-  int operator_applications = 0;          // solves with A - sigma B inside Lanczos
+  int block_size = 0, block_steps = 0;    // block Krylov (shift_invert): vectors per solve, block solves
+  int operator_applications = 0;          // vectors solved for inside the eigensolver
   double max_relative_residual = 0.0;     // max_n |A u_n - lambda_n B u_n| / (lambda_n |B u_n|)
   double max_orthonormality_error = 0.0;  // max |zeta^T M_G zeta - I|
   double factor_seconds = 0.0, eigen_seconds = 0.0, post_seconds = 0.0, total_seconds = 0.0;
+  int factor_blas_threads = 0;            // BLAS threads the factorisation ran with (0: not recorded)
   // Multi-line human-readable report.
   std::string full_report() const;
 };
@@ -91,7 +91,7 @@ SloshModes solve_sloshing_modes(const Eigen::SparseMatrix<double>& A, const Eige
                                 const Eigen::MatrixXd* S = nullptr);
 
 // The same modes through the caller's pinned-Neumann factorisation of A (`factor`: NeumannSolver's
-// factor(), any ordering): shift-invert Lanczos at sigma = 0 on W = S^+ M_G (`def-W`) restricted to
+// factor(), any ordering): shift-invert block Krylov at sigma = 0 on W = S^+ M_G (`def-W`) restricted to
 // zero-mean eta, eigenvalues 1 / lambda_n, so that one factorisation serves the modes and the
 // Neumann solves for alpha and beta. Always the sparse route; options.shift and method are ignored.
 SloshModes solve_sloshing_modes(const PinnedStiffnessFactor& factor, const Eigen::SparseMatrix<double>& A,

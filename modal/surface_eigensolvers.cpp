@@ -1,13 +1,12 @@
 #include "modal/surface_eigensolvers.hpp"
 
-#include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/SymGEigsShiftSolver.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -57,6 +56,28 @@ Eigen::MatrixXd ShiftedOperator::solve_surface_load(const Eigen::MatrixXd& load)
   return solution;
 }
 
+namespace {
+
+Eigen::VectorXi factor_rows(const PinnedStiffnessFactor& factor, const Eigen::VectorXi& nodes) {
+  Eigen::VectorXi rows(nodes.size());
+  for (Eigen::Index i = 0; i < nodes.size(); ++i) rows(i) = factor.factor_row(nodes(i));
+  return rows;
+}
+
+}  // namespace
+
+PinnedOperator::PinnedOperator(const PinnedStiffnessFactor& factor, const Eigen::VectorXi& surface_nodes,
+                               const Eigen::VectorXd& mass_one)
+    : factor_(factor),
+      surface_nodes_(surface_nodes),
+      mass_one_(mass_one),
+      area_(mass_one.sum()),
+      trace_solver_(factor.factor(), factor_rows(factor, surface_nodes)) {}
+
+Eigen::MatrixXd PinnedOperator::surface_trace(const Eigen::MatrixXd& load) const {
+  return trace_solver_.solve(load - mass_one_ * (load.colwise().sum() / area_));
+}
+
 Eigen::MatrixXd PinnedOperator::solve_surface_load(const Eigen::MatrixXd& load) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(factor_.factor().size(), load.cols());
   const Eigen::RowVectorXd total = load.colwise().sum();
@@ -67,43 +88,152 @@ Eigen::MatrixXd PinnedOperator::solve_surface_load(const Eigen::MatrixXd& load) 
 
 namespace {
 
-// Spectra operator y = (S - sigma M_G)^{-1} x on Gamma0. B lives on Gamma0 only, so the Schur
-// complement of A - sigma B onto Gamma0 is S - sigma M_G: one solve with the load on Gamma0 and
-// its trace apply the inverse without forming S, and M_G (SPD) is a true inner product for
-// Spectra's B-orthogonal Lanczos, which the singular #N x #N B would not be.
-class SurfaceShiftInvert {
+// Deterministic pseudo-random numbers in [-1, 1) (splitmix64), for the starting block and for
+// the rare replacement of a column that falls into the span of the basis.
+class UnitRandom {
  public:
-  using Scalar = double;
-
-  // mass_one = M_G 1 when op is a PinnedOperator (its traces carry an arbitrary constant, removed
-  // here), empty otherwise.
-  SurfaceShiftInvert(const SurfaceLoadSolver& op, const Eigen::VectorXi& surface_nodes, double sigma,
-                     const Eigen::VectorXd& mass_one, const std::atomic<bool>* cancel)
-      : op_(op), surface_nodes_(surface_nodes), sigma_(sigma), mass_one_(mass_one), cancel_(cancel) {}
-
-  Eigen::Index rows() const { return surface_nodes_.size(); }
-  Eigen::Index cols() const { return surface_nodes_.size(); }
-
-  // The factorisation is bound to one shift; Spectra only ever passes the one it was given.
-  void set_shift(double sigma) {
-    if (sigma != sigma_) throw std::logic_error("SurfaceShiftInvert: shift differs from the factorised one");
+  double next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1.0p-52 - 1.0;
   }
-
-  void perform_op(const double* x_in, double* y_out) const {
-    check_cancelled(cancel_, "shift-invert Lanczos");
-    const Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
-    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
-    y = surface_rows(op_.solve_surface_load(x), surface_nodes_).col(0);
-    if (mass_one_.size() > 0) y.array() -= mass_one_.dot(y) / mass_one_.sum();
+  void fill(Eigen::Ref<Eigen::MatrixXd> X) {
+    for (Eigen::Index j = 0; j < X.cols(); ++j)
+      for (Eigen::Index i = 0; i < X.rows(); ++i) X(i, j) = next();
   }
 
  private:
-  const SurfaceLoadSolver& op_;
-  const Eigen::VectorXi& surface_nodes_;
-  double sigma_;
-  Eigen::VectorXd mass_one_;
-  const std::atomic<bool>* cancel_;
+  std::uint64_t state_ = 0x5105f3a1ULL;
 };
+
+struct KrylovPairs {
+  Eigen::VectorXd theta;  // descending
+  Eigen::MatrixXd Z;      // n_G x nev, M_G-orthonormal
+  int block = 0, steps = 0, applications = 0;
+};
+
+// The nev largest eigenpairs of T, self-adjoint in the M_G inner product, by block Krylov: the
+// basis V grows by T applied to its last block, M_G-orthogonalised against all of V (classical
+// Gram-Schmidt, twice), and Rayleigh-Ritz on H = V^T M_G T V gives the pairs. The residual of a
+// Ritz pair V s is F s_last, F the orthogonalised last image, so it costs no extra solve. With
+// `constants` (m = M_G 1) every vector is kept M_G-orthogonal to the constants, on which T is
+// zero. One block solve streams the factor once for all its vectors: eight cost about 1.3 single
+// ones (docs/performance.md, "Eigensolver").
+KrylovPairs block_krylov(const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& apply, const SparseMatrix& M,
+                         const Eigen::VectorXd& constants, Eigen::Index nev, double tolerance,
+                         const std::atomic<bool>* cancel) {
+  const Eigen::Index n = M.rows();
+  const bool project = constants.size() > 0;
+  const double area = project ? constants.sum() : 1.0;
+  const Eigen::Index dimension = project ? n - 1 : n;
+  // Eight vectors per solve was the fastest of 4 to 24 for 4, 10, 20 and 40 modes (a 75k-dof
+  // cylinder): larger blocks need fewer solves but more vectors and a costlier Rayleigh-Ritz.
+  const Eigen::Index block = std::min<Eigen::Index>(8, dimension);
+  const Eigen::Index capacity = std::min(dimension, std::max<Eigen::Index>(24 * nev, 400));
+  auto remove_constants = [&](Eigen::Ref<Eigen::MatrixXd> X) {
+    if (project) X -= Eigen::VectorXd::Ones(n) * ((constants.transpose() * X) / area);
+  };
+  auto m_norm = [&](const Eigen::VectorXd& x) { return std::sqrt(std::max(0.0, x.dot(M * x))); };
+
+  Eigen::MatrixXd V(n, capacity);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(capacity, capacity);
+  Eigen::Index cols = 0;
+  UnitRandom random;
+  // Orthonormalises W, already M_G-orthogonal to V(:, 0:cols) (twice-is-enough block
+  // Gram-Schmidt), within itself; a column left with less than 1e-10 of its M_G-norm lies in the
+  // span and is replaced by a random one. Keeps at most dimension - cols columns.
+  auto orthonormalise = [&](Eigen::MatrixXd& W, const Eigen::VectorXd& before) {
+    if (W.cols() > dimension - cols) W.conservativeResize(n, dimension - cols);
+    for (Eigen::Index c = 0; c < W.cols(); ++c) {
+      Eigen::VectorXd w = W.col(c);
+      double reference = before(c);
+      for (int attempt = 0;; ++attempt) {
+        for (int pass = 0; pass < 2; ++pass) {
+          const Eigen::VectorXd Mw = M * w;
+          if (attempt > 0 && cols > 0) w -= V.leftCols(cols) * (V.leftCols(cols).transpose() * Mw);
+          if (c > 0) w -= W.leftCols(c) * (W.leftCols(c).transpose() * Mw);
+        }
+        const double norm = m_norm(w);
+        if (norm > 1e-10 * reference && norm > 0.0) {
+          W.col(c) = w / norm;
+          break;
+        }
+        if (attempt == 8) throw NumericalError("block Krylov: no vector outside the basis could be found");
+        random.fill(w);
+        remove_constants(w);
+        reference = m_norm(w);
+      }
+    }
+  };
+
+  KrylovPairs out;
+  out.block = int(block);
+  Eigen::MatrixXd Q(n, std::min(block, dimension));
+  random.fill(Q);
+  remove_constants(Q);
+  orthonormalise(Q, (Q.transpose() * (M * Q)).diagonal().cwiseSqrt());
+  // Rayleigh-Ritz costs O(cols^3): it runs once the basis can hold the pairs, then at the step
+  // where the observed geometric decrease of the worst residual should reach the tolerance.
+  Eigen::Index next_check = nev + block;
+  double last_worst = 0.0;
+  int last_check_step = 0;
+  while (true) {
+    check_cancelled(cancel, "block Krylov eigensolver");
+    const Eigen::Index b = Q.cols(), first = cols;
+    Eigen::MatrixXd T = apply(Q);
+    remove_constants(T);
+    ++out.steps;
+    out.applications += int(b);
+    V.middleCols(first, b) = Q;
+    cols += b;
+    const Eigen::MatrixXd MT = M * T;
+    H.block(0, first, cols, b) = V.leftCols(cols).transpose() * MT;
+    H.block(first, 0, b, first) = H.block(0, first, first, b).transpose();
+    const Eigen::MatrixXd diagonal = H.block(first, first, b, b);
+    H.block(first, first, b, b) = 0.5 * (diagonal + diagonal.transpose());
+    const Eigen::VectorXd image_norms = (T.transpose() * MT).diagonal().cwiseMax(0.0).cwiseSqrt();
+    Eigen::MatrixXd F = T - V.leftCols(cols) * H.block(0, first, cols, b);
+    F -= V.leftCols(cols) * (V.leftCols(cols).transpose() * (M * F));
+    remove_constants(F);
+
+    const bool exhausted = cols >= std::min(dimension, capacity);
+    if (cols >= next_check || exhausted) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz(H.topLeftCorner(cols, cols));
+      if (ritz.info() != Eigen::Success) throw NumericalError("block Krylov: Rayleigh-Ritz eigensolver failed");
+      const Eigen::Index k = std::min(nev, cols);
+      const Eigen::MatrixXd S = ritz.eigenvectors().rightCols(k).rowwise().reverse();
+      const Eigen::VectorXd theta = ritz.eigenvalues().tail(k).reverse();
+      const Eigen::MatrixXd R = F * S.bottomRows(b);
+      double worst = 0.0;
+      for (Eigen::Index i = 0; i < k; ++i) worst = std::max(worst, m_norm(R.col(i)) / std::abs(theta(i)));
+      if (!std::isfinite(worst)) throw NumericalError("block Krylov: non-finite Ritz residual (the solves failed)");
+      if ((k == nev && worst <= tolerance) || cols >= dimension) {
+        out.theta = theta;
+        out.Z = V.leftCols(cols) * S;
+        return out;
+      }
+      if (exhausted) {
+        std::ostringstream message;
+        message << "block Krylov did not converge to " << nev << " sloshing modes in " << cols
+                << " vectors (relative residual " << worst << ", tolerance " << tolerance << ")";
+        throw NumericalError(message.str());
+      }
+      Eigen::Index steps_ahead = 1;
+      if (last_worst > 0.0 && worst < last_worst) {
+        const double rate = std::pow(worst / last_worst, 1.0 / double(out.steps - last_check_step));
+        if (rate < 0.9) steps_ahead = Eigen::Index(std::ceil(std::log(tolerance / worst) / std::log(rate))) - 1;
+      }
+      steps_ahead = std::clamp<Eigen::Index>(steps_ahead, 1, 4);
+      next_check = cols + steps_ahead * block;
+      last_worst = worst;
+      last_check_step = out.steps;
+    }
+    Q = std::move(F);
+    orthonormalise(Q, image_norms);
+  }
+}
 
 }  // namespace
 
@@ -161,7 +291,7 @@ RawModes dense_schur_modes(const ShiftedOperator& op, const Eigen::MatrixXd& S, 
   return raw;
 }
 
-// Sparse route: shift-invert Lanczos (Spectra) on the surface pencil (S, M_G), S applied through
+// Sparse route: shift-invert block Krylov on the surface pencil (S, M_G), S applied through
 // the factor of A - sigma B (count + 1 pairs including the constant, which is then dropped) or,
 // with `pinned`, through the pinned-Neumann factor at sigma = 0 (the constant is never computed).
 RawModes shift_invert_modes(const SurfaceLoadSolver& op, bool pinned, const SparseMatrix& A, const SparseMatrix& M_G,
@@ -169,27 +299,17 @@ RawModes shift_invert_modes(const SurfaceLoadSolver& op, bool pinned, const Spar
                             const SloshModeOptions& options, SloshModeSummary& summary) {
   const Eigen::Index n_G = M_G.rows();
   const Eigen::Index nev = pinned ? wanted : wanted + 1;
-  const Eigen::Index ncv = std::min<Eigen::Index>(n_G, std::max<Eigen::Index>(2 * nev + 1, nev + 20));
   const Eigen::VectorXd mass_one = M_G * Eigen::VectorXd::Ones(n_G);
   const double area = mass_one.sum();
-  SurfaceShiftInvert shift_invert(op, surface_nodes, sigma, pinned ? mass_one : Eigen::VectorXd(),
-                                  options.cancel);
-  Spectra::SparseSymMatProd<double> mass(M_G);
-  Spectra::SymGEigsShiftSolver<SurfaceShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
-      solver(shift_invert, mass, nev, ncv, sigma);
-  solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,
-                 Spectra::SortRule::SmallestAlge);
-  summary.lanczos_restarts = int(solver.num_iterations());
-  summary.operator_applications = int(solver.num_operations());
-  if (solver.info() != Spectra::CompInfo::Successful) {
-    std::ostringstream message;
-    message << "shift-invert Lanczos did not converge to " << nev << " sloshing modes in " << options.max_restarts
-            << " restarts (tolerance " << options.tolerance << ")";
-    throw NumericalError(message.str());
-  }
-  const Eigen::VectorXd values = solver.eigenvalues();
-  Eigen::MatrixXd Z = solver.eigenvectors();
+  // T = (S - sigma M_G)^-1 M_G: one solve with the load M_G x on Gamma0, and its trace.
+  const auto apply = [&](const Eigen::MatrixXd& X) { return op.surface_trace(M_G * X); };
+  const KrylovPairs pairs =
+      block_krylov(apply, M_G, pinned ? mass_one : Eigen::VectorXd(), nev, options.tolerance, options.cancel);
+  summary.block_size = pairs.block;
+  summary.block_steps = pairs.steps;
+  summary.operator_applications = pairs.applications;
+  const Eigen::VectorXd values = (sigma + pairs.theta.array().inverse()).matrix();
+  const Eigen::MatrixXd& Z = pairs.Z;
 
   Eigen::MatrixXd nonconstant(n_G, wanted);
   if (pinned) {

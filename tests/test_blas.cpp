@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -50,6 +53,30 @@ TEST(Blas, ThreadCountIsHalfTheCoresUnlessTheEnvironmentFixesIt) {
   EXPECT_NE(by_default.find(expected), std::string::npos) << by_default;
   const std::string fixed = command_output(quiet_env + "OPENBLAS_NUM_THREADS=2 '" + bin + "' --version");
   EXPECT_NE(fixed.find("OpenBLAS, 2 threads"), std::string::npos) << fixed;
+}
+
+// The factorisation of a single-tank command runs alone (after the coarse error-estimate solve), so
+// it gets every core; the count goes back afterwards, and a count fixed in the environment wins.
+TEST(Blas, TheFactorisationUsesEveryCoreUnlessTheEnvironmentFixesTheCount) {
+  const char* bin = std::getenv("SLOSHFEM_BIN");
+  ASSERT_NE(bin, nullptr) << "set SLOSHFEM_BIN to the sloshfem executable";
+  const sloshfem::test_support::TempDir dir("blas_factor");
+  const std::string tank = std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/box.yaml";
+  const std::string quiet_env = "env -u OPENBLAS_NUM_THREADS -u GOTO_NUM_THREADS -u OMP_NUM_THREADS ";
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const auto run = [&](const std::string& env, const std::string& out) {
+    const std::string command = quiet_env + env + " '" + bin + "' modes '" + tank + "' --size 0.25 --modes 3 --out '" +
+                                dir.file(out) + "' --quiet";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream file(dir.file(out) + "/results.json");
+    return nlohmann::json::parse(file);
+  };
+  const nlohmann::json by_default = run("", "default");
+  EXPECT_EQ(by_default["modal_solver"]["factor_blas_threads"].get<int>(), cores);
+  EXPECT_EQ(by_default["software"]["blas"]["threads"].get<int>(), std::max(1, cores / 2));
+  const nlohmann::json fixed = run("OPENBLAS_NUM_THREADS=1", "fixed");
+  EXPECT_EQ(fixed["modal_solver"]["factor_blas_threads"].get<int>(), 1);
+  EXPECT_EQ(fixed["software"]["blas"]["threads"].get<int>(), 1);
 }
 
 }  // namespace

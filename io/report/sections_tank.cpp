@@ -190,7 +190,8 @@ std::string section_modes(const json& r) {
         {"method", "method"},
         {"max relative residual", "max_relative_residual"},
         {"max orthonormality error", "max_orthonormality_error"},
-        {"Lanczos restarts", "lanczos_restarts"},
+        {"block Krylov solves", "block_steps"},
+        {"vectors per solve", "block_size"},
         {"operator applications", "operator_applications"},
         {"factorisation", "factor_seconds", "s"},
         {"eigen-solve", "eigen_seconds", "s"}
