@@ -1,9 +1,11 @@
 #include "fem/assembly.hpp"
 
 #include <Eigen/Dense>
+#include <future>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "fem/errors.hpp"
@@ -80,15 +82,16 @@ struct ElementPoints {
   std::size_t count() const { return table->w.size(); }
 };
 
+// Visits the elements first..last-1 in order.
 template <int NL, class Visit>
-void for_each_element(const FeSpace& space, Visit&& visit) {
+void for_each_element_in(const FeSpace& space, Eigen::Index first, Eigen::Index last, Visit&& visit) {
   const std::size_t max_points = tetrahedron_table<NL>(true).w.size();
   ElementPoints<NL> P;
   P.dx.resize(max_points);
   P.grad.resize(max_points);
   P.x.resize(max_points);
   Eigen::Matrix<double, NL, 3> X;
-  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+  for (Eigen::Index t = first; t < last; ++t) {
     P.element = static_cast<int>(t);
     for (int a = 0; a < NL; ++a) {
       P.dofs(a) = space.elements(t, a);
@@ -108,6 +111,11 @@ void for_each_element(const FeSpace& space, Visit&& visit) {
     }
     visit(P);
   }
+}
+
+template <int NL, class Visit>
+void for_each_element(const FeSpace& space, Visit&& visit) {
+  for_each_element_in<NL>(space, 0, space.elements.rows(), std::forward<Visit>(visit));
 }
 
 // One boundary facet at its quadrature points: x and the area-weighted normal x_u x x_v.
@@ -198,16 +206,25 @@ Eigen::SparseMatrix<double> stiffness_matrix(const FeSpace& space) {
   std::vector<Eigen::Triplet<double>> triplets;
   with_element_size(space, [&](auto nl) {
     constexpr int NL = decltype(nl)::value;
-    triplets.reserve(static_cast<std::size_t>(NL * NL) * space.elements.rows());
-    // A_ij = sum_T sum_q w_q det J_T(x_q) grad phi_i(x_q) . grad phi_j(x_q)
-    for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
-      Eigen::Matrix<double, NL, NL> K = Eigen::Matrix<double, NL, NL>::Zero();
-      for (std::size_t q = 0; q < P.count(); ++q) K.noalias() += P.dx[q] * P.grad[q] * P.grad[q].transpose();
-      // Exact symmetry of A (bitwise) keeps the Schur complement and W symmetric to rounding.
-      const Eigen::Matrix<double, NL, NL> Ks = 0.5 * (K + K.transpose());
-      for (int a = 0; a < NL; ++a)
-        for (int b = 0; b < NL; ++b) triplets.emplace_back(P.dofs(a), P.dofs(b), Ks(a, b));
-    });
+    const Eigen::Index count = space.elements.rows();
+    triplets.resize(static_cast<std::size_t>(NL * NL) * count);
+    // A_ij = sum_T sum_q w_q det J_T(x_q) grad phi_i(x_q) . grad phi_j(x_q). Element t fills
+    // triplets t NL^2 .. (t + 1) NL^2 - 1, so the two halves of the mesh run on two threads and
+    // A is the same, bit for bit, as from one.
+    const auto assemble = [&space, &triplets](Eigen::Index first, Eigen::Index last) {
+      for_each_element_in<NL>(space, first, last, [&](const ElementPoints<NL>& P) {
+        Eigen::Matrix<double, NL, NL> K = Eigen::Matrix<double, NL, NL>::Zero();
+        for (std::size_t q = 0; q < P.count(); ++q) K.noalias() += P.dx[q] * P.grad[q] * P.grad[q].transpose();
+        // Exact symmetry of A (bitwise) keeps the Schur complement and W symmetric to rounding.
+        const Eigen::Matrix<double, NL, NL> Ks = 0.5 * (K + K.transpose());
+        auto* out = triplets.data() + static_cast<std::size_t>(NL * NL) * static_cast<std::size_t>(P.element);
+        for (int a = 0; a < NL; ++a)
+          for (int b = 0; b < NL; ++b) *out++ = Eigen::Triplet<double>(P.dofs(a), P.dofs(b), Ks(a, b));
+      });
+    };
+    auto second_half = std::async(std::launch::async, assemble, count / 2, count);
+    assemble(0, count / 2);
+    second_half.get();
   });
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(triplets.begin(), triplets.end());

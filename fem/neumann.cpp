@@ -51,6 +51,14 @@ NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<dou
       gauge_(gauge_weights(space, surface_mass_)),
       gauge_measure_(gauge_.sum()) {}
 
+NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
+                             const Eigen::VectorXi& elimination_order)
+    : factor_(matching_stiffness(A, space), space.surface_nodes, elimination_order),
+      surface_nodes_(space.surface_nodes),
+      surface_mass_(free_surface_mass_restricted(space)),
+      gauge_(gauge_weights(space, surface_mass_)),
+      gauge_measure_(gauge_.sum()) {}
+
 Eigen::MatrixXd NeumannSolver::solve(const Eigen::MatrixXd& b) const {
   if (b.rows() != gauge_.size())
     throw std::invalid_argument("NeumannSolver::solve: load has " + std::to_string(b.rows()) +

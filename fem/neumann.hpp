@@ -26,6 +26,9 @@ class NeumannSolver {
   // on P2 it eliminates in vertex_graph_ordering, fem/ordering.hpp).
   NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
                 PinnedStiffnessFactor::Ordering ordering = PinnedStiffnessFactor::Ordering::surface_last);
+  // Ordering::free with a fill-reducing order computed beforehand (CholmodFactor's
+  // elimination_order, node numbering), such as vertex_graph_ordering(space) made during assembly.
+  NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& elimination_order);
 
   // Inputs: b  #N x k Neumann loads (neumann_load). Output: u  #N x k, A u = b, gauged.
   // Throws NumericalError("incompatible Neumann data: ...") when a column has

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 
 #include "fem/assembly.hpp"
 #include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/neumann.hpp"
+#include "fem/ordering.hpp"
 #include "io/blas_info.hpp"
 #include "io/input_limits.hpp"
 #include "io/memory_guard.hpp"
@@ -87,6 +89,7 @@ void start_coarse_modes(TankAnalysis& a, double surface_size) {
 // TankAnalysis), the process's count restored afterwards.
 std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a) {
   const auto factorise = [&a] {
+    if (a.elimination_order.size() > 0) return std::make_shared<const NeumannSolver>(a.space, a.A, a.elimination_order);
     return std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
   };
   const int previous = loaded_blas().threads;
@@ -231,9 +234,13 @@ void run_fe_stage(TankAnalysis& a, const ProgressFunction& progress) {
   check_cancelled(a.cancel, "assembly");
   const bool curved = a.problem.mesh.order == 2 && a.problem.mesh.curved;
   a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
+  std::future<Eigen::VectorXi> ordering;
+  if (a.space.order == 2)
+    ordering = std::async(std::launch::async, [&space = a.space] { return vertex_graph_ordering(space); });
   a.A = stiffness_matrix(a.space);
   a.B = free_surface_mass(a.space);
   a.M_G = free_surface_mass_restricted(a.space);
+  if (ordering.valid()) a.elimination_order = ordering.get();
   check_cancelled(a.cancel, "assembly");
   a.timings["assembly"] = seconds_since(start);
 }

@@ -79,6 +79,9 @@ struct TankAnalysis {
   Eigen::SparseMatrix<double> A;    // stiffness, #N x #N
   Eigen::SparseMatrix<double> B;    // free-surface mass on all nodes, #N x #N
   Eigen::SparseMatrix<double> M_G;  // free-surface mass on the surface nodes, n_G x n_G
+  // P2: vertex_graph_ordering(space), made by the FE stage beside the assembly (it needs the mesh
+  // only) for the modes stage's factorisation; empty for P1 (CHOLMOD orders it).
+  Eigen::VectorXi elimination_order;
   // The one factorisation of the analysis (pinned Neumann stiffness, CHOLMOD's own ordering): made by
   // the modes stage for its Lanczos operator and reused by the coupling stage for alpha and beta.
   std::shared_ptr<const NeumannSolver> neumann;
