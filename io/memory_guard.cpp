@@ -72,7 +72,8 @@ double predicted_peak_bytes(double tetrahedra, double dofs, double surface_dofs,
   // meshes because graded meshes are layer-like near the free surface.
   constexpr double kMeshingBytesPerTetrahedron = 1600.0, kFactorBytes = 300.0, kFactorExponent = 1.25;
   const double meshing = kMeshingBytesPerTetrahedron * tetrahedra;
-  const double dense = 8.0 * (dofs * (3.0 * (modes + 4) + 12) + surface_dofs * 2.0 * (modes + 24));
+  // The block Krylov basis on Gamma0 held about 7 (modes + 4) + 70 vectors for 4 to 40 modes.
+  const double dense = 8.0 * (dofs * (3.0 * (modes + 4) + 12) + surface_dofs * (8.0 * (modes + 4) + 100));
   const double solve = kFactorBytes * std::pow(std::max(dofs, 1.0), kFactorExponent) + dense + 400.0 * tetrahedra;
   return std::max(meshing, solve);
 }

@@ -195,7 +195,11 @@ Eigen::VectorXd meridian_error_estimate(const MeridianModes& fine, const Meridia
     if (coarsest) {
       const double l4 = find(*coarsest, fine.m[k], fine.radial_index[k]);
       const double ratio = std::abs(l4 - l2) / std::abs(l2 - l1);
-      if (std::isfinite(ratio) && ratio > 0) p = std::clamp(std::log2(ratio), 2.0, 4.0);
+      // [3, 4], not [2, 4]: the coarsest mesh may not be asymptotic yet for a higher mode, and an
+      // order observed at 2 there made the estimate 3.2 times the true error (m = 4 on the bundled
+      // cylinder). With 3 as the floor the estimate stays within 15/7 above and 7/3 below the
+      // error for any true order between 2 and 4.
+      if (std::isfinite(ratio) && ratio > 0) p = std::clamp(std::log2(ratio), 3.0, 4.0);
     }
     estimate[k] = std::abs(l1 - l2) / ((std::pow(2.0, p) - 1.0) * l1);
   }

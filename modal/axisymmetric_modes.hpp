@@ -38,7 +38,7 @@ int three_d_mode_count(const MeridianModes& modes);
 
 // Relative eigenvalue error estimate of each mode of `fine` by Richardson extrapolation against
 // the same (m, radial index) modes of `coarse` (size ratio 2) and, when given, `coarsest` (ratio 4)
-// for the observed order p = log2(|l_4h - l_2h| / |l_2h - l_h|), clamped to [2, 4] (4: P2
+// for the observed order p = log2(|l_4h - l_2h| / |l_2h - l_h|), clamped to [3, 4] (4: P2
 // eigenvalues); est = |l_h - l_2h| / ((2^p - 1) l_h). A mode missing from `coarse` gets NaN.
 Eigen::VectorXd meridian_error_estimate(const MeridianModes& fine, const MeridianModes& coarse,
                                         const MeridianModes* coarsest);

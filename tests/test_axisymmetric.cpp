@@ -37,8 +37,9 @@ TankAnalysis analyse(const std::string& yaml, int modes, bool coupling = true) {
   return a;
 }
 
-std::string cylinder_yaml(double depth, const std::string& extra = "") {
-  return "tank: {shape: cylinder, radius: 1.0, length: 3.0}\nfill: {height: " + std::to_string(depth) +
+std::string cylinder_yaml(double depth, const std::string& extra = "", double length = 3.0) {
+  return "tank: {shape: cylinder, radius: 1.0, length: " + std::to_string(length) + "}\nfill: {height: " +
+         std::to_string(depth) +
          "}\nliquid: {density: 1000.0}\ngravity: [0, 0, -9.81]\n" + extra;
 }
 
@@ -80,9 +81,12 @@ CylinderErrors cylinder_errors(const TankAnalysis& a, double depth, int count) {
 
 // The default sizing (mesh.accuracy 1e-4 on the first ten 3-D modes, six distinct values): those
 // values within 1e-4, each Richardson estimate finite and within a factor 3 of the true error.
+// The tank of data/tanks/cylinder.yaml (length 2, half full) is among them: its coarsest estimate
+// mesh is not yet asymptotic for the m = 4 mode, whose observed order 2.2 once made the estimate
+// 3.2 times the true error.
 TEST(Axisymmetric, CylinderDefaultSizingMeetsTheDefaultAccuracy) {
-  for (const double depth : {0.5, 1.0, 2.0}) {
-    const TankAnalysis a = analyse(cylinder_yaml(depth), 10);
+  for (const auto& [depth, length] : std::vector<std::pair<double, double>>{{0.5, 3.0}, {1.0, 3.0}, {2.0, 3.0}, {1.0, 2.0}}) {
+    const TankAnalysis a = analyse(cylinder_yaml(depth, "", length), 10);
     ASSERT_EQ(a.method, "axisymmetric");
     const CylinderErrors e = cylinder_errors(a, depth, 6);
     EXPECT_LT(e.lambda, 1e-4) << "h = " << depth;
