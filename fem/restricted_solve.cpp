@@ -94,6 +94,7 @@ RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::Vec
   // plan depends on the factor only, never on `threads`, so the arithmetic does not either.
   auto estimate = [&](const std::vector<long>& roots, double top_work) {
     std::vector<double> works;
+    works.reserve(roots.size());
     for (const long r : roots) works.push_back(subtree[r]);
     return top_work + two_bin_makespan(works);
   };

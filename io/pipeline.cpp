@@ -132,7 +132,7 @@ CoarseSolve& CoarseSolve::operator=(CoarseSolve&& other) noexcept {
   return *this;
 }
 
-std::optional<CoarseModes> solve_coarse_modes(TankProblem problem, double fine_surface_size, int modes,
+std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
                                               const CoarseLimits& limits, const std::atomic<bool>* cancel) {
   // Ratio 2 keeps the coarse solve at about a sixth of the fine one and the two errors a factor 16
   // apart, so that mesh-to-mesh noise (tens of % of the error on unstructured meshes) cannot cancel

@@ -151,7 +151,7 @@ struct CoarseLimits {
   std::uint64_t memory = 0;   // TankAnalysis::memory_limit
 };
 // Returns empty at once when `cancel` is raised (null: never).
-std::optional<CoarseModes> solve_coarse_modes(TankProblem problem, double fine_surface_size, int modes,
+std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
                                               const CoarseLimits& limits, const std::atomic<bool>* cancel = nullptr);
 
 // Stokes-Zhukovsky fields, I_l, the modal coupling, the reduced oscillator (N chosen by the

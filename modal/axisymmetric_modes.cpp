@@ -138,6 +138,7 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
   auto threshold = [&] {
     std::vector<std::pair<double, int>> sorted;
+    sorted.reserve(all.size());
     for (const Candidate& c : all) sorted.emplace_back(c.lambda, c.m == 0 ? 1 : 2);
     std::sort(sorted.begin(), sorted.end());
     int total = 0;
