@@ -90,8 +90,10 @@ RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::Vec
   }
 
   // Split the heaviest subtree into its root (solved above the parts, by one thread) and its
-  // children while that shortens the estimated two-thread time; keep the best split seen. The
-  // plan depends on the factor only, never on `threads`, so the arithmetic does not either.
+  // children while that shortens the estimated two-thread time; keep the best split seen with at
+  // most kMaxParts parts (each part carries an update block as tall as the top rows). The plan
+  // depends on the factor only, never on `threads`, so the arithmetic does not either.
+  constexpr std::size_t kMaxParts = 16;
   auto estimate = [&](const std::vector<long>& roots, double top_work) {
     std::vector<double> works;
     works.reserve(roots.size());
@@ -102,7 +104,7 @@ RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::Vec
   double top_work = 0.0;
   double best = estimate(candidates, top_work);
   std::vector<long> best_candidates = candidates, best_top = top;
-  for (int step = 0; step < 256 && !candidates.empty(); ++step) {
+  for (int step = 0; step < 256 && !candidates.empty() && candidates.size() <= 4 * kMaxParts; ++step) {
     const auto heaviest = std::max_element(candidates.begin(), candidates.end(), [&](long a, long b) {
       return subtree[a] < subtree[b] || (subtree[a] == subtree[b] && a > b);
     });
@@ -113,7 +115,7 @@ RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::Vec
     top_work += work[root];
     candidates.insert(candidates.end(), children[root].begin(), children[root].end());
     const double cost = estimate(candidates, top_work);
-    if (cost < best) {
+    if (cost < best && candidates.size() <= kMaxParts) {
       best = cost;
       best_candidates = candidates;
       best_top = top;
