@@ -125,7 +125,9 @@ TankAnalysis load_tank(const CommandLine& cl) {
   run_guarded("input checks", [&] { check_before_meshing(a.problem); }, cl.quiet);
   a.estimate_errors = cl.command != "mesh";
   a.mesh_only = cl.command == "mesh";
-  a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
+  // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
+  if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
     a.memory_limit = parse_memory_size("--max-memory", it->second);
   return a;

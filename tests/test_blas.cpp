@@ -57,6 +57,7 @@ TEST(Blas, ThreadCountIsHalfTheCoresUnlessTheEnvironmentFixesIt) {
 
 // The factorisation of a single-tank command runs alone (after the coarse error-estimate solve), so
 // it gets every core; the count goes back afterwards, and a count fixed in the environment wins.
+// A tank with internals does not wait for its slow coarse solve and keeps the default count.
 TEST(Blas, TheFactorisationUsesEveryCoreUnlessTheEnvironmentFixesTheCount) {
   const char* bin = std::getenv("SLOSHFEM_BIN");
   ASSERT_NE(bin, nullptr) << "set SLOSHFEM_BIN to the sloshfem executable";
@@ -77,6 +78,13 @@ TEST(Blas, TheFactorisationUsesEveryCoreUnlessTheEnvironmentFixesTheCount) {
   const nlohmann::json fixed = run("OPENBLAS_NUM_THREADS=1", "fixed");
   EXPECT_EQ(fixed["modal_solver"]["factor_blas_threads"].get<int>(), 1);
   EXPECT_EQ(fixed["software"]["blas"]["threads"].get<int>(), 1);
+  const std::string baffled = std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml";
+  const std::string command = quiet_env + "'" + bin + "' modes '" + baffled + "' --size 0.5 --modes 2 --out '" +
+                              dir.file("internals") + "' --quiet";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream file(dir.file("internals") + "/results.json");
+  const nlohmann::json internals = nlohmann::json::parse(file);
+  EXPECT_EQ(internals["modal_solver"]["factor_blas_threads"].get<int>(), std::max(1, cores / 2));
 }
 
 }  // namespace
