@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "fem/assembly.hpp"
 #include "fem/errors.hpp"
@@ -45,15 +46,14 @@ double neumann_defect(const Eigen::Ref<const Eigen::VectorXd>& b) {
 
 NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
                              PinnedStiffnessFactor::Ordering ordering)
-    : factor_(pinned_factor(A, space, ordering)),
-      surface_nodes_(space.surface_nodes),
-      surface_mass_(free_surface_mass_restricted(space)),
-      gauge_(gauge_weights(space, surface_mass_)),
-      gauge_measure_(gauge_.sum()) {}
+    : NeumannSolver(space, pinned_factor(A, space, ordering)) {}
 
 NeumannSolver::NeumannSolver(const FeSpace& space, const Eigen::SparseMatrix<double>& A,
                              const Eigen::VectorXi& elimination_order)
-    : factor_(matching_stiffness(A, space), space.surface_nodes, elimination_order),
+    : NeumannSolver(space, PinnedStiffnessFactor(matching_stiffness(A, space), space.surface_nodes, elimination_order)) {}
+
+NeumannSolver::NeumannSolver(const FeSpace& space, PinnedStiffnessFactor factor)
+    : factor_(std::move(factor)),
       surface_nodes_(space.surface_nodes),
       surface_mass_(free_surface_mass_restricted(space)),
       gauge_(gauge_weights(space, surface_mass_)),

@@ -48,6 +48,8 @@ class NeumannSolver {
   const PinnedStiffnessFactor& factor() const { return factor_; }
 
  private:
+  NeumannSolver(const FeSpace& space, PinnedStiffnessFactor factor);
+
   PinnedStiffnessFactor factor_;
   Eigen::VectorXi surface_nodes_;
   Eigen::SparseMatrix<double> surface_mass_;

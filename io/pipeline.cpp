@@ -86,18 +86,18 @@ void start_coarse_modes(TankAnalysis& a, double surface_size) {
 }
 
 // The pinned-Neumann factorisation of the modes stage with a.factor_blas_threads BLAS threads (see
-// TankAnalysis), the process's count restored afterwards.
-std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a) {
+// TankAnalysis), the process's count restored afterwards; threads_used: the count it ran with.
+std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a, int& threads_used) {
   const auto factorise = [&a] {
     if (a.elimination_order.size() > 0) return std::make_shared<const NeumannSolver>(a.space, a.A, a.elimination_order);
     return std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
   };
   const int previous = loaded_blas().threads;
-  a.modes_summary.factor_blas_threads = previous;
+  threads_used = previous;
   if (a.factor_blas_threads <= 1 || previous <= 0) return factorise();
   a.coarse_modes.wait();
   if (!set_blas_threads_unless_fixed(a.factor_blas_threads)) return factorise();
-  a.modes_summary.factor_blas_threads = a.factor_blas_threads;
+  threads_used = a.factor_blas_threads;
   struct Restore {
     int threads;
     ~Restore() { set_blas_threads_unless_fixed(threads); }
@@ -268,9 +268,9 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
   options.cancel = a.cancel;
   check_cancelled(a.cancel, "factorisation");
   const auto factor_start = std::chrono::steady_clock::now();
-  a.neumann = factorise_stiffness(a);
+  int factor_threads = 0;
+  a.neumann = factorise_stiffness(a, factor_threads);
   const double factor_seconds = seconds_since(factor_start);
-  const int factor_threads = a.modes_summary.factor_blas_threads;
   a.modes = solve_sloshing_modes(a.neumann->factor(), a.A, a.B, a.space.surface_nodes, a.space.nodes, options,
                                  &a.modes_summary);
   a.modes_summary.factor_seconds = factor_seconds;

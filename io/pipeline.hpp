@@ -82,8 +82,8 @@ struct TankAnalysis {
   // P2: vertex_graph_ordering(space), made by the FE stage beside the assembly (it needs the mesh
   // only) for the modes stage's factorisation; empty for P1 (CHOLMOD orders it).
   Eigen::VectorXi elimination_order;
-  // The one factorisation of the analysis (pinned Neumann stiffness, CHOLMOD's own ordering): made by
-  // the modes stage for its Lanczos operator and reused by the coupling stage for alpha and beta.
+  // The one factorisation of the analysis (pinned Neumann stiffness, in elimination_order): made by
+  // the modes stage for its eigensolver and reused by the coupling stage for alpha and beta.
   std::shared_ptr<const NeumannSolver> neumann;
   SloshModes modes;
   SloshModeSummary modes_summary;

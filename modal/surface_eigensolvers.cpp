@@ -74,15 +74,18 @@ PinnedOperator::PinnedOperator(const PinnedStiffnessFactor& factor, const Eigen:
       area_(mass_one.sum()),
       trace_solver_(factor.factor(), factor_rows(factor, surface_nodes)) {}
 
+Eigen::MatrixXd PinnedOperator::compatible(const Eigen::MatrixXd& load) const {
+  return load - mass_one_ * (load.colwise().sum() / area_);
+}
+
 Eigen::MatrixXd PinnedOperator::surface_trace(const Eigen::MatrixXd& load) const {
-  return trace_solver_.solve(load - mass_one_ * (load.colwise().sum() / area_));
+  return trace_solver_.solve(compatible(load));
 }
 
 Eigen::MatrixXd PinnedOperator::solve_surface_load(const Eigen::MatrixXd& load) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(factor_.factor().size(), load.cols());
-  const Eigen::RowVectorXd total = load.colwise().sum();
-  for (Eigen::Index i = 0; i < surface_nodes_.size(); ++i)
-    rhs.row(surface_nodes_(i)) = load.row(i) - mass_one_(i) / area_ * total;
+  const Eigen::MatrixXd surface_load = compatible(load);
+  for (Eigen::Index i = 0; i < surface_nodes_.size(); ++i) rhs.row(surface_nodes_(i)) = surface_load.row(i);
   return factor_.solve(rhs);
 }
 

@@ -71,6 +71,8 @@ class PinnedOperator final : public SurfaceLoadSolver {
   Eigen::MatrixXd surface_trace(const Eigen::MatrixXd& load) const override;
 
  private:
+  Eigen::MatrixXd compatible(const Eigen::MatrixXd& load) const;  // Q^T load
+
   const PinnedStiffnessFactor& factor_;
   const Eigen::VectorXi& surface_nodes_;
   Eigen::VectorXd mass_one_;
