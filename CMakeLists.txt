@@ -38,20 +38,38 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h REQUIRED)
 
+# One static library per layer, each linked only to the one below it (CONTRIBUTING.md, "Layers"):
+# fem <- modal <- coupling <- io/formats <- io/pipeline <- io/results <- io/report <- io/app.
+# tools/check_layers.py checks that the includes run the same way.
 file(GLOB FEM_SOURCES CONFIGURE_DEPENDS fem/*.cpp fem/geometry/*.cpp)
-file(GLOB MODAL_SOURCES CONFIGURE_DEPENDS modal/*.cpp)
-file(GLOB COUPLING_SOURCES CONFIGURE_DEPENDS coupling/*.cpp coupling/equivalent/*.cpp)
-file(GLOB IO_SOURCES CONFIGURE_DEPENDS io/*.cpp io/report/*.cpp)
-list(REMOVE_ITEM IO_SOURCES ${CMAKE_SOURCE_DIR}/io/main.cpp)
+add_library(sloshfem_fem STATIC ${FEM_SOURCES})
+target_include_directories(sloshfem_fem PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
+target_link_libraries(sloshfem_fem PUBLIC Eigen3::Eigen CGAL::CGAL ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY}
+  BLAS::BLAS Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(sloshfem_fem PUBLIC SLOSHFEM_VERSION="${PROJECT_VERSION}")
 
-add_library(sloshfem_core STATIC ${FEM_SOURCES} ${MODAL_SOURCES} ${COUPLING_SOURCES} ${IO_SOURCES})
-target_include_directories(sloshfem_core PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
-target_link_libraries(sloshfem_core PUBLIC Eigen3::Eigen CGAL::CGAL Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json
-  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} BLAS::BLAS Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(sloshfem_core PUBLIC SLOSHFEM_VERSION="${PROJECT_VERSION}")
+# sloshfem_add_layer(NAME BELOW GLOBS...): the library of one layer from its sources.
+function(sloshfem_add_layer name below)
+  file(GLOB sources CONFIGURE_DEPENDS ${ARGN})
+  list(REMOVE_ITEM sources ${CMAKE_SOURCE_DIR}/io/app/main.cpp)
+  add_library(${name} STATIC ${sources})
+  target_link_libraries(${name} PUBLIC ${below})
+endfunction()
+sloshfem_add_layer(sloshfem_modal sloshfem_fem modal/*.cpp)
+sloshfem_add_layer(sloshfem_coupling sloshfem_modal coupling/*.cpp coupling/equivalent/*.cpp)
+target_link_libraries(sloshfem_coupling PUBLIC Ceres::ceres)
+sloshfem_add_layer(sloshfem_io_formats sloshfem_coupling io/formats/*.cpp)
+target_link_libraries(sloshfem_io_formats PUBLIC yaml-cpp nlohmann_json::nlohmann_json)
+sloshfem_add_layer(sloshfem_io_pipeline sloshfem_io_formats io/pipeline/*.cpp)
+sloshfem_add_layer(sloshfem_io_results sloshfem_io_pipeline io/results/*.cpp)
+sloshfem_add_layer(sloshfem_io_report sloshfem_io_results io/report/*.cpp)
+sloshfem_add_layer(sloshfem_io_app sloshfem_io_report io/app/*.cpp)
+# Everything: what the tests and the benchmarks link.
+add_library(sloshfem_core INTERFACE)
+target_link_libraries(sloshfem_core INTERFACE sloshfem_io_app)
 
-add_executable(sloshfem io/main.cpp)
-target_link_libraries(sloshfem PRIVATE sloshfem_core)
+add_executable(sloshfem io/app/main.cpp)
+target_link_libraries(sloshfem PRIVATE sloshfem_io_app)
 
 option(SLOSHFEM_TESTS "Build the test suite" ON)
 if(SLOSHFEM_TESTS)
@@ -59,16 +77,13 @@ if(SLOSHFEM_TESTS)
   find_package(GTest REQUIRED)
   find_package(ZLIB REQUIRED)  # test_report_browser decodes Chromium's screenshot
   include(GoogleTest)
-  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
-  # ctest labels (README.md, "Tests"): `cli` runs the sloshfem executable, `slow` meshes real
-  # tanks with CGAL in-process, `unit` is everything else (seconds; `ctest -L unit`).
-  set(SLOSHFEM_CLI_TESTS test_cli test_commands test_progress test_report_html test_report_schema
-      test_report_browser test_sweep test_blas test_memory_guard test_exports test_hardening_cli
-      test_vehicle_cli test_internals_cli)
-  set(SLOSHFEM_SLOW_TESTS test_box_modes test_coupled_operators test_equivalent_fe test_liquid_mesh
-      test_mesh_regressions test_stokes_zhukovsky test_validate_quick test_error_estimate test_thin_layers
-      test_axisymmetric_cross_check test_axisymmetric_damping test_internals test_shape_validation
-      test_internals_meshing)
+  # One folder per layer (tests/fem, tests/modal, tests/coupling, tests/io). ctest labels
+  # (README.md, "Tests") come from the sources, not from a list: `cli` when the test includes
+  # tests/cli_harness.hpp (the one way a test runs the sloshfem executable); `slow` when the file
+  # says `// ctest label: slow` (it meshes real tanks with CGAL in-process); `unit` otherwise
+  # (seconds; `ctest -L unit`).
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/fem/test_*.cpp tests/modal/test_*.cpp tests/coupling/test_*.cpp
+       tests/io/test_*.cpp)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
@@ -79,10 +94,12 @@ if(SLOSHFEM_TESTS)
     if(name STREQUAL "test_report_browser")
       target_link_libraries(${name} PRIVATE ZLIB::ZLIB)
     endif()
+    file(STRINGS ${src} harness REGEX "^#include \"tests/cli_harness\\.hpp\"")
+    file(STRINGS ${src} slow REGEX "^// ctest label: slow")
     set(label unit)
-    if(name IN_LIST SLOSHFEM_CLI_TESTS)
+    if(harness)
       set(label cli)
-    elseif(name IN_LIST SLOSHFEM_SLOW_TESTS)
+    elseif(slow)
       set(label slow)
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${label}

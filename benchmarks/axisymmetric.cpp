@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "io/pipeline.hpp"
-#include "io/pipeline_axisymmetric.hpp"
+#include "io/pipeline/pipeline.hpp"
+#include "io/pipeline/pipeline_axisymmetric.hpp"
 #include "modal/analytic_modes.hpp"
 
 using namespace sloshfem;

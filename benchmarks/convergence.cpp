@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "io/pipeline.hpp"
+#include "io/pipeline/pipeline.hpp"
 #include "modal/analytic_modes.hpp"
 
 using namespace sloshfem;

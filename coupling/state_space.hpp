@@ -13,7 +13,6 @@
 // of the liquid on the tank is its opposite; moments are about xi.
 #pragma once
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -37,14 +36,5 @@ StateSpaceModel build_state_space(const DynamicMassModel& model);
 
 // C (i omega I - A)^{-1} B + D (6 x 6). Throws NumericalError at a pole.
 Eigen::MatrixXcd frequency_response(const StateSpaceModel& ss, double omega);
-
-enum class StateSpaceMatrix { A, B, C, D };
-
-// One matrix as CSV text: header "row,<column names>", then "<row name>,<values>" per row.
-std::string state_space_csv(const StateSpaceModel& ss, StateSpaceMatrix which);
-
-// {"schema": "sloshfem.state_space/1", "A".."D" (arrays of rows), "static_stiffness",
-//  "reference_point", names and units of states, inputs and outputs, and definitions}.
-nlohmann::json state_space_json(const StateSpaceModel& ss);
 
 }  // namespace sloshfem

@@ -77,7 +77,7 @@ struct RigidBody {
 };
 
 // Tank files without mesh.size get the automatic graded sizing (graded, size 0, surface_size 0);
-// mesh.size alone means a uniform mesh, as before grading existed (io/tank_file.cpp).
+// mesh.size alone means a uniform mesh, as before grading existed (io/formats/tank_file.cpp).
 struct MeshOptions {
   double size = 0.1;          // target edge length, the largest one when graded [m]; 0: automatic
   int order = 2;              // 1 or 2
@@ -99,7 +99,7 @@ struct TankProblem {
   std::string fill_source;  // command-line option that set `fill` (empty: the tank file), for messages
   std::string modes_source;  // command-line option that set `modes` (empty: the tank file), for messages
   double density = 1000.0;
-  std::string liquid_name;                    // liquid.name (io/liquid_table.hpp), empty when not given
+  std::string liquid_name;                    // liquid.name (io/formats/liquid_table.hpp), empty when not given
   std::optional<double> kinematic_viscosity;  // nu [m^2/s]: damping estimates (docs/damping.md)
   std::optional<double> surface_tension;      // sigma [N/m]: Bond number
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  // apparent acceleration, body frame

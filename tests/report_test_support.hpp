@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_harness.hpp"
 #include "tests/temp_dir.hpp"
 
 namespace sloshfem::report_test {
@@ -22,6 +23,7 @@ inline const std::string kSourceDir = SLOSHFEM_SOURCE_DIR;
 inline const std::string kHostile = "</td><script>alert(\"x&y\")</script><b onclick='z'>";
 
 using TempDir = sloshfem::test_support::TempDir;
+using sloshfem::test_support::binary;
 
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -47,12 +49,6 @@ inline std::size_t count(const std::string& haystack, const std::string& needle)
   std::size_t n = 0;
   for (std::size_t pos = haystack.find(needle); pos != std::string::npos; pos = haystack.find(needle, pos + 1)) ++n;
   return n;
-}
-
-// The sloshfem executable (ctest sets SLOSHFEM_BIN); "" when unset.
-inline std::string binary() {
-  const char* bin = std::getenv("SLOSHFEM_BIN");
-  return bin ? bin : "";
 }
 
 // ---------------------------------------------------------------------------------------------

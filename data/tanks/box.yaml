@@ -1,7 +1,7 @@
 # Rectangular box 2 m x 1 m x 1 m with 0.5 m of water: the analytic benchmark of
 # docs/validation.md (lambda = k tanh(k h), k = pi sqrt((i/a)^2 + (j/b)^2)).
 # No mesh.size: the default mesh graded from the free surface for mesh.accuracy (1e-4 relative
-# eigenvalue error on the first ten modes, tests/test_box_modes.cpp); analysis.modes does not
+# eigenvalue error on the first ten modes, tests/modal/test_box_modes.cpp); analysis.modes does not
 # change it.
 tank:
   shape: box

@@ -15,7 +15,7 @@
 // (tolerant JSON access), html (tables), svg, plots, sketch (equivalent-model sketch),
 // tank_section (make_report_geometry), sections_* (one function per section) and report_html.
 //
-// Wiring in the CLI (io/pipeline.hpp TankAnalysis a, after the modes stage):
+// Wiring in the CLI (io/pipeline/pipeline.hpp TankAnalysis a, after the modes stage):
 //   const ReportGeometry g = make_report_geometry(*a.geometry, a.mesh, a.space.surface_nodes, a.modes.zeta);
 //   out.write("report.html", render_report_html(results, g));
 //

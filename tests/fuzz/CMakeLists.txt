@@ -1,7 +1,7 @@
 # Fuzz targets and the sanitized parser tests (docs/hardening.md): a separate project built with
 # clang, because libFuzzer and the sanitizer runtimes come with clang (Debian libclang-rt-14-dev).
-# Only the parser layer is compiled here (tank file, surface reader, their checks), so the build
-# and the sanitized tests stay within a couple of minutes. tests/fuzz/run.sh drives it.
+# Only the parser layer is compiled here (io/formats and the checks it calls), so the build and
+# the sanitized tests stay within a couple of minutes. tests/fuzz/run.sh drives it.
 cmake_minimum_required(VERSION 3.20)
 project(sloshfem_fuzz LANGUAGES CXX)
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -25,13 +25,13 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fr
 add_compile_options(-g -O1 -Wall -Wextra ${SANITIZE})
 add_link_options(${SANITIZE})
 
-add_library(sloshfem_parsers STATIC
-  ${SLOSHFEM_ROOT}/io/tank_file.cpp ${SLOSHFEM_ROOT}/io/yaml_reader.cpp ${SLOSHFEM_ROOT}/io/simulation_file.cpp
-  ${SLOSHFEM_ROOT}/io/surface_file.cpp ${SLOSHFEM_ROOT}/io/input_limits.cpp
+# The whole io/formats room, and the few files below io its parsers call (the surface checks, the
+# number formatter, the excitation grammar): a parser added to io/formats is fuzz-built with no edit here.
+file(GLOB SLOSHFEM_FORMATS_SOURCES CONFIGURE_DEPENDS ${SLOSHFEM_ROOT}/io/formats/*.cpp)
+add_library(sloshfem_parsers STATIC ${SLOSHFEM_FORMATS_SOURCES}
   ${SLOSHFEM_ROOT}/coupling/excitation.cpp ${SLOSHFEM_ROOT}/fem/surface_checks.cpp
-  ${SLOSHFEM_ROOT}/io/surface_formats.cpp ${SLOSHFEM_ROOT}/io/liquid_table.cpp ${SLOSHFEM_ROOT}/io/profile_file.cpp
   ${SLOSHFEM_ROOT}/fem/geometry/closed_surface.cpp ${SLOSHFEM_ROOT}/fem/geometry/geometry_error.cpp
-  ${SLOSHFEM_ROOT}/io/internals_file.cpp ${SLOSHFEM_ROOT}/fem/number_format.cpp)
+  ${SLOSHFEM_ROOT}/fem/number_format.cpp)
 target_include_directories(sloshfem_parsers PUBLIC ${SLOSHFEM_ROOT})
 target_link_libraries(sloshfem_parsers PUBLIC Eigen3::Eigen CGAL::CGAL yaml-cpp)
 # Coverage instrumentation for libFuzzer's guidance, without its main (the tests link it too).
@@ -46,7 +46,7 @@ foreach(target fuzz_tank_file fuzz_surface_file)
 endforeach()
 
 # The parser-layer unit tests under ASan + UBSan.
-add_executable(sanitized_parser_tests ${SLOSHFEM_ROOT}/tests/test_tank_file.cpp ${SLOSHFEM_ROOT}/tests/test_input_limits.cpp)
+add_executable(sanitized_parser_tests ${SLOSHFEM_ROOT}/tests/io/test_tank_file.cpp ${SLOSHFEM_ROOT}/tests/io/test_input_limits.cpp)
 target_link_libraries(sanitized_parser_tests PRIVATE sloshfem_parsers GTest::gtest GTest::gtest_main)
 target_link_options(sanitized_parser_tests PRIVATE -fsanitize=fuzzer-no-link)
 target_compile_definitions(sanitized_parser_tests PRIVATE SLOSHFEM_SOURCE_DIR="${SLOSHFEM_ROOT}")

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fem/errors.hpp"
-#include "io/surface_file.hpp"
+#include "io/formats/surface_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "fem/errors.hpp"
-#include "io/tank_file.hpp"
+#include "io/formats/tank_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

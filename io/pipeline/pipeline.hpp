@@ -1,0 +1,166 @@
+// The analysis chain shared by the commands: tank file -> exact geometry -> liquid mesh ->
+// FE space and operators -> sloshing modes (CONTRIBUTING.md, layering).
+#pragma once
+#include <Eigen/SparseCore>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <optional>
+#include <mutex>
+#include <string>
+
+#include "fem/fe_space.hpp"
+#include "fem/geometry.hpp"
+#include "fem/liquid_mesh.hpp"
+#include "fem/neumann.hpp"
+#include "fem/tank.hpp"
+#include "io/pipeline/progress.hpp"
+#include "coupling/coupled_modes.hpp"
+#include "coupling/damping.hpp"
+#include "coupling/flow_regime.hpp"
+#include "coupling/dynamic_mass.hpp"
+#include "coupling/equivalent_model.hpp"
+#include "coupling/liquid_coupling.hpp"
+#include "coupling/reduced_model.hpp"
+#include "coupling/reduced_truncation.hpp"
+#include "coupling/state_space.hpp"
+#include "coupling/stokes_zhukovsky.hpp"
+#include "modal/sloshing_modes.hpp"
+
+namespace sloshfem {
+
+// Eigenvalues of the coarser mesh behind TankAnalysis::lambda_error_estimate.
+struct CoarseModes {
+  Eigen::VectorXd lambda;     // ascending, at least as many as the analysis computes
+  double surface_size = 0.0;  // its edge length on the free surface (the uniform size without grading)
+};
+struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
+
+// The coarser analysis of the error estimate, run on a second thread. Destroying or replacing it
+// before its result is taken (a later stage of the fine analysis failed) raises its cancel flag
+// first, so that the coarse solve stops at its next check point instead of holding the error back.
+class CoarseSolve {
+ public:
+  using Solve = std::function<std::optional<CoarseModes>(const std::atomic<bool>* cancel)>;
+  CoarseSolve() = default;
+  explicit CoarseSolve(Solve solve);  // starts `solve` on a new thread
+  CoarseSolve(CoarseSolve&&) = default;
+  CoarseSolve& operator=(CoarseSolve&& other) noexcept;
+  ~CoarseSolve() { cancel(); }
+  bool valid() const { return result_.valid(); }
+  void wait() const {
+    if (result_.valid()) result_.wait();
+  }
+  std::optional<CoarseModes> get() { return result_.get(); }  // waits for the solve
+  void cancel() noexcept {
+    if (cancelled_) cancelled_->store(true);
+  }
+
+ private:
+  std::shared_ptr<std::atomic<bool>> cancelled_;
+  std::future<std::optional<CoarseModes>> result_;
+};
+
+// State of one tank analysis; each stage fills its part and records its wall time.
+struct TankAnalysis {
+  TankProblem problem;
+  std::string method = "3d";                  // FE path the mesh stage chose: "3d" or "axisymmetric"
+  std::string method_reason;                  // why the mesh stage chose it (docs/axisymmetric.md)
+  std::shared_ptr<MeridianAnalysis> meridian;  // the meridian problems when method is "axisymmetric"
+  std::unique_ptr<TankGeometry> geometry;
+  SurfacePlane plane;
+  bool has_free_surface = true;
+  LiquidMesh mesh;
+  MeshingSummary mesh_summary;
+  FeSpace space;
+  Eigen::SparseMatrix<double> A;    // stiffness, #N x #N
+  Eigen::SparseMatrix<double> B;    // free-surface mass on all nodes, #N x #N
+  Eigen::SparseMatrix<double> M_G;  // free-surface mass on the surface nodes, n_G x n_G
+  // P2: vertex_graph_ordering(space), made by the FE stage beside the assembly (it needs the mesh
+  // only) for the modes stage's factorisation; empty for P1 (CHOLMOD orders it).
+  Eigen::VectorXi elimination_order;
+  // The one factorisation of the analysis (pinned Neumann stiffness, in elimination_order): made by
+  // the modes stage for its eigensolver and reused by the coupling stage for alpha and beta.
+  std::shared_ptr<const NeumannSolver> neumann;
+  SloshModes modes;
+  SloshModeSummary modes_summary;
+  ModalQuantities quantities;
+  // Per mode: estimated relative error |lambda_h - lambda| / lambda of the eigenvalue (empty when
+  // not estimated). Filled by the modes stage.
+  Eigen::VectorXd lambda_error_estimate;
+  // Damping stage (io/pipeline/damping_stage.hpp, run by the modes stage): Bond / Galilei / Froude numbers,
+  // and the per-mode damping estimates when the liquid's viscosity is known.
+  std::optional<FlowRegime> flow_regime;
+  std::optional<DampingEstimate> damping;
+  // Coupling stage (`analyze`):
+  StokesZhukovsky stokes_zhukovsky;
+  LiquidCoupling coupling;
+  TruncationStudySummary truncation;  // empty rows when the truncation was not studied
+  std::string truncation_note;        // why N was chosen the way it was
+  ReducedModel reduced;               // gravity stiffness on: T + U + V conserved
+  std::optional<CoupledModes> coupled_modes;
+  std::string coupled_modes_note;     // why coupled modes were not computed
+  std::optional<DynamicMassModel> dynamic_mass;
+  std::optional<StateSpaceModel> state_space;
+  std::optional<StateSpaceModel> damped_state_space;  // with damping: 2 zeta_n omega_n per mode
+  std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
+  std::map<std::string, double> timings;  // stage -> seconds
+  // Memory a run may use [bytes]; 0: what the machine has available (io/pipeline/memory_guard.hpp).
+  std::uint64_t memory_limit = 0;
+  // The mesh stage starts the coarse analysis and the modes stage fills lambda_error_estimate; set by
+  // the commands that report modes (it costs a second, coarser solve).
+  bool estimate_errors = false;
+  // The mesh command solves no modes, so its mesh stage does not check problem.modes against the mesh.
+  bool mesh_only = false;
+  // Meridian path: revolve a 3-D picture mesh and evaluate the modes on it (mesh, space,
+  // modes.zeta / potential, for mesh.vtu, modes.vtu and the report); `sweep` writes no pictures.
+  bool picture_mesh = true;
+  // The coarser analysis, started by the mesh stage on a second thread so that it overlaps this one;
+  // empty when it fails on every ratio tried.
+  CoarseSolve coarse_modes;
+  // BLAS threads of the factorisation (0: keep the process's count). The modes stage first waits for
+  // the coarse analysis, so that no other thread calls BLAS while the count changes, and always
+  // uses this count, never one that depends on whether the coarse solve happens to be done: the
+  // factor's last bits depend on the count. Set by the single-tank commands to the core count.
+  int factor_blas_threads = 0;
+  // Set on the coarse analysis itself: raised when its owner gives it up, and checked by the mesh,
+  // FE and modes stages at their check points (Cancelled, fem/cancellation.hpp); null: never.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Each stage reports its sub-stages to `progress` (may be empty) with fractions of its own work.
+
+// Geometry, free-surface plane and liquid mesh of a parsed tank problem.
+void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// The same holding `mesh_lock` when it is not null: the sweeps' threads mesh one at a time.
+void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress, std::mutex* mesh_lock);
+// FE space (order, curved from the problem), stiffness and free-surface masses.
+void run_fe_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// Sloshing modes and their modal quantities; needs a free surface (InputError otherwise).
+void run_modes_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+
+// Sloshing eigenvalues of `problem` (sizes resolved by the mesh stage; fine_surface_size the
+// free-surface edge length of the analysis mesh) on a mesh twice as coarse, or 1.5 times when that
+// one cannot be meshed or solved; empty when neither works. For lambda_error_estimate.
+struct CoarseLimits {
+  double largest_size = 0.0;  // mesh.size bound of the tank (half its bounding-box diagonal)
+  double liquid_depth = 0.0;
+  std::uint64_t memory = 0;   // TankAnalysis::memory_limit
+};
+// Returns empty at once when `cancel` is raised (null: never).
+std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
+                                              const CoarseLimits& limits, const std::atomic<bool>* cancel = nullptr);
+
+// Stokes-Zhukovsky fields, I_l, the modal coupling, the reduced oscillator (N chosen by the
+// truncation study when a body makes the coupled problem well posed), coupled modes, D(omega)
+// and the state-space model. retained_modes > 0 forces N.
+void run_coupling_stage(TankAnalysis& analysis, const ProgressFunction& progress, int retained_modes = 0);
+
+// Axis of revolution when the tank is axisymmetric about the gravity direction (modes then have
+// an azimuthal number), otherwise empty.
+std::optional<RevolutionAxis> gravity_aligned_axis(const TankGeometry& geometry, const SurfacePlane& plane);
+
+}  // namespace sloshfem

@@ -1,0 +1,107 @@
+// Thin liquid layers next to a dry wall (issue 14): a free surface just below a cap, where the
+// nearest wall point of a rim chord or rim vertex is the cap, not the wall the liquid wets.
+// Curved P2 must put rim and wall nodes on the wetted wall, and the sloshing eigenvalues stay
+// those of the liquid (k tanh(k h) for an upright cylinder).
+// ctest label: slow
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fem/fe_space.hpp"
+#include "fem/geometry.hpp"
+#include "fem/liquid_mesh.hpp"
+#include "io/pipeline/pipeline.hpp"
+#include "io/formats/tank_file.hpp"
+#include "tests/fem_test_meshes.hpp"
+#include "tests/tank_shapes.hpp"
+
+namespace sloshfem {
+namespace {
+
+using Eigen::Vector3d;
+
+// Structured upright cylinder of liquid, radius 1 and depth 1.998, inside the production
+// cylinder of length 2: the cap 0.002 above the free surface is nearer to the rim chords'
+// midpoints (sagitta 0.015) than the side wall.
+TEST(ThinLayers, RimAndWallNodesOfACylinderJustBelowItsCapLieOnTheWettedWall) {
+  const double R = 1.0, H = 1.998;
+  const LiquidMesh mesh = test::cylinder_mesh(R, H, 3, 4);
+  const auto tank = TankGeometry::create(test_support::cylinder(R, 2.0));
+  const FeSpace space = build_fe_space(mesh, 2, tank.get());
+  ASSERT_TRUE(space.curved);
+  int rim = 0;
+  for (Eigen::Index f = 0; f < space.boundary_facets.rows(); ++f) {
+    if (space.facet_tags(f) != static_cast<int>(BoundaryTag::wall)) continue;
+    for (int e = 3; e < 6; ++e) {
+      const Vector3d x = space.nodes.row(space.boundary_facets(f, e));
+      EXPECT_LE(x(2), H + 1e-12);
+      if (x(2) > 1e-12) {
+        EXPECT_NEAR(x.head<2>().norm(), R, 1e-12) << x.transpose();
+      }
+      rim += x(2) == H;
+    }
+  }
+  EXPECT_EQ(rim, 6 * 3);  // each rim node seen from its one wall facet
+}
+
+// Boundary vertices of the CGAL mesh shared by the wall and the free surface lie on the exact
+// rim: alternating projections used to stall 0.002 inside it under a cap 2e-4 above.
+TEST(ThinLayers, RimVerticesUnderACapLieOnTheRim) {
+  const auto tank = TankGeometry::create(test_support::cylinder(1.0, 2.0));
+  const SurfacePlane plane = free_surface_plane(*tank, Vector3d(0, 0, -9.81), FillSpec{true, 0.9999});
+  MeshingOptions options;
+  options.size = 0.25;
+  MeshingSummary summary;
+  const LiquidMesh mesh = mesh_liquid(*tank, plane, true, options, summary);
+  std::vector<int> wall(mesh.vertices.rows(), 0), surface(mesh.vertices.rows(), 0);
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      (mesh.facet_tags(f) == static_cast<int>(BoundaryTag::free_surface) ? surface : wall)[mesh.facets(f, k)] = 1;
+  int rim = 0;
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+    if (!wall[v] || !surface[v]) continue;
+    ++rim;
+    EXPECT_NEAR(mesh.vertices.row(v).head<2>().norm(), 1.0, 1e-9) << mesh.vertices.row(v);
+    EXPECT_NEAR(mesh.vertices(v, 2), plane.offset, 1e-12);
+  }
+  EXPECT_GT(rim, 20);
+}
+
+double first_eigenvalue(const std::string& tank_text) {
+  TankAnalysis a;
+  a.problem = parse_tank_text("thin.yaml", tank_text);
+  run_mesh_stage(a, {});
+  run_fe_stage(a, {});
+  run_modes_stage(a, {});
+  for (Eigen::Index k = 0; k < a.modes.lambda.size(); ++k) EXPECT_TRUE(std::isfinite(a.modes.lambda(k)));
+  return a.modes.lambda(0);
+}
+
+// The sloshfem analyze case of the issue (fill fraction 0.999, --size 0.25), which failed with
+// "a rim mid-edge node ... could not be placed": lambda_11 = k tanh(k h), J_1'(k) = 0.
+TEST(ThinLayers, CylinderFilledTo999PerMilleSloshesAsItsLiquid) {
+  const double k = 1.8411837813406593, h = 1.998;
+  const double lambda = first_eigenvalue(
+      "tank: {shape: cylinder, radius: 1, length: 2}\nfill: {fraction: 0.999}\nliquid: {density: 1000}\n"
+      "mesh: {size: 0.25, order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
+  EXPECT_NEAR(lambda / (k * std::tanh(k * h)) - 1.0, 0.0, 1e-3) << lambda;
+}
+
+// A nearly full sphere and horizontal cylinder: the wall meets the free surface at a shallow
+// angle, the dry wall above is near every rim chord.
+TEST(ThinLayers, NearlyFullSphereAndHorizontalCylinderSolve) {
+  const double sphere = first_eigenvalue(
+      "tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.999}\nliquid: {density: 1000}\n"
+      "mesh: {size: 0.25, order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
+  EXPECT_GT(sphere, 5.0);  // the free surface is a disk of radius 0.27: lambda ~ 2 / 0.27 and above
+  const double horizontal = first_eigenvalue(
+      "tank: {shape: cylinder, radius: 0.5, length: 2, origin: [-1, 0, 0], axis: [1, 0, 0]}\n"
+      "fill: {fraction: 0.999}\nliquid: {density: 1000}\n"
+      "mesh: {size: 0.125, order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
+  EXPECT_GT(horizontal, 1.0);
+}
+
+}  // namespace
+}  // namespace sloshfem
