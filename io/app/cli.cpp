@@ -36,37 +36,41 @@
 namespace sloshfem {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: sloshfem <command> [options]\n"
-    "commands:\n"
-    "  mesh     TANK.yaml [--out DIR]   mesh the liquid, write mesh.vtu and results.json\n"
-    "  modes    TANK.yaml [--out DIR]   sloshing modes: results.json, mesh.vtu, modes.vtu\n"
-    "  analyze  TANK.yaml [--out DIR]   everything: modes, alpha/beta, I_l, reduced model, D(omega), state space\n"
-    "  simulate TANK.yaml [--out DIR]   time integration of the reduced model (excitation/simulation blocks)\n"
-    "  sweep    TANK.yaml --fill A:B:STEP [--by height|fraction] [--gravity-levels g1,g2]\n"
-    "                                   --by fraction (default): levels are volume fractions in (0, 1]\n"
-    "                                   parameter tables versus fill level: sweep.csv/json, sweep_report.html\n"
-    "           [--shard K/N]       one shard of the levels (tables by merge); reruns skip finished levels\n"
-    "  vehicle  VEHICLE.yaml [--out DIR] [--schedule] [--shard K/N]\n"
-    "                                   several tanks on one rigid body (docs/vehicle.md); --schedule: burn schedule tables\n"
-    "  merge    DIR... --out DIR        tables of a sharded sweep or schedule from its shard directories\n"
-    "  validate [--quick]               analytic benchmark table; exit 1 if a case fails\n"
-    "options (override the tank file):\n"
-    "  --out DIR           output directory (default: out/<tank name>)\n"
-    "  --size H            uniform mesh size [m] (the bulk size with --surface-size)\n"
-    "  --surface-size S    mesh graded from the free surface, edge length S there [m]\n"
-    "  --accuracy E        automatic graded mesh for relative eigenvalue errors E [1e-4]\n"
-    "  --max-memory M      refuse runs predicted to need more than M (e.g. 4G) [available memory]\n"
-    "  --order 1|2         finite-element order\n"
-    "  --modes N           number of sloshing modes\n"
-    "  --fill-height H     liquid depth along gravity [m]\n"
-    "  --fill-fraction F   liquid volume fraction in (0, 1]\n"
-    "  --method M          auto | 3d | axisymmetric (meridian path for tanks of revolution along gravity)\n"
-    "  --quiet             no progress on stderr\n"
-    "  --help              this text\n"
-    "  --version           version and the BLAS library in use\n"
+// The commands, in the order of the usage text; their options are in the option table
+// (io/app/cli_options.hpp).
+struct CommandSpec {
+  std::string_view name;
+  std::string_view arguments;  // the positional arguments and required options
+  std::string_view help;
+  int (*run)(const CommandLine& cl);
+};
 
-    "exit codes: 0 success, 1 a validation case failed, 2 bad input, 3 numerical failure, 4 internal error\n";
+const CommandSpec kCommands[] = {
+    {"mesh", "TANK.yaml", "mesh the liquid, write mesh.vtu and results.json", run_mesh},
+    {"modes", "TANK.yaml", "sloshing modes: results.json, mesh.vtu, modes.vtu", run_modes},
+    {"analyze", "TANK.yaml", "everything: modes, alpha/beta, I_l, reduced model, D(omega), state space", run_analyze},
+    {"simulate", "TANK.yaml", "time integration of the reduced model (excitation/simulation blocks)", run_simulate},
+    {"sweep", "TANK.yaml --fill A:B:STEP", "parameter tables versus fill level: sweep.csv/json, sweep_report.html",
+     run_sweep_command},
+    {"vehicle", "VEHICLE.yaml", "several tanks on one rigid body (docs/vehicle.md); --schedule: burn schedule tables",
+     run_vehicle},
+    {"merge", "DIR... --out DIR", "tables of a sharded sweep or schedule from its shard directories", run_merge},
+    {"validate", "", "analytic benchmark table; exit 1 if a case fails", run_validate},
+};
+
+std::string usage_text() {
+  std::string text = "usage: sloshfem <command> [options]\ncommands:\n";
+  for (const CommandSpec& c : kCommands) {
+    std::string name(c.name), arguments(c.arguments);
+    name.resize(9, ' ');
+    arguments.resize(std::max<std::size_t>(arguments.size() + 1, 26), ' ');
+    text += "  " + name + arguments + std::string(c.help) + "\n";
+  }
+  text += "options (the tank-file ones override its values; [...]: the commands that read them):\n";
+  text += options_usage();
+  text += "exit codes: 0 success, 1 a validation case failed, 2 bad input, 3 numerical failure, 4 internal error\n";
+  return text;
+}
 
 // A bug rather than bad input or a numerical failure (fem/errors.hpp).
 constexpr int kInternalErrorExit = 4;
@@ -129,8 +133,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
   if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
-    a.memory_limit = parse_memory_size("--max-memory", it->second);
+  if (cl.max_memory) a.memory_limit = *cl.max_memory;
   return a;
 }
 
@@ -219,8 +222,7 @@ int run_simulate(const CommandLine& cl) {
 
 int run_validate(const CommandLine& cl) {
   if (!cl.positional.empty()) throw InputError("command line: validate takes no file argument");
-  const bool quick = cl.options.count("--quick") > 0;
-  const auto rows = run_validation(quick, !cl.quiet && ::isatty(STDERR_FILENO));
+  const auto rows = run_validation(cl.quick, !cl.quiet && ::isatty(STDERR_FILENO));
   print_validation_table(rows, std::cout);
   const auto failed = std::count_if(rows.begin(), rows.end(), [](const ValidationRow& r) { return !r.passed(); });
   std::cout << (failed ? "FAILED: " : "passed: ") << rows.size() - failed << " of " << rows.size() << " checks\n";
@@ -273,17 +275,11 @@ int run_cli(int argc, char** argv) {
       return 0;
     }
     if (cl.help || cl.command.empty()) {
-      std::cout << kUsage;
+      std::cout << usage_text();
       return cl.help ? 0 : 2;
     }
-    if (cl.command == "mesh") return run_mesh(cl);
-    if (cl.command == "modes") return run_modes(cl);
-    if (cl.command == "validate") return run_validate(cl);
-    if (cl.command == "analyze") return run_analyze(cl);
-    if (cl.command == "sweep") return run_sweep_command(cl);
-    if (cl.command == "simulate") return run_simulate(cl);
-    if (cl.command == "merge") return run_merge(cl);
-    if (cl.command == "vehicle") return run_vehicle(cl);
+    for (const CommandSpec& c : kCommands)
+      if (cl.command == c.name) return c.run(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {
     std::cerr << "error: " << one_line(e.what()) << "\n";

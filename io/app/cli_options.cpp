@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "fem/errors.hpp"
+#include "fem/number_format.hpp"
 #include "io/app/sweep_shards.hpp"
-#include "io/formats/input_limits.hpp"
+#include "io/pipeline/memory_guard.hpp"
 
 namespace sloshfem {
 namespace {
@@ -31,6 +32,111 @@ int parse_integer(const std::string& option, const std::string& text, int low, i
   return int(value);
 }
 
+AnalysisMethod parse_method(const std::string& text) {
+  const std::map<std::string, AnalysisMethod> methods = {
+      {"auto", AnalysisMethod::automatic}, {"3d", AnalysisMethod::three_d}, {"axisymmetric", AnalysisMethod::axisymmetric}};
+  if (!methods.count(text)) throw InputError("command line: --method: '" + text + "' (expected auto, 3d or axisymmetric)");
+  return methods.at(text);
+}
+
+double parse_fill_fraction(const std::string& text) {
+  const double f = parse_number("--fill-fraction", text);
+  if (!(f > 0 && f <= 1))
+    throw InputError("command line: --fill-fraction: " + text +
+                     " is outside (0, 1] (expected a liquid volume fraction in (0, 1])");
+  return f;
+}
+
+bool parse_by(const std::string& text) {
+  if (text != "height" && text != "fraction")
+    throw InputError("command line: --by: '" + text + "' (expected height or fraction)");
+  return text == "fraction";
+}
+
+std::vector<double> parse_gravity_levels(const std::string& text) {
+  std::vector<double> levels;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');)
+    levels.push_back(parse_quantity("--gravity-levels", item, limits::kGravityLevel, "accelerations > 0 in m/s^2"));
+  return levels;
+}
+
+// The commands that read the tank-file overrides (load_tank), and those that write into --out.
+constexpr std::string_view kTankCommands = "mesh modes analyze simulate sweep vehicle";
+constexpr std::string_view kOutCommands = "mesh modes analyze simulate sweep vehicle merge";
+
+const std::vector<OptionSpec> kOptions = {
+    {"--out", "", "DIR", "output directory (default: out/<tank name>)", kOutCommands, false,
+     [](OptionValues& v, const std::string& t) { v.out = t; }},
+    {"--size", "", "H", "uniform mesh size [m] (the bulk size with --surface-size)", kTankCommands, true,
+     [](OptionValues& v, const std::string& t) {
+       v.size = parse_quantity("--size", t, limits::kLength, "a mesh size > 0 in m");
+     }},
+    {"--surface-size", "", "S", "mesh graded from the free surface, edge length S there [m]", kTankCommands, true,
+     [](OptionValues& v, const std::string& t) {
+       v.surface_size = parse_quantity("--surface-size", t, limits::kLength, "a free-surface edge length > 0 in m");
+     }},
+    {"--accuracy", "", "E", "automatic graded mesh for relative eigenvalue errors E [1e-4]", kTankCommands, true,
+     [](OptionValues& v, const std::string& t) {
+       v.accuracy = parse_number("--accuracy", t);
+       if (!(*v.accuracy >= 1e-8 && *v.accuracy <= 0.1))
+         throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-8, 0.1]");
+     }},
+    {"--max-memory", "", "M", "refuse runs predicted to need more than M (e.g. 4G) [available memory]",
+     "mesh modes analyze simulate", true,
+     [](OptionValues& v, const std::string& t) { v.max_memory = parse_memory_size("--max-memory", t); }},
+    {"--order", "", "1|2", "finite-element order", kTankCommands, true,
+     [](OptionValues& v, const std::string& t) { v.order = parse_integer("--order", t, 1, 2); }},
+    {"--modes", "", "N", "number of sloshing modes", kTankCommands, true,
+     [](OptionValues& v, const std::string& t) { v.modes = parse_integer("--modes", t, 1, limits::kMaxModes); }},
+    {"--fill-height", "", "H", "liquid depth along gravity [m]", "mesh modes analyze simulate sweep", true,
+     [](OptionValues& v, const std::string& t) {
+       v.fill_height = parse_quantity("--fill-height", t, limits::kLength, "a liquid depth > 0 in m");
+     }},
+    {"--fill-fraction", "", "F", "liquid volume fraction in (0, 1]", "mesh modes analyze simulate sweep", true,
+     [](OptionValues& v, const std::string& t) { v.fill_fraction = parse_fill_fraction(t); }},
+    {"--method", "", "M", "auto | 3d | axisymmetric (meridian path for tanks of revolution along gravity)",
+     kTankCommands, true, [](OptionValues& v, const std::string& t) { v.method = parse_method(t); }},
+    {"--fill", "", "A:B:STEP", "fill levels A to B by STEP (at most 1000)", "sweep", true,
+     [](OptionValues& v, const std::string& t) { v.fills = parse_fill_range(t); }},
+    {"--by", "", "height|fraction", "--fill levels are depths [m] or volume fractions (default)", "sweep", true,
+     [](OptionValues& v, const std::string& t) { v.by_fraction = parse_by(t); }},
+    {"--gravity-levels", "", "g1,g2", "extra apparent accelerations [m/s^2] for the frequency table", "sweep", true,
+     [](OptionValues& v, const std::string& t) { v.gravity_levels = parse_gravity_levels(t); }},
+    {"--shard", "", "K/N", "shard K of N of the levels (tables by merge); reruns skip finished levels",
+     "sweep vehicle", false, [](OptionValues& v, const std::string& t) { v.shard = parse_shard(t); }},
+    {"--schedule", "", "", "burn-schedule tables instead of the nominal point", "vehicle", true,
+     [](OptionValues& v, const std::string&) { v.schedule = true; }},
+    {"--quick", "", "", "the quick benchmark table", "validate", true,
+     [](OptionValues& v, const std::string&) { v.quick = true; }},
+    {"--quiet", "-q", "", "no progress on stderr", "", false, [](OptionValues& v, const std::string&) { v.quiet = true; }},
+    {"--help", "-h", "", "this text", "", false, [](OptionValues& v, const std::string&) { v.help = true; }},
+    {"--version", "", "", "version and the BLAS library in use", "", false,
+     [](OptionValues& v, const std::string&) { v.version = true; }},
+};
+
+const OptionSpec* find_option(const std::string& arg) {
+  for (const OptionSpec& o : kOptions)
+    if (arg == o.name || (!o.alias.empty() && arg == o.alias)) return &o;
+  return nullptr;
+}
+
+// The checks that involve more than one option.
+void check_option_combinations(const OptionValues& v) {
+  if (v.fill_height && v.fill_fraction) throw InputError("command line: give --fill-height or --fill-fraction, not both");
+  if (!v.fills) return;
+  for (const double fill : *v.fills) {
+    const std::string level = "command line: --fill: level " + format_number(fill);
+    if (v.by_fraction && !(fill > 0 && fill <= 1))
+      throw InputError(level + " is outside (0, 1] (expected volume fractions in (0, 1]: --by fraction is the "
+                               "default; use --by height for depths in m)");
+    if (!v.by_fraction)
+      if (const auto problem = out_of_range(fill, limits::kLength); problem || !(fill > 0))
+        throw InputError(level + " is not a supported depth (expected depths > 0 in m, " +
+                         supported_range(limits::kLength) + ")");
+  }
+}
+
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
@@ -40,6 +146,21 @@ std::string file_bytes(const std::string& path) {
 
 }  // namespace
 
+const std::vector<OptionSpec>& option_table() { return kOptions; }
+
+std::string options_usage() {
+  std::string text;
+  for (const OptionSpec& o : kOptions) {
+    std::string word = std::string(o.name) + (o.value.empty() ? "" : " " + std::string(o.value));
+    if (!o.alias.empty()) word = std::string(o.alias) + ", " + word;
+    word.resize(std::max<std::size_t>(word.size() + 1, 20), ' ');
+    text += "  " + word + std::string(o.help);
+    if (!o.commands.empty()) text += " [" + std::string(o.commands) + "]";
+    text += "\n";
+  }
+  return text;
+}
+
 double parse_quantity(const std::string& option, const std::string& text, const Quantity& q, const std::string& what) {
   const double value = parse_number(option, text);
   if (!(value > 0)) throw InputError("command line: " + option + ": '" + text + "' is not positive (expected " + what + ")");
@@ -48,25 +169,40 @@ double parse_quantity(const std::string& option, const std::string& text, const 
   return value;
 }
 
+std::vector<double> parse_fill_range(const std::string& text) {
+  const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
+  double a = 0, b = 0, step = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 || !std::isfinite(a) ||
+      !std::isfinite(b) || !(step > 0) || a > b)
+    throw InputError("command line: --fill: '" + text + "' is not a range" + expected);
+  std::vector<double> fills;
+  const long count = std::lround(std::floor((b - a) / step + 1e-9)) + 1;
+  if (count > 1000) throw InputError("command line: --fill: more than 1000 levels" + expected);
+  for (long k = 0; k < count; ++k) fills.push_back(a + double(k) * step);
+  return fills;
+}
+
+Shard parse_shard(const std::string& text) {
+  int k = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("command line: --shard: '" + text + "' (expected K/N with 1 <= K <= N)");
+  return {k, n};
+}
 
 CommandLine parse_command_line(int argc, char** argv) {
-  static const std::vector<std::string> valued = {"--out", "--size", "--surface-size", "--order", "--modes", "--fill-height",
-                                                  "--fill-fraction", "--fill", "--by", "--gravity-levels", "--shard",
-                                                  "--accuracy", "--max-memory", "--method"};
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      cl.help = true;
-    } else if (arg == "--version") {
-      cl.version = true;
-    } else if (arg == "--quick" || arg == "--schedule") {
-      cl.options[arg] = "";
-    } else if (arg == "--quiet" || arg == "-q") {
-      cl.quiet = true;
-    } else if (std::find(valued.begin(), valued.end(), arg) != valued.end()) {
-      if (i + 1 >= argc) throw InputError("command line: " + arg + " needs a value");
-      cl.options[arg] = argv[++i];
+    if (const OptionSpec* option = find_option(arg)) {
+      std::string text;
+      if (!option->value.empty()) {
+        if (i + 1 >= argc) throw InputError("command line: " + arg + " needs a value");
+        text = argv[++i];
+      }
+      option->set(cl, text);
+      cl.given[std::string(option->name)] = text;
     } else if (arg.rfind("--", 0) == 0) {
       throw InputError("command line: unknown option " + arg + " (see sloshfem --help)");
     } else if (cl.command.empty()) {
@@ -75,73 +211,56 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.positional.push_back(arg);
     }
   }
+  check_option_combinations(cl);
   return cl;
 }
 
 void apply_overrides(const CommandLine& cl, TankProblem& problem) {
   // Before --size and --surface-size, which override the automatic sizing it selects.
-  if (auto it = cl.options.find("--accuracy"); it != cl.options.end()) {
-    problem.mesh.accuracy = parse_number("--accuracy", it->second);
-    if (!(problem.mesh.accuracy >= 1e-8 && problem.mesh.accuracy <= 0.1))
-      throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-8, 0.1]");
+  if (cl.accuracy) {
+    problem.mesh.accuracy = *cl.accuracy;
     problem.mesh.graded = true;
     problem.mesh.size = 0.0;
     problem.mesh.surface_size = 0.0;
   }
-  if (auto it = cl.options.find("--size"); it != cl.options.end()) {
-    problem.mesh.size = parse_quantity("--size", it->second, limits::kLength, "a mesh size > 0 in m");
+  if (cl.size) {
+    problem.mesh.size = *cl.size;
     problem.mesh.graded = false;
   }
   // After --size: both together give a graded mesh with bulk size H.
-  if (auto it = cl.options.find("--surface-size"); it != cl.options.end()) {
-    problem.mesh.surface_size =
-        parse_quantity("--surface-size", it->second, limits::kLength, "a free-surface edge length > 0 in m");
+  if (cl.surface_size) {
+    problem.mesh.surface_size = *cl.surface_size;
     if (problem.mesh.size > 0 && problem.mesh.surface_size > problem.mesh.size)
-      throw InputError("command line: --surface-size: " + it->second + " is larger than mesh.size " +
+      throw InputError("command line: --surface-size: " + cl.given.at("--surface-size") + " is larger than mesh.size " +
                        format_number(problem.mesh.size) + " (expected at most mesh.size)");
     problem.mesh.graded = true;
   }
-  if (auto it = cl.options.find("--order"); it != cl.options.end()) {
-    problem.mesh.order = parse_integer("--order", it->second, 1, 2);
-  }
-  if (auto it = cl.options.find("--modes"); it != cl.options.end()) {
-    problem.modes = parse_integer("--modes", it->second, 1, limits::kMaxModes);
+  if (cl.order) problem.mesh.order = *cl.order;
+  if (cl.modes) {
+    problem.modes = *cl.modes;
     problem.modes_source = "--modes";
   }
-  if (auto it = cl.options.find("--method"); it != cl.options.end()) {
-    const std::map<std::string, AnalysisMethod> methods = {
-        {"auto", AnalysisMethod::automatic}, {"3d", AnalysisMethod::three_d}, {"axisymmetric", AnalysisMethod::axisymmetric}};
-    if (!methods.count(it->second))
-      throw InputError("command line: --method: '" + it->second + "' (expected auto, 3d or axisymmetric)");
-    problem.method = methods.at(it->second);
-  }
-  const bool height = cl.options.count("--fill-height"), fraction = cl.options.count("--fill-fraction");
-  if (height && fraction) throw InputError("command line: give --fill-height or --fill-fraction, not both");
-  if (height) {
-    problem.fill = {false, parse_quantity("--fill-height", cl.options.at("--fill-height"), limits::kLength,
-                                          "a liquid depth > 0 in m")};
+  if (cl.method) problem.method = *cl.method;
+  if (cl.fill_height) {
+    problem.fill = {false, *cl.fill_height};
     problem.fill_source = "--fill-height";
   }
-  if (fraction) {
-    const double f = parse_number("--fill-fraction", cl.options.at("--fill-fraction"));
-    if (!(f > 0 && f <= 1))
-      throw InputError("command line: --fill-fraction: " + cl.options.at("--fill-fraction") +
-                       " is outside (0, 1] (expected a liquid volume fraction in (0, 1])");
-    problem.fill = {true, f};
+  if (cl.fill_fraction) {
+    problem.fill = {true, *cl.fill_fraction};
     problem.fill_source = "--fill-fraction";
   }
 }
 
 std::string output_directory(const CommandLine& cl, const std::string& input_file) {
-  if (auto it = cl.options.find("--out"); it != cl.options.end()) return it->second;
+  if (cl.out) return *cl.out;
   return (std::filesystem::path("out") / std::filesystem::path(input_file).stem()).string();
 }
 
 std::string run_input_hash(const CommandLine& cl, const std::vector<std::string>& files) {
   std::vector<std::string> parts = {cl.command, SLOSHFEM_VERSION};
   for (const std::string& f : files) parts.push_back(file_bytes(f));
-  for (const auto& [option, value] : cl.options)
-    if (option != "--out" && option != "--shard") parts.push_back(option + "=" + value);
+  for (const auto& [option, value] : cl.given)
+    if (find_option(option)->hashed) parts.push_back(option + "=" + value);
   return content_hash(parts);
 }
 

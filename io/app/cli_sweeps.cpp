@@ -22,38 +22,12 @@
 namespace sloshfem {
 namespace {
 
-// --shard K/N, or the single shard 1/1.
-Shard shard_option(const CommandLine& cl) {
-  const auto it = cl.options.find("--shard");
-  return it == cl.options.end() ? Shard{} : parse_shard(it->second);
-}
-
-// --fill A:B:STEP as heights (--by height) or volume fractions (--by fraction, the default), each
-// level checked against the supported range here, with --by and --gravity-levels.
+// The sweep's levels and tables from --fill, --by and --gravity-levels (checked by the option table).
 SweepOptions sweep_options(const CommandLine& cl) {
   SweepOptions options;
-  options.fills = parse_fill_range(cl.options.at("--fill"));
-  if (auto it = cl.options.find("--by"); it != cl.options.end()) {
-    if (it->second != "height" && it->second != "fraction")
-      throw InputError("command line: --by: '" + it->second + "' (expected height or fraction)");
-    options.by_fraction = it->second == "fraction";
-  }
-  for (const double fill : options.fills) {
-    const std::string level = "command line: --fill: level " + format_number(fill);
-    if (options.by_fraction && !(fill > 0 && fill <= 1))
-      throw InputError(level + " is outside (0, 1] (expected volume fractions in (0, 1]: --by fraction is the "
-                               "default; use --by height for depths in m)");
-    if (!options.by_fraction)
-      if (const auto problem = out_of_range(fill, limits::kLength); problem || !(fill > 0))
-        throw InputError(level + " is not a supported depth (expected depths > 0 in m, " +
-                         supported_range(limits::kLength) + ")");
-  }
-  if (auto it = cl.options.find("--gravity-levels"); it != cl.options.end()) {
-    std::stringstream list(it->second);
-    for (std::string item; std::getline(list, item, ',');)
-      options.gravity_levels.push_back(
-          parse_quantity("--gravity-levels", item, limits::kGravityLevel, "accelerations > 0 in m/s^2"));
-  }
+  options.fills = *cl.fills;
+  options.by_fraction = cl.by_fraction;
+  options.gravity_levels = cl.gravity_levels;
   options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   return options;
 }
@@ -61,7 +35,7 @@ SweepOptions sweep_options(const CommandLine& cl) {
 }  // namespace
 
 int run_sweep_command(const CommandLine& cl) {
-  if (!cl.options.count("--fill")) throw InputError("command line: sweep needs --fill A:B:STEP");
+  if (!cl.fills) throw InputError("command line: sweep needs --fill A:B:STEP");
   TankAnalysis a = load_tank(cl);
   const SweepOptions options = sweep_options(cl);
   // Every level before the first is solved, so that a bad level is blamed on the command line at once.
@@ -76,7 +50,7 @@ int run_sweep_command(const CommandLine& cl) {
   ShardRun run;
   run.kind = "sweep";
   run.input_hash = run_input_hash(cl, inputs);
-  run.shard = shard_option(cl);
+  run.shard = cl.shard.value_or(Shard{});
   run.levels = options.fills.size();
   run.context = {{"tank", a.problem.source_file},
                  {"gravity", {a.problem.gravity.x(), a.problem.gravity.y(), a.problem.gravity.z()}},
@@ -111,14 +85,14 @@ int run_sweep_command(const CommandLine& cl) {
   display.finish();
   if (!cl.quiet)
     std::cerr << "sloshfem sweep: " << payloads.size() << " fill levels"
-              << (run.shard.count > 1 ? " (shard " + cl.options.at("--shard") + ", tables by sloshfem merge)" : "")
+              << (run.shard.count > 1 ? " (shard " + cl.given.at("--shard") + ", tables by sloshfem merge)" : "")
               << " -> " << directory << "\n";
   return 0;
 }
 
 int run_vehicle(const CommandLine& cl) {
   if (cl.positional.size() != 1) throw InputError("command line: vehicle expects one VEHICLE.yaml argument");
-  if (cl.options.count("--fill-height") || cl.options.count("--fill-fraction"))
+  if (cl.fill_height || cl.fill_fraction)
     throw InputError("command line: vehicle: the fills are per tank (expected them in the vehicle file)");
   VehicleSpec spec = read_vehicle_file(cl.positional[0]);
   std::vector<std::string> inputs = {cl.positional[0]};
@@ -128,9 +102,8 @@ int run_vehicle(const CommandLine& cl) {
   }
   const std::string directory = output_directory(cl, cl.positional[0]);
   ProgressDisplay display(progress_style(cl.quiet));
-  const bool schedule = cl.options.count("--schedule") > 0;
-  if (!schedule) {
-    if (cl.options.count("--shard")) throw InputError("command line: --shard: only with --schedule for vehicle");
+  if (!cl.schedule) {
+    if (cl.shard) throw InputError("command line: --shard: only with --schedule for vehicle");
     const VehicleAnalysis v =
         analyse_vehicle(spec, nominal_fills(spec), spec.acceleration, display.span(0, kWritingStart));
     display.update("writing output files", kWritingStart);
@@ -146,7 +119,7 @@ int run_vehicle(const CommandLine& cl) {
   ShardRun run;
   run.kind = "schedule";
   run.input_hash = run_input_hash(cl, inputs);
-  run.shard = shard_option(cl);
+  run.shard = cl.shard.value_or(Shard{});
   run.levels = spec.schedule.size();
   run.context = schedule_context(spec);
   const auto bar = display.span(0, kWritingStart);
@@ -170,8 +143,8 @@ int run_vehicle(const CommandLine& cl) {
 }
 
 int run_merge(const CommandLine& cl) {
-  const auto out = cl.options.find("--out");
-  if (out == cl.options.end()) throw InputError("command line: merge needs --out DIR");
+  if (!cl.out) throw InputError("command line: merge needs --out DIR");
+  const std::string& out = *cl.out;
   const MergedRun merged = merge_shard_directories(cl.positional);
   const nlohmann::json& context = merged.run.context;
   try {
@@ -187,19 +160,19 @@ int run_merge(const CommandLine& cl) {
       std::vector<SweepLevel> levels;
       for (std::size_t i = 0; i < merged.levels.size(); ++i)
         levels.push_back(sweep_level_from_json(merged.levels[i], "level " + std::to_string(i)));
-      write_sweep_outputs(out->second, tabulate_sweep(levels, base, options), base, options);
+      write_sweep_outputs(out, tabulate_sweep(levels, base, options), base, options);
     } else if (merged.run.kind == "schedule") {
-      write_schedule_outputs(out->second, merged.levels, context);
+      write_schedule_outputs(out, merged.levels, context);
     } else {
       throw InputError(cl.positional[0] + ": shard.json: kind '" + merged.run.kind + "' (expected sweep or schedule)");
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(cl.positional[0] + ": shard.json: context: " + e.what());
   }
-  write_shard_manifest(out->second, merged.run);
+  write_shard_manifest(out, merged.run);
   if (!cl.quiet)
     std::cerr << "sloshfem merge: " << cl.positional.size() << " shards, " << merged.levels.size() << " levels -> "
-              << out->second << "\n";
+              << out << "\n";
   return 0;
 }
 

@@ -177,20 +177,6 @@ std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::
   return matched;
 }
 
-std::vector<double> parse_fill_range(const std::string& text) {
-  const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
-  double a = 0, b = 0, step = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 || !std::isfinite(a) ||
-      !std::isfinite(b) || !(step > 0) || a > b)
-    throw InputError("command line: --fill: '" + text + "' is not a range" + expected);
-  std::vector<double> fills;
-  const long count = std::lround(std::floor((b - a) / step + 1e-9)) + 1;
-  if (count > 1000) throw InputError("command line: --fill: more than 1000 levels" + expected);
-  for (long k = 0; k < count; ++k) fills.push_back(a + double(k) * step);
-  return fills;
-}
-
 void run_in_parallel(const std::vector<std::size_t>& indices, int threads, const std::function<void(std::size_t)>& run,
                      const std::function<void(std::size_t)>& done) {
   std::mutex error_lock, done_lock;

@@ -16,9 +16,6 @@
 
 namespace sloshfem {
 
-// Parses "A:B:STEP" (inclusive, STEP > 0) into fill values; InputError naming --fill otherwise.
-std::vector<double> parse_fill_range(const std::string& text);
-
 // Mode matching across fill levels: shapes[i] are the shape keys of level i's oscillators (levels in
 // ascending fill, oscillators in ascending frequency; an empty key never takes a column). Columns are
 // the first `columns` distinct shapes of the lowest level that has any; returns, per level and column, the index of the level's first

@@ -81,14 +81,6 @@ std::string shard_name(const Shard& s) { return std::to_string(s.index) + "/" + 
 
 }  // namespace
 
-Shard parse_shard(const std::string& text) {
-  int k = 0, n = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError("command line: --shard: '" + text + "' (expected K/N with 1 <= K <= N)");
-  return {k, n};
-}
-
 std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard) {
   std::vector<std::size_t> out;
   for (std::size_t i = std::size_t(shard.index - 1); i < levels; i += std::size_t(shard.count)) out.push_back(i);

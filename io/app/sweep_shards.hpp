@@ -12,15 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "io/app/cli_options.hpp"
+
 namespace sloshfem {
-
-struct Shard {
-  int index = 1;  // K, 1-based
-  int count = 1;  // N
-};
-
-// Parses "K/N" (1 <= K <= N); InputError naming --shard otherwise.
-Shard parse_shard(const std::string& text);
 
 // Indices i in [0, levels) with i mod N = K - 1, ascending.
 std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard);
