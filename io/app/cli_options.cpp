@@ -149,11 +149,16 @@ std::string file_bytes(const std::string& path) {
 const std::vector<OptionSpec>& option_table() { return kOptions; }
 
 std::string options_usage() {
+  const auto word_of = [](const OptionSpec& o) {
+    const std::string word = std::string(o.name) + (o.value.empty() ? "" : " " + std::string(o.value));
+    return o.alias.empty() ? word : std::string(o.alias) + ", " + word;
+  };
+  std::size_t width = 0;
+  for (const OptionSpec& o : kOptions) width = std::max(width, word_of(o).size() + 2);
   std::string text;
   for (const OptionSpec& o : kOptions) {
-    std::string word = std::string(o.name) + (o.value.empty() ? "" : " " + std::string(o.value));
-    if (!o.alias.empty()) word = std::string(o.alias) + ", " + word;
-    word.resize(std::max<std::size_t>(word.size() + 1, 20), ' ');
+    std::string word = word_of(o);
+    word.resize(width, ' ');
     text += "  " + word + std::string(o.help);
     if (!o.commands.empty()) text += " [" + std::string(o.commands) + "]";
     text += "\n";
