@@ -29,10 +29,9 @@ TankAnalysis analyse(TankProblem p, bool coupling, double& seconds) {
   p.source_file = "benchmark";
   p.method = AnalysisMethod::axisymmetric;
   a.problem = p;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  if (a.has_free_surface) run_modes_stage(a, {});
-  if (coupling) run_coupling_stage(a, {});
+  // A filled cavity has no modes: the coupling stage goes on without them.
+  run_analysis(a, coupling ? Stage::coupling : Stage::fe);
+  if (!coupling && a.has_free_surface) run_analysis(a, Stage::modes);
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
 }

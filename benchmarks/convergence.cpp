@@ -43,9 +43,7 @@ Row run(double size, int order, bool curved) {
   a.problem.mesh = {size, order, curved};
   a.problem.modes = 14;
   a.problem.method = AnalysisMethod::three_d;  // this table measures the 3-D engine
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   Eigen::MatrixXd local(a.space.surface_nodes.size(), 2);
   for (Eigen::Index k = 0; k < local.rows(); ++k) local.row(k) = a.space.nodes.row(a.space.surface_nodes[k]).head<2>();
   Row row;

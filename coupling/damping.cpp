@@ -16,7 +16,7 @@ Eigen::VectorXd DampingEstimate::zeta() const {
 
 DampingEstimate boundary_layer_damping(const ModeDissipationIntegrals& in, double nu, double g, double length,
                                        bool contaminated_surface) {
-  if (!(nu > 0.0) || !std::isfinite(nu)) throw InputError("damping: kinematic viscosity must be > 0");
+  if (!(nu > 0.0) || !std::isfinite(nu)) throw std::invalid_argument("damping: kinematic viscosity must be > 0");
   DampingEstimate d;
   d.kinematic_viscosity = nu;
   d.contaminated_surface = contaminated_surface;
@@ -55,7 +55,7 @@ double mikishev_damping_ratio(double nu, double radius, double g) {
 
 double mikishev_sphere_damping_ratio(double nu, double radius, double depth, double g) {
   const double x = depth / radius;
-  if (!(x > 0.0 && x < 2.0)) throw InputError("sphere damping correlation: depth must lie in (0, 2R)");
+  if (!(x > 0.0 && x < 2.0)) throw std::invalid_argument("sphere damping correlation: depth must lie in (0, 2R)");
   const double B = 1e4 * nu / (std::sqrt(g) * std::pow(2.0 * radius, 1.5));
   const double fill = x <= 1.0 ? 1.0 / x : (1.0 + 0.46 * (2.0 - x)) / (1.46 * (2.0 - x));
   return 0.131 * std::pow(B, 0.359) * fill / (2.0 * std::numbers::pi);
@@ -63,8 +63,8 @@ double mikishev_sphere_damping_ratio(double nu, double radius, double depth, dou
 
 Eigen::Matrix<std::complex<double>, 6, 6> damped_dynamic_mass(const DynamicMassModel& model, const Eigen::VectorXd& zeta,
                                                              double omega) {
-  if (!std::isfinite(omega)) throw InputError("damped dynamic mass: omega must be finite");
-  if (zeta.size() != model.pole_omega.size()) throw InputError("damped dynamic mass: one damping ratio per mode");
+  if (!std::isfinite(omega)) throw std::invalid_argument("damped dynamic mass: omega must be finite");
+  if (zeta.size() != model.pole_omega.size()) throw std::invalid_argument("damped dynamic mass: one damping ratio per mode");
   Eigen::Matrix<std::complex<double>, 6, 6> D = model.high_frequency_mass.cast<std::complex<double>>();
   for (Eigen::Index n = 0; n < model.pole_omega.size(); ++n) {
     const double wn = model.pole_omega(n);
@@ -79,7 +79,7 @@ Eigen::Matrix<std::complex<double>, 6, 6> damped_dynamic_mass(const DynamicMassM
 }
 
 StateSpaceModel build_damped_state_space(const DynamicMassModel& model, const Eigen::VectorXd& zeta) {
-  if (zeta.size() != model.pole_omega.size()) throw InputError("damped state space: one damping ratio per mode");
+  if (zeta.size() != model.pole_omega.size()) throw std::invalid_argument("damped state space: one damping ratio per mode");
   StateSpaceModel ss = build_state_space(model);
   const Eigen::Index N = model.pole_omega.size();
   for (Eigen::Index n = 0; n < N; ++n) {
@@ -95,7 +95,7 @@ std::vector<OscillatorDamper> oscillator_dampers(const EquivalentModel& model, c
   for (const auto& o : model.oscillators) {
     OscillatorDamper d;
     const int first = o.modes.front(), second = o.modes.back();
-    if (first >= zeta.size() || second >= zeta.size()) throw InputError("oscillator dampers: one damping ratio per mode");
+    if (first >= zeta.size() || second >= zeta.size()) throw std::invalid_argument("oscillator dampers: one damping ratio per mode");
     d.zeta = zeta(first);
     d.c = 2.0 * d.zeta * o.mass * o.omega;
     d.zeta_y = zeta(second);
@@ -116,7 +116,7 @@ void attach_oscillator_damping(EquivalentModel& model, const Eigen::VectorXd& ze
 Eigen::Matrix<std::complex<double>, 6, 6> damped_mechanical_dynamic_mass(const EquivalentModel& model,
                                                                         const std::vector<OscillatorDamper>& dampers,
                                                                         double omega, const Eigen::Vector3d& point) {
-  if (dampers.size() != model.oscillators.size()) throw InputError("damped D_mech: one damper per oscillator");
+  if (dampers.size() != model.oscillators.size()) throw std::invalid_argument("damped D_mech: one damper per oscillator");
   Eigen::Matrix<std::complex<double>, 6, 6> D = mechanical_high_frequency_mass(model, point).cast<std::complex<double>>();
   for (size_t i = 0; i < model.oscillators.size(); ++i) {
     const EquivalentOscillator& o = model.oscillators[i];

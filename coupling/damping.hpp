@@ -57,7 +57,7 @@ struct DampingEstimate {
 //   zeta_film     = (1/2) sqrt(nu / (2 omega)) surface / energy,
 //   zeta_interior = nu hessian / (omega energy)   (or 2 nu lambda^2 / omega without a hessian),
 //   zeta = zeta_wall + zeta_interior (+ zeta_film when contaminated_surface).
-// length: the free-surface length L of the Galilei number. Throws InputError for nu <= 0.
+// length: the free-surface length L of the Galilei number. Throws std::invalid_argument for nu <= 0 (io checks the viscosity).
 DampingEstimate boundary_layer_damping(const ModeDissipationIntegrals& integrals, double kinematic_viscosity,
                                        double g, double length, bool contaminated_surface);
 
@@ -72,7 +72,7 @@ double mikishev_damping_ratio(double nu, double radius, double g);
 // as quoted in SP-106 ch. 4 (docs/damping.md, eq. (D6)): logarithmic decrement
 //   delta = 0.131 B^0.359 f(h/R),  B = 10^4 nu / (g^{1/2} (2R)^{3/2}),
 //   f = R/h (h <= R),  f = (1 + 0.46 (2 - h/R)) / (1.46 (2 - h/R)) (h >= R);  zeta = delta / (2 pi).
-// Throws InputError outside 0 < h < 2R.
+// Throws std::invalid_argument outside 0 < h < 2R.
 double mikishev_sphere_damping_ratio(double nu, double radius, double depth, double g);
 
 // Damping convention (docs/damping.md): the modal damping force acts on the mode's motion

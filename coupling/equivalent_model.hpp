@@ -147,7 +147,7 @@ struct EquivalentModel {
 };
 
 // D_mech(omega) about `point` (6 x 6 symmetric, kg / kg m / kg m^2 blocks). Throws NumericalError
-// within 1e-12 (relative, in omega^2) of an oscillator frequency, InputError for non-finite omega.
+// within 1e-12 (relative, in omega^2) of an oscillator frequency, std::invalid_argument for non-finite omega.
 Matrix6d mechanical_dynamic_mass(const EquivalentModel& model, double omega, const Eigen::Vector3d& point);
 inline Matrix6d mechanical_dynamic_mass(const EquivalentModel& model, double omega) {
   return mechanical_dynamic_mass(model, omega, model.load_point);
@@ -223,8 +223,8 @@ struct EquivalentModelOptions {
   bool gravity_stiffness = true;         // [true]
 
   // True when every option is in its documented range; otherwise false with *error (if non-null)
-  // naming the first offending option (Ceres' Solver::Options::IsValid).
-  bool IsValid(std::string* error) const;
+  // naming the first offending option (as Ceres' Solver::Options::IsValid).
+  bool is_valid(std::string* error) const;
 };
 
 struct EquivalentParameter {

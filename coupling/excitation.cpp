@@ -1,7 +1,6 @@
 #include "coupling/excitation.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -11,28 +10,6 @@
 namespace sloshfem {
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
-
-// Splits on ',' or ';' and converts every field; false if any field is not a number.
-bool parse_numbers(std::string_view line, std::vector<double>& out) {
-  out.clear();
-  while (true) {
-    const auto sep = line.find_first_of(",;");
-    const std::string_view field = trim(line.substr(0, sep));
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size()) return false;
-    out.push_back(v);
-    if (sep == std::string_view::npos) return true;
-    line.remove_prefix(sep + 1);
-  }
-}
 
 // Phase in cycles of the sweep at tau in [0, duration]: the integral of f.
 double sweep_phase(const Excitation& e, double tau) {
@@ -45,29 +22,29 @@ double sweep_phase(const Excitation& e, double tau) {
 }  // namespace
 
 void validate_excitation(const Excitation& e) {
-  if (!e.point.allFinite()) throw InputError("excitation: point must be finite");
-  if (!std::isfinite(e.start_time)) throw InputError("excitation: start_time must be finite");
+  if (!e.point.allFinite()) throw DataError("excitation: point must be finite");
+  if (!std::isfinite(e.start_time)) throw DataError("excitation: start_time must be finite");
   switch (e.kind) {
     case ExcitationKind::step:
-      if (!e.amplitude.allFinite()) throw InputError("excitation (step): amplitude must be finite");
+      if (!e.amplitude.allFinite()) throw DataError("excitation (step): amplitude must be finite");
       return;
     case ExcitationKind::sine_sweep:
-      if (!e.amplitude.allFinite()) throw InputError("excitation (sine sweep): amplitude must be finite");
+      if (!e.amplitude.allFinite()) throw DataError("excitation (sine sweep): amplitude must be finite");
       if (!(e.duration > 0.0) || !std::isfinite(e.duration))
-        throw InputError("excitation (sine sweep): duration must be > 0");
+        throw DataError("excitation (sine sweep): duration must be > 0");
       if (!(e.f0 >= 0.0) || !(e.f1 >= 0.0) || !std::isfinite(e.f0) || !std::isfinite(e.f1))
-        throw InputError("excitation (sine sweep): f0 and f1 must be finite and >= 0");
+        throw DataError("excitation (sine sweep): f0 and f1 must be finite and >= 0");
       if (e.sweep_law == SweepLaw::logarithmic && !(e.f0 > 0.0 && e.f1 > 0.0))
-        throw InputError("excitation (sine sweep): a logarithmic sweep needs f0 > 0 and f1 > 0");
+        throw DataError("excitation (sine sweep): a logarithmic sweep needs f0 > 0 and f1 > 0");
       return;
     case ExcitationKind::table:
       if (e.table.time.empty() || e.table.time.size() != e.table.force.size())
-        throw InputError("excitation (table): needs at least one row and one force per time");
+        throw DataError("excitation (table): needs at least one row and one force per time");
       for (std::size_t i = 0; i < e.table.time.size(); ++i) {
         if (!std::isfinite(e.table.time[i]) || !e.table.force[i].allFinite())
-          throw InputError("excitation (table): row " + std::to_string(i + 1) + " is not finite");
+          throw DataError("excitation (table): row " + std::to_string(i + 1) + " is not finite");
         if (i > 0 && !(e.table.time[i] > e.table.time[i - 1]))
-          throw InputError("excitation (table): times must increase strictly (row " + std::to_string(i + 1) + ")");
+          throw DataError("excitation (table): times must increase strictly (row " + std::to_string(i + 1) + ")");
       }
       return;
   }
@@ -97,38 +74,6 @@ Eigen::Vector3d excitation_force(const Excitation& e, double t) {
     }
   }
   return Eigen::Vector3d::Zero();
-}
-
-ForceTable parse_force_table_csv(std::string_view text, std::string_view source) {
-  ForceTable table;
-  std::vector<double> fields;
-  int line_no = 0;
-  bool seen_content = false;
-  while (!text.empty()) {
-    const auto eol = text.find('\n');
-    const std::string_view line = trim(text.substr(0, eol));
-    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
-    ++line_no;
-    if (line.empty() || line.front() == '#') continue;
-    const std::string where = std::string(source) + ":" + std::to_string(line_no) + ": ";
-    if (!parse_numbers(line, fields)) {
-      if (!seen_content) {  // a header line
-        seen_content = true;
-        continue;
-      }
-      throw InputError(where + "expected four numbers \"t, Rx, Ry, Rz\"");
-    }
-    seen_content = true;
-    if (fields.size() != 4) throw InputError(where + "expected 4 columns (t, Rx, Ry, Rz), got " + std::to_string(fields.size()));
-    for (double v : fields)
-      if (!std::isfinite(v)) throw InputError(where + "non-finite value");
-    if (!table.time.empty() && !(fields[0] > table.time.back()))
-      throw InputError(where + "time must increase strictly");
-    table.time.push_back(fields[0]);
-    table.force.emplace_back(fields[1], fields[2], fields[3]);
-  }
-  if (table.time.empty()) throw InputError(std::string(source) + ": no data rows \"t, Rx, Ry, Rz\"");
-  return table;
 }
 
 }  // namespace sloshfem

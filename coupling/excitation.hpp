@@ -34,7 +34,7 @@ struct Excitation {
   ForceTable table;                                     // table
 };
 
-// Throws InputError naming the offending field if `e` cannot be evaluated (non-finite values,
+// Throws DataError naming the offending field if `e` cannot be evaluated (non-finite values,
 // duration <= 0, negative frequencies, log sweep with f0 or f1 <= 0, empty or unsorted table):
 // it judges user data (io prefixes the tank file and the key path).
 void validate_excitation(const Excitation& e);
@@ -43,10 +43,5 @@ void validate_excitation(const Excitation& e);
 // otherwise produce a NaN or read past an empty table (std::invalid_argument: the caller skipped
 // the validation).
 Eigen::Vector3d excitation_force(const Excitation& e, double t);
-
-// Parses CSV text with rows "t, Rx, Ry, Rz" (',' or ';' separated, optional header line, blank
-// lines and lines starting with '#' ignored). Throws InputError "<source>:<line>: ..." on a
-// malformed row, non-increasing time, or fewer than one data row.
-ForceTable parse_force_table_csv(std::string_view text, std::string_view source);
 
 }  // namespace sloshfem

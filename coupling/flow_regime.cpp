@@ -9,10 +9,10 @@ namespace sloshfem {
 
 FlowRegime flow_regime(double density, double g, double free_surface_area, const Eigen::VectorXd& lambda,
                        std::optional<double> surface_tension, std::optional<double> kinematic_viscosity) {
-  if (!(g > 0.0)) throw InputError("flow regime: the apparent acceleration must be > 0");
-  if (surface_tension && !(*surface_tension > 0.0)) throw InputError("flow regime: surface tension must be > 0");
+  if (!(g > 0.0)) throw std::invalid_argument("flow regime: the apparent acceleration must be > 0");
+  if (surface_tension && !(*surface_tension > 0.0)) throw std::invalid_argument("flow regime: surface tension must be > 0");
   if (kinematic_viscosity && !(*kinematic_viscosity > 0.0))
-    throw InputError("flow regime: kinematic viscosity must be > 0");
+    throw std::invalid_argument("flow regime: kinematic viscosity must be > 0");
   FlowRegime f;
   f.length = std::sqrt(free_surface_area / M_PI);
   f.froude_frequency = lambda * f.length;

@@ -25,8 +25,8 @@ inline constexpr double kBondWarning = 100.0;
 inline constexpr double kBondInvalid = 10.0;
 
 // density rho [kg/m^3], g > 0 [m/s^2], free-surface area [m^2], lambda N eigenvalues [1/m];
-// surface_tension sigma [N/m] and kinematic_viscosity nu [m^2/s] when known. Throws InputError
-// for g <= 0 or a non-positive sigma / nu.
+// surface_tension sigma [N/m] and kinematic_viscosity nu [m^2/s] when known. Throws
+// std::invalid_argument for g <= 0 or a non-positive sigma / nu (io checks them first).
 FlowRegime flow_regime(double density, double g, double free_surface_area, const Eigen::VectorXd& lambda,
                        std::optional<double> surface_tension, std::optional<double> kinematic_viscosity);
 

@@ -53,7 +53,7 @@ struct TimeIntegrationSummary {
 };
 
 // Integrates from q(0), q'(0) with F_r(t) = sum over `excitations` of reduced_force(R_k(t), A_k).
-// Throws std::invalid_argument for bad options, InputError for bad excitations, NumericalError if M_r is not positive
+// Throws std::invalid_argument for bad options, DataError for bad excitations, NumericalError if M_r is not positive
 // definite or M + dt^2/4 K is numerically singular.
 TimeHistory integrate_reduced_model(const ReducedModel& model, const std::vector<Excitation>& excitations,
                                     const TimeIntegrationOptions& options, TimeIntegrationSummary* summary = nullptr);

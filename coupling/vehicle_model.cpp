@@ -89,7 +89,7 @@ LiquidCoupling stack_vehicle_coupling(const std::vector<LiquidCoupling>& tanks, 
     if ((c.xi - body.cg).norm() > 1e-9 * (length + c.xi.norm()))
       throw std::invalid_argument(which + "coupling is not about the body cg (move_reference_point first)");
     if (std::abs(c.g - first.g) > 1e-12 * first.g || (c.up - first.up).norm() > 1e-12)
-      throw InputError(which + "apparent acceleration differs from the first tank's");
+      throw std::invalid_argument(which + "apparent acceleration differs from the first tank's");
     const double s = std::sqrt(first.density / c.density);
     if (blocks) blocks->push_back({int(lambdas.size()), int(c.lambda.size()), s});
     for (Eigen::Index n = 0; n < c.lambda.size(); ++n) lambdas.push_back(c.lambda(n));

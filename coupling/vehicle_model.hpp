@@ -51,7 +51,7 @@ struct VehicleModeBlock {
 // stiffness become rho_ref / lambda_n and rho_ref g as the model expects (c_alpha, c_beta scale
 // by s, c_tilde by 1/s): a congruence of M_r and K_r, so D(omega), the coupled frequencies and
 // the state space are those of the unscaled model. surface_centroid is that of the first tank.
-// Throws InputError when the tanks disagree in xi, g or up, or the list is empty.
+// Throws std::invalid_argument when the tanks disagree in xi, g or up, or the list is empty.
 LiquidCoupling stack_vehicle_coupling(const std::vector<LiquidCoupling>& tanks, const RigidBody& body,
                                       std::vector<VehicleModeBlock>* blocks = nullptr);
 

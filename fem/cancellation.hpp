@@ -3,15 +3,11 @@
 // loops) and throws Cancelled, so that it ends promptly and releases what it holds.
 #pragma once
 #include <atomic>
-#include <stdexcept>
 #include <string>
 
-namespace sloshfem {
+#include "fem/errors.hpp"
 
-// Thrown at a check point once the flag is raised; caught by whoever started the computation.
-struct Cancelled : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+namespace sloshfem {
 
 // Throws Cancelled naming `where` when `flag` is raised; a null flag is never raised.
 inline void check_cancelled(const std::atomic<bool>* flag, const char* where) {

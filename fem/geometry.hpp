@@ -14,38 +14,6 @@
 
 namespace sloshfem {
 
-// The tank-description value a GeometryError is about. fem does not know how the user wrote it
-// (tank-file key, command-line option): io maps the field to its own name (io/geometry_input).
-enum class GeometryField {
-  origin,
-  axis,
-  radius,
-  top_radius,
-  length,
-  semi_axes,
-  size,
-  bottom_dome,
-  top_dome,
-  major_radius,
-  minor_semi_axes,
-  profile,
-  surface,
-  gravity,
-  fill_height,
-  fill_fraction,
-};
-
-// Plain-words name of a field ("radius", "fill height"), used in what().
-std::string_view field_description(GeometryField field);
-
-// Bad shape or fill data found by fem: the field and the problem ("-1 (expected a finite value
-// > 0)"); what() is "<field description>: <problem>".
-struct GeometryError : InputError {
-  GeometryError(GeometryField field, const std::string& problem);
-  GeometryField field;
-  std::string problem;
-};
-
 // Volume moments of a solid region Q: volume = |Q|, first = int_Q x, second = int_Q x x^T.
 struct Moments {
   double volume = 0.0;

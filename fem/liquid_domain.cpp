@@ -503,7 +503,7 @@ std::string kind_name(InternalKind kind) {
 }  // namespace
 
 InternalError::InternalError(int index_, const std::string& problem_)
-    : InputError("internal " + std::to_string(index_) + ": " + problem_), index(index_), problem(problem_) {}
+    : DataError("internal " + std::to_string(index_) + ": " + problem_), index(index_), problem(problem_) {}
 
 std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> tank, const TankShape& shape,
                                                  const std::vector<Internal>& internals) {

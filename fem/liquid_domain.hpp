@@ -12,15 +12,6 @@
 
 namespace sloshfem {
 
-// Bad internal found by fem: which internal (index into TankProblem::internals) and the problem
-// ("sticks out of the tank (expected ...)"), -1 for the internals together; what() is
-// "internal <index>: <problem>".
-struct InternalError : InputError {
-  InternalError(int index, const std::string& problem);
-  int index;
-  std::string problem;
-};
-
 // Geometry of `tank` (built from `shape`, whose origin and axis place the internals) minus the
 // internals. Throws InternalError for an internal with inconsistent sizes, one that sticks out of
 // the tank or lies outside it, two that overlap, or internals that cut the liquid into pieces.

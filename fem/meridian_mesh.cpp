@@ -112,12 +112,12 @@ MeridianFrame meridian_frame(const TankGeometry& geometry, const Eigen::Vector3d
   return f;
 }
 
-double meridian_wall_radius(const TankGeometry& g, const MeridianFrame& f, double z, const std::string& source_file) {
+double meridian_wall_radius(const TankGeometry& g, const MeridianFrame& f, double z) {
   const double L = g.size_scale();
   auto value = [&](double r) { return g.implicit(f.point(r, 0.0, z)); };
   if (!(value(0.0) < 0.0))
-    throw InputError(source_file + ": tank: the axis leaves the liquid at height " + std::to_string(z) +
-                     " (expected a meridian section bounded by one wall radius per height)");
+    throw DataError("the axis leaves the liquid at height " + std::to_string(z) +
+                    " (expected a meridian section bounded by one wall radius per height)");
   double inside = 0.0, outside = L;
   for (int it = 0; it < 200 && outside - inside > 1e-15 * L; ++it) {
     const double mid = 0.5 * (inside + outside);
@@ -125,8 +125,8 @@ double meridian_wall_radius(const TankGeometry& g, const MeridianFrame& f, doubl
   }
   for (int k = 1; k < 16; ++k)
     if (!(value(inside * k / 16.0) < 0.0))
-      throw InputError(source_file + ": tank: the wall crosses the ray from the axis more than once at height " +
-                       std::to_string(z) + " (expected a meridian section bounded by one wall radius per height)");
+      throw DataError("the wall crosses the ray from the axis more than once at height " + std::to_string(z) +
+                      " (expected a meridian section bounded by one wall radius per height)");
   return inside;
 }
 
@@ -176,24 +176,23 @@ struct SectionPolygon {
 };
 
 SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, const SurfacePlane& plane,
-                               bool has_free_surface, const MeridianMeshOptions& options,
-                               const std::string& source_file) {
+                               bool has_free_surface, const MeridianMeshOptions& options) {
   const double L = g.size_scale(), axis_height = f.origin.dot(f.up);
   const double z_lo = g.support_min(f.up) - axis_height, z_hi = g.support_max(f.up) - axis_height;
   const double level = has_free_surface ? plane.offset - axis_height : z_hi;
   const DepthGrading& grading = options.grading;
   // Flat end at height z (pointing inwards by `inward`): radius of the face, 0 for a pointed end.
   auto end_radius = [&](double z, double inward) {
-    const double probe = meridian_wall_radius(g, f, z + inward * 1e-6 * L, source_file);
+    const double probe = meridian_wall_radius(g, f, z + inward * 1e-6 * L);
     if (std::abs(g.implicit(f.point(0.5 * probe, 0.0, z))) > 1e-9 * L) return 0.0;
-    return project_wall(g, f, {meridian_wall_radius(g, f, z + inward * 1e-12 * L, source_file), z}).x();
+    return project_wall(g, f, {meridian_wall_radius(g, f, z + inward * 1e-12 * L), z}).x();
   };
   const double r_bottom = end_radius(z_lo, 1.0);
-  const double r_top = has_free_surface ? meridian_wall_radius(g, f, level, source_file) : end_radius(z_hi, -1.0);
+  const double r_top = has_free_surface ? meridian_wall_radius(g, f, level) : end_radius(z_hi, -1.0);
   auto wall = [&](double z) -> Eigen::Vector2d {
     if (z <= z_lo) return {r_bottom, z_lo};
     if (z >= level) return {r_top, level};
-    return {meridian_wall_radius(g, f, z, source_file), z};
+    return {meridian_wall_radius(g, f, z), z};
   };
   SectionPolygon out{{}, level};
   std::vector<Eigen::Vector2d>& polygon = out.corners;
@@ -288,8 +287,8 @@ std::map<std::pair<int, int>, int> add_mid_nodes(const TankGeometry& g, const Me
 }  // namespace
 
 MeridianMesh mesh_meridian(const TankGeometry& g, const MeridianFrame& f, const SurfacePlane& plane,
-                           bool has_free_surface, const MeridianMeshOptions& options, const std::string& source_file) {
-  const SectionPolygon polygon = section_polygon(g, f, plane, has_free_surface, options, source_file);
+                           bool has_free_surface, const MeridianMeshOptions& options) {
+  const SectionPolygon polygon = section_polygon(g, f, plane, has_free_surface, options);
   const double level = polygon.level;
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> corners;

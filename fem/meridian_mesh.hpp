@@ -53,15 +53,15 @@ struct MeridianMeshOptions {
 // Meshes the liquid {x in tank : up . x <= offset} in the half-plane theta = 0 of `frame`. The
 // wall is traced as r = R(z) with the geometry's implicit function (one crossing per height);
 // boundary vertices and the mid-edge nodes of wall edges land on the exact wall
-// (project_to_wall). Throws InputError naming `source_file` when the section is not of that
-// form (the axis leaves the liquid), NumericalError when Mesh_2 gives a degenerate mesh.
+// (project_to_wall). Throws DataError when the section is not of that form (the axis leaves the
+// liquid), NumericalError when Mesh_2 gives a degenerate mesh.
 MeridianMesh mesh_meridian(const TankGeometry& geometry, const MeridianFrame& frame, const SurfacePlane& plane,
-                           bool has_free_surface, const MeridianMeshOptions& options, const std::string& source_file);
+                           bool has_free_surface, const MeridianMeshOptions& options);
 
 // Radius of the wall at height z (frame coordinates) on the ray theta = 0, by bisection of the
-// implicit function between the axis (inside) and the bounding radius; throws InputError when
-// the axis point is not inside the tank or the ray crosses the wall more than once.
-double meridian_wall_radius(const TankGeometry& geometry, const MeridianFrame& frame, double z,
-                            const std::string& source_file);
+// implicit function between the axis (inside) and the bounding radius; throws DataError (no file
+// or key: io adds them) when the axis point is not inside the tank or the ray crosses the wall
+// more than once.
+double meridian_wall_radius(const TankGeometry& geometry, const MeridianFrame& frame, double z);
 
 }  // namespace sloshfem

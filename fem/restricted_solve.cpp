@@ -27,28 +27,92 @@ double two_bin_makespan(std::vector<double> works) {
   return std::max(bins[0], bins[1]);
 }
 
-}  // namespace
+// The supernodal elimination tree: the factor position of each unknown (the inverse
+// permutation), the supernode of each factor column, and each supernode's parent (-1: a root).
+struct SupernodeTree {
+  std::vector<long> position, column_supernode, parent;
+};
 
-RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::VectorXi& unknowns, int threads)
-    : L_(factor.supernodal_view()), threads_(std::max(1, threads)) {
-  const long n = L_.size, ns = L_.supernodes;
-  std::vector<long> position(n), column_supernode(n), parent(ns, -1);
-  for (long k = 0; k < n; ++k) position[L_.permutation[k]] = k;
+SupernodeTree supernode_tree(const SupernodalFactorView& L) {
+  const long n = L.size, ns = L.supernodes;
+  SupernodeTree t{std::vector<long>(n), std::vector<long>(n), std::vector<long>(ns, -1)};
+  for (long k = 0; k < n; ++k) t.position[L.permutation[k]] = k;
   for (long s = 0; s < ns; ++s)
-    for (long k = L_.super[s]; k < L_.super[s + 1]; ++k) column_supernode[k] = s;
+    for (long k = L.super[s]; k < L.super[s + 1]; ++k) t.column_supernode[k] = s;
   for (long s = 0; s < ns; ++s) {
-    const long cols = L_.super[s + 1] - L_.super[s];
-    if (L_.row_start[s + 1] - L_.row_start[s] > cols) parent[s] = column_supernode[L_.rows[L_.row_start[s] + cols]];
+    const long cols = L.super[s + 1] - L.super[s];
+    if (L.row_start[s + 1] - L.row_start[s] > cols) t.parent[s] = t.column_supernode[L.rows[L.row_start[s] + cols]];
   }
+  return t;
+}
 
-  // The reach of R: a supernode is visited when it holds an unknown of R or is an ancestor of one.
+// The reach of R: a supernode is visited when it holds an unknown of R or is an ancestor of one.
+std::vector<char> reach(const SupernodeTree& t, const Eigen::VectorXi& unknowns, long n, long ns) {
   std::vector<char> visited(ns, 0), seen(n, 0);
   for (Eigen::Index i = 0; i < unknowns.size(); ++i) {
     if (unknowns(i) < 0 || unknowns(i) >= n || seen[unknowns(i)]++)
       throw std::invalid_argument("RestrictedSolver: unknown " + std::to_string(unknowns(i)) +
                                   " is repeated or outside [0, " + std::to_string(n) + ")");
-    for (long s = column_supernode[position[unknowns(i)]]; s >= 0 && !visited[s]; s = parent[s]) visited[s] = 1;
+    for (long s = t.column_supernode[t.position[unknowns(i)]]; s >= 0 && !visited[s]; s = t.parent[s]) visited[s] = 1;
   }
+  return visited;
+}
+
+// The independent subtrees the solve runs in parallel (their roots, ascending) and the supernodes
+// above them, solved by one thread.
+struct PartPlan {
+  std::vector<long> roots, top;
+};
+
+// `candidates`: the roots of the visited forest; `subtree`: the work of each visited subtree.
+PartPlan plan_parts(std::vector<long> candidates, const std::vector<std::vector<long>>& children,
+                    const std::vector<double>& work, const std::vector<double>& subtree, double visited_work) {
+  // Split the heaviest subtree into its root (solved above the parts, by one thread) and its
+  // children while that shortens the estimated two-thread time; keep the best split seen with at
+  // most kMaxParts parts (each part carries an update block as tall as the top rows). The plan
+  // depends on the factor only, never on `threads`, so the arithmetic does not either.
+  constexpr std::size_t kMaxParts = 16;
+  auto estimate = [&](const std::vector<long>& roots, double top_work) {
+    std::vector<double> works;
+    works.reserve(roots.size());
+    for (const long r : roots) works.push_back(subtree[r]);
+    return top_work + two_bin_makespan(works);
+  };
+  std::vector<long> top;
+  double top_work = 0.0;
+  double best = estimate(candidates, top_work);
+  std::vector<long> best_candidates = candidates, best_top = top;
+  for (int step = 0; step < 256 && !candidates.empty() && candidates.size() <= 4 * kMaxParts; ++step) {
+    const auto heaviest = std::max_element(candidates.begin(), candidates.end(), [&](long a, long b) {
+      return subtree[a] < subtree[b] || (subtree[a] == subtree[b] && a > b);
+    });
+    const long root = *heaviest;
+    if (subtree[root] < visited_work / 64.0) break;
+    candidates.erase(heaviest);
+    top.push_back(root);
+    top_work += work[root];
+    candidates.insert(candidates.end(), children[root].begin(), children[root].end());
+    const double cost = estimate(candidates, top_work);
+    if (cost < best && candidates.size() <= kMaxParts) {
+      best = cost;
+      best_candidates = candidates;
+      best_top = top;
+    }
+  }
+  std::sort(best_candidates.begin(), best_candidates.end());
+  return {best_candidates, best_top};
+}
+
+}  // namespace
+
+RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::VectorXi& unknowns, int threads)
+    : L_(factor.supernodal_view()), threads_(std::max(1, threads)) {
+  const long ns = L_.supernodes;
+  const SupernodeTree tree = supernode_tree(L_);
+  const std::vector<long>& position = tree.position;
+  const std::vector<long>& column_supernode = tree.column_supernode;
+  const std::vector<long>& parent = tree.parent;
+  const std::vector<char> visited = reach(tree, unknowns, L_.size, ns);
 
   compact_start_.assign(ns, -1);
   below_start_.assign(ns + 1, 0);
@@ -89,39 +153,9 @@ RestrictedSolver::RestrictedSolver(const CholmodFactor& factor, const Eigen::Vec
     }
   }
 
-  // Split the heaviest subtree into its root (solved above the parts, by one thread) and its
-  // children while that shortens the estimated two-thread time; keep the best split seen with at
-  // most kMaxParts parts (each part carries an update block as tall as the top rows). The plan
-  // depends on the factor only, never on `threads`, so the arithmetic does not either.
-  constexpr std::size_t kMaxParts = 16;
-  auto estimate = [&](const std::vector<long>& roots, double top_work) {
-    std::vector<double> works;
-    works.reserve(roots.size());
-    for (const long r : roots) works.push_back(subtree[r]);
-    return top_work + two_bin_makespan(works);
-  };
-  std::vector<long> top;
-  double top_work = 0.0;
-  double best = estimate(candidates, top_work);
-  std::vector<long> best_candidates = candidates, best_top = top;
-  for (int step = 0; step < 256 && !candidates.empty() && candidates.size() <= 4 * kMaxParts; ++step) {
-    const auto heaviest = std::max_element(candidates.begin(), candidates.end(), [&](long a, long b) {
-      return subtree[a] < subtree[b] || (subtree[a] == subtree[b] && a > b);
-    });
-    const long root = *heaviest;
-    if (subtree[root] < visited_work / 64.0) break;
-    candidates.erase(heaviest);
-    top.push_back(root);
-    top_work += work[root];
-    candidates.insert(candidates.end(), children[root].begin(), children[root].end());
-    const double cost = estimate(candidates, top_work);
-    if (cost < best && candidates.size() <= kMaxParts) {
-      best = cost;
-      best_candidates = candidates;
-      best_top = top;
-    }
-  }
-  std::sort(best_candidates.begin(), best_candidates.end());
+  const PartPlan plan = plan_parts(candidates, children, work, subtree, visited_work);
+  const std::vector<long>& best_candidates = plan.roots;
+  const std::vector<long>& best_top = plan.top;
   std::vector<long> part_of(ns, -1);
   std::vector<char> in_top(ns, 0);
   for (const long s : best_top) in_top[s] = 1;

@@ -22,8 +22,8 @@ std::optional<std::pair<int, int>> first_self_intersection(const Eigen::MatrixX3
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     // Face indices follow insertion order, so face f of the mesh is triangle f of F.
     if (mesh.add_face(vertices[F(f, 0)], vertices[F(f, 1)], vertices[F(f, 2)]) == Mesh::null_face())
-      throw InputError("first_self_intersection: triangle " + std::to_string(f + 1) +
-                       " cannot be added to an oriented manifold surface");
+      throw GeometryError(GeometryField::surface, "triangle " + std::to_string(f + 1) +
+                                                      " cannot be added to an oriented manifold surface");
   }
   std::optional<std::pair<int, int>> first;
   const auto keep_first = [&first](const std::pair<Mesh::Face_index, Mesh::Face_index>& pair) {

@@ -13,6 +13,7 @@
 
 #include "fem/cholmod_factor.hpp"
 #include "fem/errors.hpp"
+#include "fem/stopwatch.hpp"
 #include "modal/surface_eigensolvers.hpp"
 
 namespace sloshfem {
@@ -33,8 +34,6 @@ constexpr double kNegligibleCoupling = 1e-6;
 // Modes computed beyond the requested count, so that a degenerate group cut by the count can be
 // completed (groups of a tank of revolution are pairs, of a cube-like box at most triples).
 constexpr int kExtraModes = 4;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 const char* method_name(SloshModeOptions::Method method) {
   switch (method) {

@@ -124,37 +124,33 @@ struct KrylovPairs {
 // `constants` (m = M_G 1) every vector is kept M_G-orthogonal to the constants, on which T is
 // zero. One block solve streams the factor once for all its vectors: eight cost about 1.3 single
 // ones (docs/performance.md, "Eigensolver").
-KrylovPairs block_krylov(const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& apply, const SparseMatrix& M,
-                         const Eigen::VectorXd& constants, Eigen::Index nev, double tolerance,
-                         const std::atomic<bool>* cancel) {
-  const Eigen::Index n = M.rows();
-  const bool project = constants.size() > 0;
-  const double area = project ? constants.sum() : 1.0;
-  const Eigen::Index dimension = project ? n - 1 : n;
-  // Eight vectors per solve was the fastest of 4 to 24 for 4, 10, 20 and 40 modes (a 75k-dof
-  // cylinder): larger blocks need fewer solves but more vectors and a costlier Rayleigh-Ritz.
-  const Eigen::Index block = std::min<Eigen::Index>(8, dimension);
-  const Eigen::Index capacity = std::min(dimension, std::max<Eigen::Index>(24 * nev, 400));
-  auto remove_constants = [&](Eigen::Ref<Eigen::MatrixXd> X) {
-    if (project) X -= Eigen::VectorXd::Ones(n) * ((constants.transpose() * X) / area);
-  };
-  auto m_norm = [&](const Eigen::VectorXd& x) { return std::sqrt(std::max(0.0, x.dot(M * x))); };
+// The growing M_G-orthonormal basis V of block_krylov and the operations on vectors it needs.
+class KrylovBasis {
+ public:
+  KrylovBasis(const SparseMatrix& M, const Eigen::VectorXd& constants, Eigen::Index capacity)
+      : M_(M), constants_(constants), project_(constants.size() > 0), area_(project_ ? constants.sum() : 1.0),
+        n_(M.rows()), dimension_(project_ ? n_ - 1 : n_), V(n_, capacity) {}
 
-  Eigen::MatrixXd V(n, capacity);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(capacity, capacity);
-  Eigen::Index cols = 0;
-  UnitRandom random;
+  Eigen::Index dimension() const { return dimension_; }
+
+  // X minus its M_G-projection on the constants (with `constants`), on which T is zero.
+  void remove_constants(Eigen::Ref<Eigen::MatrixXd> X) const {
+    if (project_) X -= Eigen::VectorXd::Ones(n_) * ((constants_.transpose() * X) / area_);
+  }
+
+  double m_norm(const Eigen::VectorXd& x) const { return std::sqrt(std::max(0.0, x.dot(M_ * x))); }
+
   // Orthonormalises W, already M_G-orthogonal to V(:, 0:cols) (twice-is-enough block
   // Gram-Schmidt), within itself; a column left with less than 1e-10 of its M_G-norm lies in the
   // span and is replaced by a random one. Keeps at most dimension - cols columns.
-  auto orthonormalise = [&](Eigen::MatrixXd& W, const Eigen::VectorXd& before) {
-    if (W.cols() > dimension - cols) W.conservativeResize(n, dimension - cols);
+  void orthonormalise(Eigen::MatrixXd& W, const Eigen::VectorXd& before) {
+    if (W.cols() > dimension_ - cols) W.conservativeResize(n_, dimension_ - cols);
     for (Eigen::Index c = 0; c < W.cols(); ++c) {
       Eigen::VectorXd w = W.col(c);
       double reference = before(c);
       for (int attempt = 0;; ++attempt) {
         for (int pass = 0; pass < 2; ++pass) {
-          const Eigen::VectorXd Mw = M * w;
+          const Eigen::VectorXd Mw = M_ * w;
           if (attempt > 0 && cols > 0) w -= V.leftCols(cols) * (V.leftCols(cols).transpose() * Mw);
           if (c > 0) w -= W.leftCols(c) * (W.leftCols(c).transpose() * Mw);
         }
@@ -169,14 +165,50 @@ KrylovPairs block_krylov(const std::function<Eigen::MatrixXd(const Eigen::Matrix
         reference = m_norm(w);
       }
     }
-  };
+  }
+
+ private:
+  const SparseMatrix& M_;
+  const Eigen::VectorXd& constants_;
+  const bool project_;
+  const double area_;
+  const Eigen::Index n_, dimension_;
+
+ public:
+  Eigen::MatrixXd V;      // n x capacity; its first cols columns are the basis
+  Eigen::Index cols = 0;
+  UnitRandom random;
+};
+
+// The nev largest eigenpairs of T, self-adjoint in the M_G inner product, by block Krylov: the
+// basis V grows by T applied to its last block, M_G-orthogonalised against all of V (classical
+// Gram-Schmidt, twice), and Rayleigh-Ritz on H = V^T M_G T V gives the pairs. The residual of a
+// Ritz pair V s is F s_last, F the orthogonalised last image, so it costs no extra solve. With
+// `constants` (m = M_G 1) every vector is kept M_G-orthogonal to the constants, on which T is
+// zero. One block solve streams the factor once for all its vectors: eight cost about 1.3 single
+// ones (docs/performance.md, "Eigensolver").
+KrylovPairs block_krylov(const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& apply, const SparseMatrix& M,
+                         const Eigen::VectorXd& constants, Eigen::Index nev, double tolerance,
+                         const std::atomic<bool>* cancel) {
+  const Eigen::Index n = M.rows();
+  const Eigen::Index dimension = constants.size() > 0 ? n - 1 : n;
+  // Eight vectors per solve was the fastest of 4 to 24 for 4, 10, 20 and 40 modes (a 75k-dof
+  // cylinder): larger blocks need fewer solves but more vectors and a costlier Rayleigh-Ritz.
+  const Eigen::Index block = std::min<Eigen::Index>(8, dimension);
+  const Eigen::Index capacity = std::min(dimension, std::max<Eigen::Index>(24 * nev, 400));
+  KrylovBasis basis(M, constants, capacity);
+  Eigen::MatrixXd& V = basis.V;
+  Eigen::Index& cols = basis.cols;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(capacity, capacity);
+  const auto remove_constants = [&basis](Eigen::Ref<Eigen::MatrixXd> X) { basis.remove_constants(X); };
+  const auto m_norm = [&basis](const Eigen::VectorXd& x) { return basis.m_norm(x); };
 
   KrylovPairs out;
   out.block = int(block);
   Eigen::MatrixXd Q(n, std::min(block, dimension));
-  random.fill(Q);
+  basis.random.fill(Q);
   remove_constants(Q);
-  orthonormalise(Q, (Q.transpose() * (M * Q)).diagonal().cwiseSqrt());
+  basis.orthonormalise(Q, (Q.transpose() * (M * Q)).diagonal().cwiseSqrt());
   // Rayleigh-Ritz costs O(cols^3): it runs once the basis can hold the pairs, then at the step
   // where the observed geometric decrease of the worst residual should reach the tolerance.
   Eigen::Index next_check = nev + block;
@@ -234,7 +266,7 @@ KrylovPairs block_krylov(const std::function<Eigen::MatrixXd(const Eigen::Matrix
       last_check_step = out.steps;
     }
     Q = std::move(F);
-    orthonormalise(Q, image_norms);
+    basis.orthonormalise(Q, image_norms);
   }
 }
 

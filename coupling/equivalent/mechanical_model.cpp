@@ -67,7 +67,7 @@ Matrix6d mechanical_high_frequency_mass(const EquivalentModel& model, const Eige
 }
 
 Matrix6d mechanical_dynamic_mass(const EquivalentModel& model, double omega, const Eigen::Vector3d& point) {
-  if (!std::isfinite(omega)) throw InputError("mechanical dynamic mass: omega must be finite");
+  if (!std::isfinite(omega)) throw std::invalid_argument("mechanical dynamic mass: omega must be finite");
   const double w2 = omega * omega;
   Matrix6d D = rigid_parts(model, point);
   for (size_t n = 0; n < model.oscillators.size(); ++n) {

@@ -1,4 +1,4 @@
-// EquivalentModelOptions::IsValid: the documented ranges of the fit's options.
+// EquivalentModelOptions::is_valid: the documented ranges of the fit's options.
 #include <cmath>
 #include <string>
 
@@ -6,7 +6,7 @@
 
 namespace sloshfem {
 
-bool EquivalentModelOptions::IsValid(std::string* error) const {
+bool EquivalentModelOptions::is_valid(std::string* error) const {
   auto fail = [&](const char* message) {
     if (error) *error = message;
     return false;

@@ -279,7 +279,7 @@ void closed_form_fixed_inertia(Setup& s) {
 Setup make_setup(const ReducedModel& r, const EquivalentModelOptions& opt) {
   if (!(r.liquid_mass > 0.0) || !(r.g > 0.0)) throw std::invalid_argument("equivalent model: reduced model has no liquid (m_L, g)");
   std::string error;
-  if (!opt.IsValid(&error)) throw InputError("equivalent model: " + error);
+  if (!opt.is_valid(&error)) throw std::invalid_argument("equivalent model: " + error);
   Setup s;
   init_context(s, r, opt);
   classify_modes(s, r, opt);

@@ -149,30 +149,7 @@ class CapsuleShape final : public PlacedShape {
     else
       add_line(Vector2d(R_, L_), Vector2d(0.0, L_));
 
-    std::vector<Vector3d> verts;
-    std::vector<Vector3i> tris;
-    Ring prev;
-    for (std::size_t k = 0; k < prof.size(); ++k) {
-      Ring ring;
-      const double r = prof[k].x(), z = prof[k].y();
-      if (k == 0 || k + 1 == prof.size()) {
-        ring.ids.push_back(static_cast<int>(verts.size()));
-        ring.angles.push_back(0.0);
-        verts.emplace_back(0.0, 0.0, z);
-      } else {
-        const int n = ring_count(2.0 * kPi * r, h);
-        const double shift = (k % 2) ? 0.5 : 0.0;  // staggered rings give near-equilateral strips
-        for (int j = 0; j < n; ++j) {
-          const double a = 2.0 * kPi * (j + shift) / n;
-          ring.ids.push_back(static_cast<int>(verts.size()));
-          ring.angles.push_back(a);
-          verts.emplace_back(r * std::cos(a), r * std::sin(a), z);
-        }
-      }
-      if (k > 0) stitch_rings(prev, ring, tris);
-      prev = std::move(ring);
-    }
-    to_matrices(verts, tris, V, F);
+    revolve_profile(prof, h, true, V, F);
   }
 
   // Slices z = const: the disk of radius rho(z) cut by u <= t(z), u = (n_x x + n_y y)/s along

@@ -2,7 +2,7 @@
 #include <string>
 #include <string_view>
 
-#include "fem/geometry.hpp"
+#include "fem/errors.hpp"
 
 namespace sloshfem {
 
@@ -45,6 +45,6 @@ std::string_view field_description(GeometryField field) {
 }
 
 GeometryError::GeometryError(GeometryField field_, const std::string& problem_)
-    : InputError(std::string(field_description(field_)) + ": " + problem_), field(field_), problem(problem_) {}
+    : DataError(std::string(field_description(field_)) + ": " + problem_), field(field_), problem(problem_) {}
 
 }  // namespace sloshfem

@@ -71,32 +71,7 @@ class ProfileShape final : public PlacedShape {
   // ring of a closed profile is stitched back to the first.
   void tessellate_tank(double h, MatrixX3d& V, MatrixX3i& F) const override {
     const std::vector<Vector2d> prof = profile_samples(p_, h);
-    std::vector<Vector3d> verts;
-    std::vector<Vector3i> tris;
-    Ring prev, first;
-    for (std::size_t k = 0; k < prof.size(); ++k) {
-      Ring ring;
-      const double r = prof[k].x(), z = prof[k].y();
-      if (p_.open && (k == 0 || k + 1 == prof.size())) {
-        ring.ids.push_back(static_cast<int>(verts.size()));
-        ring.angles.push_back(0.0);
-        verts.emplace_back(0.0, 0.0, z);
-      } else {
-        const int n = ring_count(2.0 * kPi * r, h);
-        const double shift = (k % 2) ? 0.5 : 0.0;  // staggered rings give near-equilateral strips
-        for (int j = 0; j < n; ++j) {
-          const double a = 2.0 * kPi * (j + shift) / n;
-          ring.ids.push_back(static_cast<int>(verts.size()));
-          ring.angles.push_back(a);
-          verts.emplace_back(r * std::cos(a), r * std::sin(a), z);
-        }
-      }
-      if (k > 0) stitch_rings(prev, ring, tris);
-      if (k == 0) first = ring;
-      prev = std::move(ring);
-    }
-    if (!p_.open) stitch_rings(prev, first, tris);
-    to_matrices(verts, tris, V, F);
+    revolve_profile(prof, h, p_.open, V, F);
   }
 
   // Breakpoints of the slice integrals: the piece ends and the heights where the plane is

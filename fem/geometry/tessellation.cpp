@@ -45,6 +45,35 @@ void to_matrices(const std::vector<Vector3d>& verts, const std::vector<Vector3i>
   for (std::size_t i = 0; i < tris.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = tris[i].transpose();
 }
 
+void revolve_profile(const std::vector<Vector2d>& profile, double h, bool open, MatrixX3d& V, MatrixX3i& F) {
+  std::vector<Vector3d> verts;
+  std::vector<Vector3i> tris;
+  Ring prev, first;
+  for (std::size_t k = 0; k < profile.size(); ++k) {
+    Ring ring;
+    const double r = profile[k].x(), z = profile[k].y();
+    if (open && (k == 0 || k + 1 == profile.size())) {
+      ring.ids.push_back(static_cast<int>(verts.size()));
+      ring.angles.push_back(0.0);
+      verts.emplace_back(0.0, 0.0, z);
+    } else {
+      const int n = ring_count(2.0 * kPi * r, h);
+      const double shift = (k % 2) ? 0.5 : 0.0;
+      for (int j = 0; j < n; ++j) {
+        const double a = 2.0 * kPi * (j + shift) / n;
+        ring.ids.push_back(static_cast<int>(verts.size()));
+        ring.angles.push_back(a);
+        verts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+      }
+    }
+    if (k > 0) stitch_rings(prev, ring, tris);
+    if (k == 0) first = ring;
+    prev = std::move(ring);
+  }
+  if (!open) stitch_rings(prev, first, tris);
+  to_matrices(verts, tris, V, F);
+}
+
 int ring_count(double perimeter, double h) { return std::max(6, static_cast<int>(std::ceil(perimeter / h))); }
 
 int piece_count(double length, double h, int min_count) {

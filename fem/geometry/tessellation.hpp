@@ -57,6 +57,14 @@ void stitch_rings(const Ring& a, const Ring& b, std::vector<Eigen::Vector3i>& tr
 void to_matrices(const std::vector<Eigen::Vector3d>& verts, const std::vector<Eigen::Vector3i>& tris,
                  Eigen::MatrixX3d& V, Eigen::MatrixX3i& F);
 
+// The surface swept by the meridian points `profile` (r, z) about the z axis at edge length h: a
+// ring of ring_count vertices on each point, every other ring turned by half a step
+// (near-equilateral strips), consecutive rings stitched. `open`: the profile runs from the axis to
+// the axis, its two end points are single pole vertices; otherwise it is closed away from the axis
+// (a torus) and its last ring is stitched back to the first.
+void revolve_profile(const std::vector<Eigen::Vector2d>& profile, double h, bool open, Eigen::MatrixX3d& V,
+                     Eigen::MatrixX3i& F);
+
 // Ring count for a circle-like ring of perimeter `perimeter` at edge length h.
 int ring_count(double perimeter, double h);
 

@@ -75,16 +75,14 @@ std::string usage_text() {
 // A bug rather than bad input or a numerical failure (fem/errors.hpp).
 constexpr int kInternalErrorExit = 4;
 
-void mesh_stage(const CommandLine& cl, TankAnalysis& a, const ProgressFunction& progress) {
-  run_guarded("meshing", [&] { run_mesh_stage(a, progress); }, cl.quiet);
-}
-
-void fe_stage(const CommandLine& cl, TankAnalysis& a, const ProgressFunction& progress) {
-  run_guarded("assembly", [&] { run_fe_stage(a, progress); }, cl.quiet);
-}
-
-void modes_stage(const CommandLine& cl, TankAnalysis& a, const ProgressFunction& progress) {
-  run_guarded("sloshing modes", [&] { run_modes_stage(a, progress); }, cl.quiet);
+// run_analysis up to `last` with the run's progress covering [0, end].
+void analyse(const CommandLine& cl, TankAnalysis& a, Stage last, ProgressDisplay& display, double end,
+             int retained_modes = 0) {
+  AnalysisRun run;
+  run.progress = display.span(0, end);
+  run.retained_modes = retained_modes;
+  run.quiet = cl.quiet;
+  run_analysis(a, last, run);
 }
 
 nlohmann::json timings_json(const TankAnalysis& a) {
@@ -101,15 +99,6 @@ void finish(const CommandLine& cl, ProgressDisplay& display, OutputDirectory& ou
   out.commit();
   display.finish();
   if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
-}
-
-// mesh + FE + modes (when there is a free surface) + coupling stage, shared by analyze and simulate;
-// their progress covers [0, end] of the run, split by their typical share of the time.
-void analyse_tank(const CommandLine& cl, TankAnalysis& a, ProgressDisplay& display, int retained_modes, double end) {
-  mesh_stage(cl, a, display.span(0, 0.3 * end));
-  fe_stage(cl, a, display.span(0.3 * end, 0.4 * end));
-  if (a.has_free_surface) modes_stage(cl, a, display.span(0.4 * end, 0.6 * end));
-  run_guarded("coupling", [&] { run_coupling_stage(a, display.span(0.6 * end, end), retained_modes); }, cl.quiet);
 }
 
 // Messages from libraries (CGAL's assertion text) can span lines, and values from files can hold
@@ -141,7 +130,7 @@ int run_analyze(const CommandLine& cl) {
   TankAnalysis a = load_tank(cl);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
-  analyse_tank(cl, a, display, 0, kWritingStart);
+  analyse(cl, a, Stage::coupling, display, kWritingStart);
   display.update("writing output files", kWritingStart);
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
@@ -193,7 +182,7 @@ int run_simulate(const CommandLine& cl) {
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
   constexpr double kIntegrationStart = 0.6;
-  analyse_tank(cl, a, display, spec.modes, kIntegrationStart);
+  analyse(cl, a, Stage::coupling, display, kIntegrationStart, spec.modes);
   if (spec.gravity_stiffness != a.reduced.gravity_stiffness)
     a.reduced = build_reduced_model(a.coupling, a.reduced.num_modes, spec.gravity_stiffness);
   TimeIntegrationOptions options;
@@ -233,7 +222,7 @@ int run_mesh(const CommandLine& cl) {
   TankAnalysis a = load_tank(cl);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
-  mesh_stage(cl, a, display.span(0, kWritingStart));
+  analyse(cl, a, Stage::mesh, display, kWritingStart);
   display.update("writing output files", kWritingStart);
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
@@ -248,9 +237,7 @@ int run_modes(const CommandLine& cl) {
   TankAnalysis a = load_tank(cl);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
-  mesh_stage(cl, a, display.span(0, 0.45));
-  fe_stage(cl, a, display.span(0.45, 0.6));
-  modes_stage(cl, a, display.span(0.6, kWritingStart));
+  analyse(cl, a, Stage::modes, display, kWritingStart);
   display.update("writing output files", kWritingStart);
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   out.write("modes.vtu", mesh_to_vtu(a.mesh, mode_fields(a)));
@@ -282,6 +269,10 @@ int run_cli(int argc, char** argv) {
       if (cl.command == c.name) return c.run(cl);
     throw InputError("command line: unknown command '" + cl.command + "' (see sloshfem --help)");
   } catch (const InputError& e) {
+    std::cerr << "error: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const DataError& e) {
+    // Bad data io did not put a file and key to (fem/errors.hpp): still bad input.
     std::cerr << "error: " << one_line(e.what()) << "\n";
     return 2;
   } catch (const NumericalError& e) {

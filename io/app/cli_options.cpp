@@ -10,6 +10,7 @@
 #include "fem/errors.hpp"
 #include "fem/number_format.hpp"
 #include "io/app/sweep_shards.hpp"
+#include "io/formats/tank_file.hpp"
 #include "io/pipeline/memory_guard.hpp"
 
 namespace sloshfem {
@@ -33,10 +34,9 @@ int parse_integer(const std::string& option, const std::string& text, int low, i
 }
 
 AnalysisMethod parse_method(const std::string& text) {
-  const std::map<std::string, AnalysisMethod> methods = {
-      {"auto", AnalysisMethod::automatic}, {"3d", AnalysisMethod::three_d}, {"axisymmetric", AnalysisMethod::axisymmetric}};
-  if (!methods.count(text)) throw InputError("command line: --method: '" + text + "' (expected auto, 3d or axisymmetric)");
-  return methods.at(text);
+  const auto method = analysis_method_named(text);
+  if (!method) throw InputError("command line: --method: '" + text + "' (expected auto, 3d or axisymmetric)");
+  return *method;
 }
 
 double parse_fill_fraction(const std::string& text) {

@@ -90,10 +90,9 @@ SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fil
   a.problem.fill = {by_fraction, fill};
   a.estimate_errors = true;
   a.picture_mesh = false;
-  run_mesh_stage(a, {}, mesh_lock);
-  run_fe_stage(a, {});
-  if (a.has_free_surface) run_modes_stage(a, {});
-  run_coupling_stage(a, {});
+  AnalysisRun run;
+  run.mesh_lock = mesh_lock;
+  run_analysis(a, Stage::coupling, run);
   return sweep_level_of(a, fill);
 }
 

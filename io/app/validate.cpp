@@ -36,11 +36,9 @@ TankAnalysis analyse(TankProblem problem, bool show_progress) {
   a.problem = std::move(problem);
   a.estimate_errors = true;
   a.problem.method = AnalysisMethod::three_d;  // the analytic table checks the 3-D engine
-  ProgressFunction progress;
-  if (show_progress) progress = [](const std::string& stage, double) { std::fprintf(stderr, "  %s\n", stage.c_str()); };
-  run_mesh_stage(a, progress);
-  run_fe_stage(a, progress);
-  run_modes_stage(a, progress);
+  AnalysisRun run;
+  if (show_progress) run.progress = [](const std::string& stage, double) { std::fprintf(stderr, "  %s\n", stage.c_str()); };
+  run_analysis(a, Stage::modes, run);
   return a;
 }
 

@@ -27,10 +27,7 @@ TankAnalysis analyse(const TankProblem& problem, AnalysisMethod method, double& 
   a.picture_mesh = false;
   if (method == AnalysisMethod::axisymmetric)
     a.problem.mesh.accuracy = std::min(a.problem.mesh.accuracy, kMeridianReferenceAccuracy);
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
-  run_coupling_stage(a, {});
+  run_analysis(a, Stage::coupling);
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
 }

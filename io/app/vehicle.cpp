@@ -22,7 +22,6 @@ namespace {
 constexpr int kVehicleFrequencies = 6;  // coupled oscillation frequencies tabulated per schedule point
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 EquivalentModelFit placed_fit(const EquivalentModelFit& fit, const TankPlacement& p) {
   EquivalentModelFit placed = fit;
@@ -39,11 +38,13 @@ void analyse_tank(VehicleTankAnalysis& t, const VehicleTank& tank, const FillSpe
   a.problem.body.reset();
   a.problem.gravity = tank.placement.rotation.transpose() * acceleration;
   try {
-    run_mesh_stage(a, {}, mesh_lock);
-    run_fe_stage(a, {});
-    if (a.has_free_surface) run_modes_stage(a, {});
-    run_coupling_stage(a, {}, a.problem.modes);
+    AnalysisRun run;
+    run.mesh_lock = mesh_lock;
+    run.retained_modes = a.problem.modes;
+    run_analysis(a, Stage::coupling, run);
   } catch (const InputError& e) {
+    throw InputError("tank " + tank.name + ": " + e.what());
+  } catch (const DataError& e) {
     throw InputError("tank " + tank.name + ": " + e.what());
   }
   t.placed = place_coupling(a.coupling, tank.placement);
@@ -90,22 +91,22 @@ nlohmann::json tank_json(const VehicleTank& tank, const VehicleTankAnalysis& t) 
     modes.push_back({{"index", n + 1},
                      {"omega", omega},
                      {"frequency_hz", omega / (2 * std::numbers::pi)},
-                     {"slosh_mass_body_axes", vec(c.cwiseAbs2() * t.placed.lambda(n) / t.placed.density)},
+                     {"slosh_mass_body_axes", to_json(c.cwiseAbs2() * t.placed.lambda(n) / t.placed.density)},
                      {"zeta_estimate", damped ? nlohmann::json(a.damping->modes[std::size_t(n)].zeta) : nlohmann::json()}});
   }
   nlohmann::json j = {
       {"name", tank.name},
       {"tank_file", tank.tank_file.empty() ? nlohmann::json() : nlohmann::json(tank.tank_file)},
-      {"placement", {{"position", vec(tank.placement.position)}, {"rotation", to_json(tank.placement.rotation)}}},
+      {"placement", {{"position", to_json(tank.placement.position)}, {"rotation", to_json(tank.placement.rotation)}}},
       {"fill", {{"by", a.problem.fill.by_fraction ? "fraction" : "height"}, {"value", a.problem.fill.value}}},
-      {"gravity_tank_frame", vec(a.problem.gravity)},
+      {"gravity_tank_frame", to_json(a.problem.gravity)},
       {"density", a.problem.density},
       {"liquid_mass", t.placed.liquid_mass},
-      {"liquid_cg", vec(t.placed.frozen_cg)},
+      {"liquid_cg", to_json(t.placed.frozen_cg)},
       {"liquid_inertia_about_own_cg", to_json(t.placed.liquid_inertia)},
       {"liquid_inertia_about_reference", to_json(t.at_reference.liquid_inertia)},
       {"frozen_inertia_about_reference", to_json(t.at_reference.frozen_inertia)},
-      {"ell0", vec(t.at_reference.ell0)},
+      {"ell0", to_json(t.at_reference.ell0)},
       {"mesh", {{"tetrahedra", a.mesh_summary.tetrahedra}, {"order", a.problem.mesh.order}, {"dofs", a.space.nodes.rows()}}},
       {"modal_dofs", {{"first", t.block.first + 1}, {"count", t.block.count}, {"scale", t.block.scale}}},
       {"modes", modes}};
@@ -170,10 +171,10 @@ nlohmann::json vehicle_results_json(const VehicleSpec& spec, const VehicleAnalys
   nlohmann::json tanks = nlohmann::json::array();
   for (std::size_t i = 0; i < spec.tanks.size(); ++i) tanks.push_back(tank_json(spec.tanks[i], v.tanks[i]));
   nlohmann::json vehicle = {
-      {"reference_point", vec(spec.body.cg)},
+      {"reference_point", to_json(spec.body.cg)},
       {"liquid_mass", v.coupling.liquid_mass},
-      {"liquid_cg", vec(v.coupling.frozen_cg)},
-      {"ell0", vec(v.coupling.ell0)},
+      {"liquid_cg", to_json(v.coupling.frozen_cg)},
+      {"ell0", to_json(v.coupling.ell0)},
       {"liquid_inertia", to_json(v.coupling.liquid_inertia)},
       {"frozen_inertia", to_json(v.coupling.frozen_inertia)},
       {"reduced_model",
@@ -183,7 +184,7 @@ nlohmann::json vehicle_results_json(const VehicleSpec& spec, const VehicleAnalys
                        "rho_ref = density of the first tank, so that every modal stiffness is rho_ref g"}}},
       {"coupled_modes", coupled_modes_json(v.coupled_modes)}};
   if (v.dynamic_mass)
-    vehicle["dynamic_mass"] = {{"reference_point", vec(v.dynamic_mass->reference_point)},
+    vehicle["dynamic_mass"] = {{"reference_point", to_json(v.dynamic_mass->reference_point)},
                                {"high_frequency_mass", to_json(v.dynamic_mass->high_frequency_mass)},
                                {"low_frequency_mass", to_json(low_frequency_mass(*v.dynamic_mass))},
                                {"static_stiffness", to_json(v.dynamic_mass->static_stiffness)},
@@ -207,8 +208,8 @@ nlohmann::json vehicle_results_json(const VehicleSpec& spec, const VehicleAnalys
           {"software", {{"name", "sloshfem"}, {"version", SLOSHFEM_VERSION}}},
           {"vehicle_file", spec.source_file},
           {"name", spec.name},
-          {"body", {{"mass", spec.body.mass}, {"cg", vec(spec.body.cg)}, {"inertia", to_json(spec.body.inertia)}}},
-          {"acceleration", vec(v.acceleration)},
+          {"body", {{"mass", spec.body.mass}, {"cg", to_json(spec.body.cg)}, {"inertia", to_json(spec.body.inertia)}}},
+          {"acceleration", to_json(v.acceleration)},
           {"tanks", tanks},
           {"vehicle", vehicle},
           {"timings", timings}};
@@ -249,10 +250,10 @@ nlohmann::json schedule_point_json(const VehicleSpec& spec, const VehicleAnalysi
   nlohmann::json f = nlohmann::json::array();
   for (double x : frequencies) f.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
   return {{"time", point.time},
-          {"acceleration", vec(point.acceleration)},
+          {"acceleration", to_json(point.acceleration)},
           {"tanks", tanks},
           {"vehicle",
-           {{"liquid_mass", v.coupling.liquid_mass}, {"liquid_cg", vec(v.coupling.frozen_cg)}, {"coupled_frequencies", f}}}};
+           {{"liquid_mass", v.coupling.liquid_mass}, {"liquid_cg", to_json(v.coupling.frozen_cg)}, {"coupled_frequencies", f}}}};
 }
 
 nlohmann::json schedule_context(const VehicleSpec& spec) {

@@ -1,5 +1,6 @@
 #include "io/formats/simulation_file.hpp"
 
+#include <charconv>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,30 @@
 
 namespace sloshfem {
 namespace {
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+
+// Splits on ',' or ';' and converts every field; false if any field is not a number.
+bool parse_numbers(std::string_view line, std::vector<double>& out) {
+  out.clear();
+  while (true) {
+    const auto sep = line.find_first_of(",;");
+    const std::string_view field = trim(line.substr(0, sep));
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size()) return false;
+    out.push_back(v);
+    if (sep == std::string_view::npos) return true;
+    line.remove_prefix(sep + 1);
+  }
+}
+
 
 using yaml::child;
 using yaml::describe;
@@ -132,7 +157,7 @@ class SimulationParser : private yaml::Reader {
     }
     try {
       validate_excitation(e);
-    } catch (const InputError& error) {
+    } catch (const DataError& error) {
       throw InputError(file() + ": " + path + ": " + error.what());
     }
     return e;
@@ -141,6 +166,39 @@ class SimulationParser : private yaml::Reader {
 };
 
 }  // namespace
+
+ForceTable parse_force_table_csv(std::string_view text, std::string_view source) {
+  ForceTable table;
+  std::vector<double> fields;
+  int line_no = 0;
+  bool seen_content = false;
+  while (!text.empty()) {
+    const auto eol = text.find('\n');
+    const std::string_view line = trim(text.substr(0, eol));
+    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
+    ++line_no;
+    if (line.empty() || line.front() == '#') continue;
+    const std::string where = std::string(source) + ":" + std::to_string(line_no) + ": ";
+    if (!parse_numbers(line, fields)) {
+      if (!seen_content) {  // a header line
+        seen_content = true;
+        continue;
+      }
+      throw InputError(where + "expected four numbers \"t, Rx, Ry, Rz\"");
+    }
+    seen_content = true;
+    if (fields.size() != 4) throw InputError(where + "expected 4 columns (t, Rx, Ry, Rz), got " + std::to_string(fields.size()));
+    for (double v : fields)
+      if (!std::isfinite(v)) throw InputError(where + "non-finite value");
+    if (!table.time.empty() && !(fields[0] > table.time.back()))
+      throw InputError(where + "time must increase strictly");
+    table.time.push_back(fields[0]);
+    table.force.emplace_back(fields[1], fields[2], fields[3]);
+  }
+  if (table.time.empty()) throw InputError(std::string(source) + ": no data rows \"t, Rx, Ry, Rz\"");
+  return table;
+}
+
 
 SimulationSpec read_simulation_block(const yaml::Reader& reader, const YAML::Node& root) {
   return SimulationParser(reader).simulation(root);

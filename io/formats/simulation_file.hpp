@@ -3,6 +3,7 @@
 #pragma once
 #include <yaml-cpp/yaml.h>
 
+#include <string_view>
 #include <vector>
 
 #include "coupling/excitation.hpp"
@@ -20,6 +21,11 @@ struct SimulationSpec {
   bool gravity_stiffness = true;
   int modes = 0;
 };
+
+// Parses CSV text with rows "t, Rx, Ry, Rz" (',' or ';' separated, optional header line, blank
+// lines and lines starting with '#' ignored). Throws InputError "<source>:<line>: ..." on a
+// malformed row, non-increasing time, or fewer than one data row.
+ForceTable parse_force_table_csv(std::string_view text, std::string_view source);
 
 // The `excitation` (one force or a list) and `simulation` blocks of the tank file's `root` map,
 // checked strictly: a table file is read relative to the tank file, and an integration longer

@@ -20,6 +20,7 @@
 #include "io/formats/profile_file.hpp"
 #include "io/formats/surface_file.hpp"
 #include "io/formats/yaml_reader.hpp"
+#include "io/formats/body_block.hpp"
 
 namespace sloshfem {
 namespace {
@@ -97,7 +98,7 @@ class TankParser : private yaml::Reader {
         fail("gravity", flow(g) + " has length " + *range,
              "an apparent acceleration [gx, gy, gz] of " + supported_range(limits::kGravity));
     }
-    if (const YAML::Node b = root["body"]) problem.body = body(b);
+    if (const YAML::Node b = root["body"]) problem.body = read_body_block(*this, b);
     const YAML::Node m = root["mesh"];
     problem.mesh = m ? mesh(m) : automatic_mesh_options();
     if (const YAML::Node a = root["analysis"]) {
@@ -120,10 +121,7 @@ class TankParser : private yaml::Reader {
 
   AnalysisMethod analysis_method(const YAML::Node& node) const {
     const std::string expected = "auto, 3d or axisymmetric";
-    const std::string value = node.IsScalar() ? node.Scalar() : std::string();
-    if (value == "auto") return AnalysisMethod::automatic;
-    if (value == "3d") return AnalysisMethod::three_d;
-    if (value == "axisymmetric") return AnalysisMethod::axisymmetric;
+    if (const auto method = analysis_method_named(node.IsScalar() ? node.Scalar() : std::string())) return *method;
     fail("analysis.method", describe(node) + " is not a method", expected);
   }
 
@@ -154,7 +152,9 @@ class TankParser : private yaml::Reader {
 
   TankShape shape(const YAML::Node& node) const {
     TankShape s;
-    const std::string shapes = "one of cylinder, sphere, ellipsoid, box, capsule, surface, revolution, cone, torus";
+    Keys names;
+    for (const ShapeSpec& spec : kShapes) names.push_back(spec.name);
+    const std::string shapes = "one of " + join(names);
     if (!node.IsMap()) fail("tank", describe(node) + " is not a map", "a map with shape and its size fields");
     const std::string kind = name(required(node, "tank", "shape", shapes), "tank.shape", shapes);
     const auto spec = std::ranges::find(kShapes, kind, &ShapeSpec::name);
@@ -304,40 +304,6 @@ class TankParser : private yaml::Reader {
     return f;
   }
 
-  RigidBody body(const YAML::Node& node) const {
-    const std::string expected = "a map {mass, cg, inertia}";
-    check_map(node, "body", {"mass", "cg", "inertia"}, expected);
-    RigidBody b;
-    b.mass = positive_in_range(required(node, "body", "mass", "a mass > 0 in kg"), "body.mass", limits::kMass,
-                               "a mass > 0 in kg");
-    b.cg = point(required(node, "body", "cg", "a list of 3 numbers [x, y, z]"), "body.cg");
-    const std::string spd = "a symmetric positive definite 3x3 matrix [[...], [...], [...]] in kg m^2";
-    const YAML::Node rows = required(node, "body", "inertia", spd);
-    const Eigen::Matrix3d inertia = matrix3(rows, "body.inertia", spd);
-    for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t j = 0; j < 3; ++j)
-        in_range(rows[i][j], element(element("body.inertia", i), j), limits::kInertia, "an inertia entry in kg m^2");
-    // Hand-typed tensors repeat the same digits: allow only rounding-level asymmetry.
-    const double scale = inertia.cwiseAbs().maxCoeff();
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        if (std::abs(inertia(i, j) - inertia(j, i)) > 1e-9 * scale)
-          fail("body.inertia",
-               "the matrix is not symmetric: [" + std::to_string(i) + "][" + std::to_string(j) +
-                   "] = " + describe(rows[i][j]) + " but [" + std::to_string(j) + "][" + std::to_string(i) +
-                   "] = " + describe(rows[j][i]),
-               spd);
-    b.inertia = 0.5 * (inertia + inertia.transpose());
-    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia, Eigen::EigenvaluesOnly)
-                                .eigenvalues()
-                                .minCoeff();
-    if (smallest <= 1e-12 * scale) {
-      fail("body.inertia", "the matrix is not positive definite: smallest eigenvalue " + format_number(smallest),
-           spd);
-    }
-    return b;
-  }
-
   // mesh.size alone: uniform, as before grading existed; no mesh.size or a surface_size: graded
   // from the free surface (fem/mesh_sizing.hpp), automatic where a size is not given.
   MeshOptions mesh(const YAML::Node& node) const {
@@ -386,6 +352,33 @@ class TankParser : private yaml::Reader {
 };
 
 }  // namespace
+
+const std::string& shape_name(ShapeKind kind) {
+  static const std::vector<std::string> names = shape_names();
+  const auto spec = std::ranges::find(kShapes, kind, &ShapeSpec::kind);
+  return names[std::size_t(spec - kShapes.begin())];
+}
+
+std::vector<std::string> shape_names() {
+  std::vector<std::string> names;
+  for (const ShapeSpec& s : kShapes) names.emplace_back(s.name);
+  return names;
+}
+
+std::string analysis_method_name(AnalysisMethod method) {
+  switch (method) {
+    case AnalysisMethod::automatic: return "auto";
+    case AnalysisMethod::three_d: return "3d";
+    case AnalysisMethod::axisymmetric: return "axisymmetric";
+  }
+  return "auto";
+}
+
+std::optional<AnalysisMethod> analysis_method_named(const std::string& name) {
+  for (const AnalysisMethod m : {AnalysisMethod::automatic, AnalysisMethod::three_d, AnalysisMethod::axisymmetric})
+    if (analysis_method_name(m) == name) return m;
+  return std::nullopt;
+}
 
 TankProblem read_tank_file(const std::string& path) { return TankParser(path).parse(read_text(path)); }
 

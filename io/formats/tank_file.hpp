@@ -1,5 +1,6 @@
 // Tank-file parser (docs/file-formats.md): strict validation of the YAML schema into a TankProblem.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,16 @@ TankProblem read_tank_file(const std::string& path);
 // read_tank_file on the text of a file already read: `path` names it in messages and is the base
 // of a relative tank.file.
 TankProblem parse_tank_text(const std::string& path, const std::string& text);
+
+// The tank file's name of a shape (tank.shape), and all of them in the order of ShapeKind: the one
+// list of shape names (results.json's input.shape and schemas/results.schema.json use the same).
+const std::string& shape_name(ShapeKind kind);
+std::vector<std::string> shape_names();
+
+// The spelling of a method in the tank file's analysis.method and in --method: "auto", "3d",
+// "axisymmetric"; and the method of a spelling (empty when it names none).
+std::string analysis_method_name(AnalysisMethod method);
+std::optional<AnalysisMethod> analysis_method_named(const std::string& name);
 
 // Reads the whole tank file (as read_tank_file) and returns its `excitation` / `simulation` blocks.
 SimulationSpec read_simulation_spec(const std::string& path);

@@ -14,6 +14,7 @@
 #include "io/formats/input_limits.hpp"
 #include "io/formats/tank_file.hpp"
 #include "io/formats/yaml_reader.hpp"
+#include "io/formats/body_block.hpp"
 
 namespace sloshfem {
 namespace {
@@ -42,7 +43,7 @@ class VehicleParser : private yaml::Reader {
       check_map(info, "vehicle", {"name"});
       if (info["name"]) v.name = scalar(info["name"], "vehicle.name", "a name");
     }
-    v.body = body(required(root, "", "body", "a map {mass, cg, inertia}"));
+    v.body = read_body_block(*this, required(root, "", "body", "a map {mass, cg, inertia}"));
     if (const YAML::Node a = root["acceleration"]) v.acceleration = acceleration(a, "acceleration");
     const YAML::Node tanks = required(root, "", "tanks", "a list of tank entries");
     if (!tanks.IsSequence() || tanks.size() == 0) fail("tanks", "not a non-empty list", "a list of tank entries");
@@ -74,27 +75,6 @@ class VehicleParser : private yaml::Reader {
       fail(path, yaml::flow(node) + " has length " + *range,
            "an apparent acceleration [ax, ay, az] of " + supported_range(limits::kGravity));
     return a;
-  }
-
-  RigidBody body(const YAML::Node& node) const {
-    check_map(node, "body", {"mass", "cg", "inertia"});
-    RigidBody b;
-    const std::string mass = "a mass >= 0 in kg";
-    b.mass = non_negative(required(node, "body", "mass", mass), "body.mass", mass);
-    if (b.mass > 0) in_range(node["mass"], "body.mass", limits::kMass, mass);
-    b.cg = point(required(node, "body", "cg", "the body cg [x, y, z], the vehicle reference point"), "body.cg");
-    const std::string spd = "a symmetric positive definite 3x3 matrix in kg m^2 about the cg";
-    const YAML::Node rows = required(node, "body", "inertia", spd);
-    const Eigen::Matrix3d I = matrix3(rows, "body.inertia", spd);
-    for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t j = 0; j < 3; ++j)
-        in_range(rows[i][j], yaml::element(yaml::element("body.inertia", i), j), limits::kInertia,
-                 "an inertia entry in kg m^2");
-    if ((I - I.transpose()).norm() > 1e-12 * I.norm()) fail("body.inertia", "not symmetric", spd);
-    b.inertia = 0.5 * (I + I.transpose());
-    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia).eigenvalues().minCoeff();
-    if (!(smallest > 1e-12 * b.inertia.norm())) fail("body.inertia", "not positive definite", spd);
-    return b;
   }
 
   FillSpec fill(const YAML::Node& node, const std::string& path) const {

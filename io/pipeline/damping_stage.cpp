@@ -9,9 +9,7 @@
 #include "coupling/damping.hpp"
 #include "coupling/flow_regime.hpp"
 #include "fem/geometry.hpp"
-#include "fem/meridian_viscous.hpp"
-#include "fem/viscous_integrals.hpp"
-#include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "io/pipeline/analysis_route.hpp"
 #include "modal/analytic_modes.hpp"
 
 namespace sloshfem {
@@ -67,28 +65,6 @@ void add_correlations(const TankAnalysis& a, DampingEstimate& d, double g) {
                     " mode(s) of the first lateral (1,1) pair; Stephens for all depths, Mikishev for h/R >= 1");
 }
 
-// The 3-D integrals of the 3-D modes on the meridian path: those of each meridian mode (theta
-// done analytically) times the square of the 3-D mode's amplitude; the cos and sin modes of a pair
-// share them.
-void add_meridian_integrals(const MeridianAnalysis& m, ModeDissipationIntegrals& in) {
-  const MeridianDissipationIntegrals per = meridian_dissipation_integrals(m.mesh, m.modes.u, m.modes.m);
-  const MeridianModeExpansion& e = m.expansion;
-  const Eigen::VectorXd c2 = e.amplitude.array().square();
-  in.energy = c2.cwiseProduct(per.energy(e.meridian_index));
-  in.wall = c2.cwiseProduct(per.wall(e.meridian_index));
-  in.surface = c2.cwiseProduct(per.surface(e.meridian_index));
-  in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
-}
-
-// The integrals of the 3-D FE modes (the hessian with P2 only).
-void add_volume_integrals(const TankAnalysis& a, ModeDissipationIntegrals& in) {
-  const Eigen::MatrixXd& U = a.modes.potential;
-  in.energy = (U.transpose() * (a.A * U)).diagonal();
-  in.wall = boundary_gradient_energies(a.space, FacetSelection::wall, U);
-  in.surface = boundary_gradient_energies(a.space, FacetSelection::free_surface, U);
-  if (a.space.order == 2) in.hessian = hessian_energies(a.space, U);
-}
-
 }  // namespace
 
 void run_damping_stage(TankAnalysis& a) {
@@ -100,10 +76,7 @@ void run_damping_stage(TankAnalysis& a) {
   ModeDissipationIntegrals in;
   in.omega = a.quantities.omega;
   in.lambda = a.quantities.lambda;
-  if (a.meridian)
-    add_meridian_integrals(*a.meridian, in);
-  else
-    add_volume_integrals(a, in);
+  a.route->dissipation_integrals(a, in);
   a.damping = boundary_layer_damping(in, *a.problem.kinematic_viscosity, g, a.flow_regime->length, false);
   a.damping->liquid_name = a.problem.liquid_name;
   add_correlations(a, *a.damping, g);

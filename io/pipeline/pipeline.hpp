@@ -1,5 +1,6 @@
 // The analysis chain shared by the commands: tank file -> exact geometry -> liquid mesh ->
-// FE space and operators -> sloshing modes (CONTRIBUTING.md, layering).
+// FE space and operators -> sloshing modes -> coupling (CONTRIBUTING.md, layering). run_analysis
+// owns the order of the stages: every command, benchmark and test runs them through it.
 #pragma once
 #include <Eigen/SparseCore>
 #include <atomic>
@@ -38,6 +39,10 @@ struct CoarseModes {
   double surface_size = 0.0;  // its edge length on the free surface (the uniform size without grading)
 };
 struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
+class AnalysisRoute;      // io/pipeline/analysis_route.hpp
+
+// The stages of an analysis, in the order run_analysis runs them.
+enum class Stage { none, mesh, fe, modes, coupling };
 
 // The coarser analysis of the error estimate, run on a second thread. Destroying or replacing it
 // before its result is taken (a later stage of the fine analysis failed) raises its cancel flag
@@ -67,9 +72,12 @@ class CoarseSolve {
 // State of one tank analysis; each stage fills its part and records its wall time.
 struct TankAnalysis {
   TankProblem problem;
-  std::string method = "3d";                  // FE path the mesh stage chose: "3d" or "axisymmetric"
-  std::string method_reason;                  // why the mesh stage chose it (docs/axisymmetric.md)
-  std::shared_ptr<MeridianAnalysis> meridian;  // the meridian problems when method is "axisymmetric"
+  // FE route the mesh stage chose (three_d or axisymmetric), and why (docs/axisymmetric.md).
+  AnalysisMethod method = AnalysisMethod::three_d;
+  std::string method_reason;
+  const AnalysisRoute* route = nullptr;        // that route's stages; set by the mesh stage
+  Stage done = Stage::none;                    // the last stage run_analysis has completed
+  std::shared_ptr<MeridianAnalysis> meridian;  // the meridian problems when method is axisymmetric
   std::unique_ptr<TankGeometry> geometry;
   SurfacePlane plane;
   bool has_free_surface = true;
@@ -131,16 +139,27 @@ struct TankAnalysis {
   const std::atomic<bool>* cancel = nullptr;
 };
 
-// Each stage reports its sub-stages to `progress` (may be empty) with fractions of its own work.
+// How run_analysis runs the stages of one analysis.
+struct AnalysisRun {
+  ProgressFunction progress;        // the run's progress, fractions of [0, 1] over the stages it runs
+  int retained_modes = 0;           // coupling: N of the reduced model; 0: the truncation study chooses
+  std::mutex* mesh_lock = nullptr;  // held while meshing when not null: sweep threads mesh one at a time
+  bool quiet = true;                // false: library warnings of a stage are printed on stderr
+};
 
-// Geometry, free-surface plane and liquid mesh of a parsed tank problem.
-void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);
-// The same holding `mesh_lock` when it is not null: the sweeps' threads mesh one at a time.
-void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress, std::mutex* mesh_lock);
-// FE space (order, curved from the problem), stiffness and free-surface masses.
-void run_fe_stage(TankAnalysis& analysis, const ProgressFunction& progress);
-// Sloshing modes and their modal quantities; needs a free surface (InputError otherwise).
-void run_modes_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// Runs the stages after analysis.done up to `last`, each inside the stage guard (run_guarded,
+// io/pipeline/stage_guard.hpp: a library failure becomes one line naming the stage), and records
+// the last one done:
+//   mesh      geometry and free-surface plane, the route (3-D or meridian, chosen once here), the
+//             liquid mesh (and on the 3-D route, with estimate_errors, the coarse solve's start);
+//   fe        FE space (order, curved from the problem), stiffness and free-surface masses;
+//   modes     sloshing modes, modal quantities, error estimates and the damping stage; a filled
+//             cavity has none: an InputError when `last` is modes, skipped on the way to coupling;
+//   coupling  Stokes-Zhukovsky fields, I_l, the modal coupling, the reduced oscillator (N chosen by
+//             the truncation study when a body makes the coupled problem well posed, or
+//             run.retained_modes), coupled modes, D(omega), the state-space and equivalent models.
+// Calling it again with a later `last` continues from where it stopped.
+void run_analysis(TankAnalysis& analysis, Stage last, const AnalysisRun& run = {});
 
 // Sloshing eigenvalues of `problem` (sizes resolved by the mesh stage; fine_surface_size the
 // free-surface edge length of the analysis mesh) on a mesh twice as coarse, or 1.5 times when that
@@ -153,11 +172,6 @@ struct CoarseLimits {
 // Returns empty at once when `cancel` is raised (null: never).
 std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
                                               const CoarseLimits& limits, const std::atomic<bool>* cancel = nullptr);
-
-// Stokes-Zhukovsky fields, I_l, the modal coupling, the reduced oscillator (N chosen by the
-// truncation study when a body makes the coupled problem well posed), coupled modes, D(omega)
-// and the state-space model. retained_modes > 0 forces N.
-void run_coupling_stage(TankAnalysis& analysis, const ProgressFunction& progress, int retained_modes = 0);
 
 // Axis of revolution when the tank is axisymmetric about the gravity direction (modes then have
 // an azimuthal number), otherwise empty.

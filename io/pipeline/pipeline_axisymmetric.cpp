@@ -13,6 +13,9 @@
 #include "fem/meridian_fe.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/number_format.hpp"
+#include "fem/stopwatch.hpp"
+#include "fem/meridian_viscous.hpp"
+#include "io/pipeline/analysis_route.hpp"
 #include "io/pipeline/memory_guard.hpp"
 #include "io/pipeline/stage_guard.hpp"
 
@@ -36,14 +39,6 @@ constexpr double kFilledAccuracyFraction = 0.1;
 // Picture mesh: this many edges across the tank size, between these numbers of angles.
 constexpr double kDisplayEdges = 30.0;
 constexpr int kMinSectors = 16, kMaxSectors = 48;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-void report(const ProgressFunction& progress, const std::string& stage, double fraction) {
-  if (progress) progress(stage, fraction);
-}
 
 std::string vector_text(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -93,7 +88,7 @@ MeridianMeshOptions scaled(MeridianMeshOptions m, double factor) {
 
 }  // namespace
 
-std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlane& plane, const std::string& source_file) {
+std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlane& plane) {
   if (!geometry.axisymmetric()) return "the tank is not a body of revolution";
   const Eigen::Vector3d axis = geometry.axis_direction().normalized();
   if (std::abs(std::abs(axis.dot(plane.up)) - 1.0) > 1e-12)
@@ -104,21 +99,21 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
   const double lo = geometry.support_min(plane.up) - h, hi = std::min(geometry.support_max(plane.up), plane.offset) - h;
   constexpr int kProbes = 64;
   try {
-    for (int k = 1; k < kProbes; ++k) meridian_wall_radius(geometry, frame, lo + (hi - lo) * k / kProbes, source_file);
-  } catch (const InputError&) {
+    for (int k = 1; k < kProbes; ++k) meridian_wall_radius(geometry, frame, lo + (hi - lo) * k / kProbes);
+  } catch (const DataError&) {
     return "the meridian section is not bounded by one wall radius per height";
   }
   return {};
 }
 
 bool use_axisymmetric_method(TankAnalysis& a) {
-  a.method = "3d";
+  a.method = AnalysisMethod::three_d;
   if (a.problem.method == AnalysisMethod::three_d) {
     a.method_reason = "analysis.method 3d asked for";
     return false;
   }
   const std::string reason = a.problem.internals.empty()
-                           ? axisymmetric_refusal(*a.geometry, a.plane, a.problem.source_file)
+                           ? axisymmetric_refusal(*a.geometry, a.plane)
                            : "the tank has internals (the meridian path meshes the bare tank)";
   if (!reason.empty()) {
     if (a.problem.method == AnalysisMethod::axisymmetric)
@@ -127,7 +122,7 @@ bool use_axisymmetric_method(TankAnalysis& a) {
     a.method_reason = "auto: " + reason;
     return false;
   }
-  a.method = "axisymmetric";
+  a.method = AnalysisMethod::axisymmetric;
   a.method_reason = a.problem.method == AnalysisMethod::axisymmetric
                         ? "analysis.method axisymmetric asked for"
                         : "auto: a body of revolution with its axis along the apparent gravity";
@@ -152,7 +147,7 @@ double estimated_meridian_triangles(const TankAnalysis& a, const MeridianFrame& 
   double triangles = 0.0;
   for (int k = 0; k < kEstimateSlices; ++k) {
     const double z = bottom + (k + 0.5) * dz;
-    const double width = meridian_wall_radius(*a.geometry, frame, z, a.problem.source_file);
+    const double width = meridian_wall_radius(*a.geometry, frame, z);
     const double h = a.has_free_surface ? graded_size(options.grading, std::max(0.0, surface - z))
                                         : options.grading.bulk_size;
     triangles += width * dz / (std::sqrt(3.0) / 4.0 * h * h);
@@ -186,25 +181,24 @@ void check_meridian_memory(const TankAnalysis& a, const MeridianFrame& frame, co
 
 void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
-  report(progress, "meshing: meridian section (Mesh_2)", 0.0);
+  report_progress(progress, "meshing: meridian section (Mesh_2)", 0.0);
   a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
   auto m = std::make_shared<MeridianAnalysis>();
   const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
   const MeridianMeshOptions options = meridian_options(a);
   check_meridian_memory(a, frame, options);
-  const std::string& file = a.problem.source_file;
-  m->mesh = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, options, file);
+  m->mesh = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, options);
   if (a.has_free_surface) {
-    m->coarse = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 2.0), file);
-    m->coarsest = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 4.0), file);
+    m->coarse = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 2.0));
+    m->coarsest = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 4.0));
   }
   MeshingSummary& s = a.mesh_summary;
   s.surface_size = m->mesh.surface_size;
   s.bulk_size = m->mesh.bulk_size;
   if (a.picture_mesh) {
-    report(progress, "meshing: revolved picture mesh", 0.6);
+    report_progress(progress, "meshing: revolved picture mesh", 0.6);
     const double h = a.geometry->size_scale() / kDisplayEdges;
-    m->display = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, {DepthGrading{h, h, 1.0, 1.0}}, file);
+    m->display = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, {DepthGrading{h, h, 1.0, 1.0}});
     const double radius = m->display.nodes.col(0).maxCoeff();
     m->sectors = std::clamp(int(std::ceil(2 * std::numbers::pi * radius / h)), kMinSectors, kMaxSectors);
     m->revolved = revolve_meridian_mesh(m->display, a.plane, m->sectors);
@@ -225,7 +219,7 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
 void run_meridian_fe_stage(TankAnalysis& a, const ProgressFunction& progress) {
   if (!a.picture_mesh) return;
   const auto start = std::chrono::steady_clock::now();
-  report(progress, "picture space (P1 on the revolved mesh)", 0.0);
+  report_progress(progress, "picture space (P1 on the revolved mesh)", 0.0);
   a.space = build_fe_space(a.mesh, 1, nullptr);
   a.M_G = free_surface_mass_restricted(a.space);
   a.timings["assembly"] = seconds_since(start);
@@ -283,9 +277,9 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   MeridianAnalysis& m = *a.meridian;
   MeridianModeOptions options;
   options.count = a.problem.modes;
-  report(progress, "meridian eigen-solves by azimuthal number", 0.0);
+  report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
   m.modes = solve_meridian_modes(m.mesh, options);
-  report(progress, "meridian eigen-solves on the coarser meshes (error estimate)", 0.5);
+  report_progress(progress, "meridian eigen-solves on the coarser meshes (error estimate)", 0.5);
   m.coarse_modes = covering_modes(m.coarse, options, m.modes);
   m.coarsest_modes = covering_modes(m.coarsest, options, m.modes);
   const Eigen::VectorXd estimate = meridian_error_estimate(m.modes, m.coarse_modes, &m.coarsest_modes);
@@ -298,7 +292,7 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   a.modes = e.modes;
   a.quantities = e.quantities;
   if (a.picture_mesh) {
-    report(progress, "mode shapes on the revolved mesh", 0.8);
+    report_progress(progress, "mode shapes on the revolved mesh", 0.8);
     const Eigen::MatrixXd values = evaluate_meridian_fields(m.mesh, m.modes.u, m.revolved.meridian_point);
     a.modes.potential.resize(values.rows(), N);
     for (Eigen::Index n = 0; n < N; ++n) {
@@ -327,7 +321,7 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
 void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
   MeridianAnalysis& m = *a.meridian;
-  report(progress, "Stokes-Zhukovsky (m = 1 meridian solves)", 0.0);
+  report_progress(progress, "Stokes-Zhukovsky (m = 1 meridian solves)", 0.0);
   const Eigen::Vector4d mom = meridian_moments(m.mesh);
   const Eigen::Vector3d xi = a.problem.body ? a.problem.body->cg : m.mesh.frame.point(0.0, 0.0, mom[1] / mom[0]);
   m.stokes_zhukovsky = meridian_stokes_zhukovsky(m.mesh, a.problem.density, xi);
@@ -335,6 +329,58 @@ void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progre
   a.coupling = meridian_liquid_coupling(m.stokes_zhukovsky, m.modes, m.expansion, m.mesh, a.problem.gravity.norm(),
                                         a.problem.body);
   a.timings["stokes_zhukovsky"] = seconds_since(start);
+}
+
+namespace {
+
+// The meridian route (io/pipeline/analysis_route.hpp): the stages above, behind the interface.
+class MeridianRoute final : public AnalysisRoute {
+ public:
+  // fem's section tracing says what is wrong with the section, io names the file and the key.
+  void mesh(TankAnalysis& a, const ProgressFunction& progress) const override {
+    try {
+      run_meridian_mesh_stage(a, progress);
+    } catch (const GeometryError&) {
+      throw;
+    } catch (const DataError& e) {
+      throw InputError(a.problem.source_file + ": tank: " + e.what());
+    }
+  }
+  void fe(TankAnalysis& a, const ProgressFunction& progress) const override { run_meridian_fe_stage(a, progress); }
+  void modes(TankAnalysis& a, const ProgressFunction& progress) const override {
+    run_meridian_modes_stage(a, progress);
+  }
+  void liquid_coupling(TankAnalysis& a, const ProgressFunction& progress) const override {
+    run_meridian_coupling_stage(a, progress);
+  }
+
+  // solve_meridian_modes: azimuthal number m < max_m gives up to n_G - 3 modes (n_G - 2 without the
+  // constant, one node fewer on the axis for m > 0), counted twice in 3-D for m > 0.
+  ModeCapacity mode_capacity(const TankAnalysis& a) const override {
+    const long long n_G = static_cast<long long>(a.meridian->mesh.surface_nodes.size());
+    return {n_G, std::max(0LL, n_G - 3) * (1 + 2 * (MeridianModeOptions{}.max_m - 1))};
+  }
+
+  // The 3-D integrals of the 3-D modes on the meridian path: those of each meridian mode (theta
+  // done analytically) times the square of the 3-D mode's amplitude; the cos and sin modes of a pair
+  // share them.
+  void dissipation_integrals(const TankAnalysis& a, ModeDissipationIntegrals& in) const override {
+    const MeridianAnalysis& m = *a.meridian;
+    const MeridianDissipationIntegrals per = meridian_dissipation_integrals(m.mesh, m.modes.u, m.modes.m);
+    const MeridianModeExpansion& e = m.expansion;
+    const Eigen::VectorXd c2 = e.amplitude.array().square();
+    in.energy = c2.cwiseProduct(per.energy(e.meridian_index));
+    in.wall = c2.cwiseProduct(per.wall(e.meridian_index));
+    in.surface = c2.cwiseProduct(per.surface(e.meridian_index));
+    in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
+  }
+};
+
+}  // namespace
+
+const AnalysisRoute& meridian_route() {
+  static const MeridianRoute route;
+  return route;
 }
 
 }  // namespace sloshfem

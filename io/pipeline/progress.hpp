@@ -15,6 +15,11 @@ namespace sloshfem {
 // work done so far. Empty: no progress wanted.
 using ProgressFunction = std::function<void(const std::string& stage, double fraction)>;
 
+// progress(stage, fraction) when a progress function is given.
+inline void report_progress(const ProgressFunction& progress, const std::string& stage, double fraction) {
+  if (progress) progress(stage, fraction);
+}
+
 enum class ProgressStyle { quiet, lines, bar };
 
 // quiet when `quiet`, bar when stderr is a terminal, lines otherwise.

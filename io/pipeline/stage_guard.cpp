@@ -14,11 +14,12 @@
 #include <iostream>
 #include <new>
 
+#include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
 #include "io/formats/input_limits.hpp"
 #include "io/pipeline/pipeline.hpp"
-#include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "io/pipeline/analysis_route.hpp"
 
 namespace sloshfem {
 namespace {
@@ -29,7 +30,8 @@ struct LibraryWarnings {
 };
 
 LibraryWarnings& warnings() {
-  static LibraryWarnings w;
+  // Per thread: a sweep runs guarded stages on several threads at once.
+  thread_local LibraryWarnings w;
   return w;
 }
 
@@ -104,16 +106,8 @@ void check_before_meshing(const TankProblem& problem) {
 }
 
 void check_mode_count(const TankAnalysis& a) {
-  long long n_G = 0, limit = 0;
-  if (a.meridian) {
-    // solve_meridian_modes: azimuthal number m < max_m gives up to n_G - 3 modes (n_G - 2 without the
-    // constant, one node fewer on the axis for m > 0), counted twice in 3-D for m > 0.
-    n_G = static_cast<long long>(a.meridian->mesh.surface_nodes.size());
-    limit = std::max(0LL, n_G - 3) * (1 + 2 * (MeridianModeOptions{}.max_m - 1));
-  } else {
-    n_G = static_cast<long long>(a.space.surface_nodes.size());
-    limit = std::max(0LL, n_G - 2);
-  }
+  const ModeCapacity capacity = a.route->mode_capacity(a);
+  const long long n_G = capacity.surface_dofs, limit = capacity.max_modes;
   if (a.problem.modes <= limit) return;
   throw InputError(modes_blame(a.problem) + std::to_string(a.problem.modes) +
                    " modes need more free-surface unknowns than this mesh has (" + std::to_string(n_G) +
@@ -175,7 +169,11 @@ void run_guarded(const std::string& stage, const std::function<void()>& run, boo
     run();
   } catch (const InputError&) {
     throw;
+  } catch (const DataError&) {
+    throw;
   } catch (const NumericalError&) {
+    throw;
+  } catch (const Cancelled&) {
     throw;
   } catch (const std::bad_alloc&) {
     throw NumericalError(stage + ": out of memory (the problem is too large for this machine: use a coarser mesh "

@@ -50,7 +50,7 @@ void check_free_surface_width(const TankAnalysis& a, double surface_size, const 
 // run_guarded reports in one line. Call once at start-up.
 void install_library_handlers();
 
-// Runs `stage`; InputError and NumericalError pass through, std::bad_alloc and every other
+// Runs `stage`; InputError, DataError, NumericalError and Cancelled pass through, std::bad_alloc and every other
 // exception (CGAL's Failure_exception included) become a NumericalError "<stage>: ...". CGAL
 // warnings raised during the stage are printed as one line "warning: <stage>: ..." unless quiet.
 void run_guarded(const std::string& stage, const std::function<void()>& run, bool quiet);

@@ -1,6 +1,6 @@
-// The one number formatter and the HTML escaping of every sloshfem HTML writer (report.html,
-// sweep_report.html): 5 significant digits by default, short exponents ("1.2346e-5"), an em dash
-// for a non-finite number.
+// How the HTML pages (report.html, sweep_report.html, schedule_report.html) print numbers, on top
+// of the one formatter fem/number_format.hpp: 5 significant digits by default, short exponents
+// ("1.2346e-5"), an em dash for a non-finite number; and the HTML escaping of every page.
 #pragma once
 #include <string>
 

@@ -7,18 +7,11 @@
 #include <string>
 
 #include "fem/number_format.hpp"
+#include "io/results/eigen_json.hpp"
 
 namespace sloshfem {
 
 namespace {
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
-nlohmann::json mat(const Eigen::Matrix3d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back(nlohmann::json::array({m(i, 0), m(i, 1), m(i, 2)}));
-  return rows;
-}
 
 nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -40,16 +33,16 @@ nlohmann::json fixed_part_json(const EquivalentModel& m) {
   nlohmann::json fixed = {{"mass", m.fixed_mass},
                           {"mass_fraction", m.fixed_mass / m.liquid_mass},
                           {"plane_mass", {m.plane_fixed_mass.x(), m.plane_fixed_mass.y()}},
-                          {"position", vec(m.fixed_position)},
+                          {"position", to_json(m.fixed_position)},
                           {"height_above_cg", m.fixed_height},
                           {"height_above_bottom", opt(m.above_bottom(m.fixed_height))},
-                          {"inertia", mat(m.fixed_inertia)},
-                          {"inertia_about_cg", mat(m.fixed_inertia_about_cg)}};
+                          {"inertia", to_json(m.fixed_inertia)},
+                          {"inertia_about_cg", to_json(m.fixed_inertia_about_cg)}};
   nlohmann::json planar = nlohmann::json::array();
   for (int k = 0; k < 2; ++k) {
     const PlanarFixedPart& p = m.planar_fixed[k];
     planar.push_back({{"plane", k == 0 ? "x" : "y"},
-                      {"axis", vec(p.axis)},
+                      {"axis", to_json(p.axis)},
                       {"mass", p.mass},
                       {"mass_fraction", p.mass / m.liquid_mass},
                       {"height_above_cg", p.height},
@@ -73,7 +66,7 @@ nlohmann::json oscillators_json(const EquivalentModel& m) {
     osc.push_back({{"index", i + 1},
                    {"direction", o.direction},
                    {"modes", modes},
-                   {"axis", vec(o.axis)},
+                   {"axis", to_json(o.axis)},
                    {"mass", o.mass},
                    {"mass_fraction", o.mass / m.liquid_mass},
                    {"omega", o.omega},
@@ -85,15 +78,15 @@ nlohmann::json oscillators_json(const EquivalentModel& m) {
                    {"mass_height_above_bottom", opt(m.above_bottom(o.mass_height))},
                    {"hinge_height_above_bottom", opt(m.above_bottom(o.hinge_height))},
                    {"lateral_offset", o.lateral_offset},
-                   {"mass_position", vec(o.mass_position)},
-                   {"hinge_position", vec(o.hinge_position)},
+                   {"mass_position", to_json(o.mass_position)},
+                   {"hinge_position", to_json(o.hinge_position)},
                    {"omega_y", o.omega_y},
                    {"frequency_hz_y", o.omega_y / (2.0 * std::numbers::pi)},
                    {"stiffness_y", o.stiffness_y},
                    {"length_y", o.length_y},
                    {"hinge_height_y_above_cg", o.hinge_height_y},
                    {"hinge_height_y_above_bottom", opt(m.above_bottom(o.hinge_height_y))},
-                   {"hinge_position_y", vec(o.hinge_position_y)}});
+                   {"hinge_position_y", to_json(o.hinge_position_y)}});
     if (o.zeta) {  // damping ESTIMATES (docs/damping.md)
       osc.back()["zeta_estimate"] = *o.zeta;
       osc.back()["damper_c_estimate"] = 2.0 * *o.zeta * o.mass * o.omega;
@@ -159,12 +152,12 @@ nlohmann::json equivalent_model_json(const EquivalentModelFit& fit) {
   j["reference"] = {
       {"heights", "along up from the liquid cg (x_F); *_above_bottom from the lowest wetted point"},
       {"moments", "D_mech and K_mech: force at load_point, moment about load_point (body axes)"},
-      {"liquid_cg", vec(m.liquid_cg)},
-      {"up", vec(m.up)},
-      {"lateral_x", vec(m.lateral_x)},
-      {"lateral_y", vec(m.lateral_y)},
+      {"liquid_cg", to_json(m.liquid_cg)},
+      {"up", to_json(m.up)},
+      {"lateral_x", to_json(m.lateral_x)},
+      {"lateral_y", to_json(m.lateral_y)},
       {"cg_above_bottom", opt(m.cg_above_bottom)},
-      {"load_point", vec(m.load_point)}};
+      {"load_point", to_json(m.load_point)}};
   j["liquid_mass"] = m.liquid_mass;
   j["g"] = m.g;
   j["gravity_stiffness"] = m.gravity_stiffness;

@@ -9,24 +9,10 @@
 #include "io/results/equivalent_export.hpp"
 #include "io/pipeline/blas_info.hpp"
 #include "io/results/state_space_export.hpp"
+#include "io/formats/tank_file.hpp"
 
 namespace sloshfem {
 namespace {
-
-const char* shape_name(ShapeKind kind) {
-  switch (kind) {
-    case ShapeKind::cylinder: return "cylinder";
-    case ShapeKind::sphere: return "sphere";
-    case ShapeKind::ellipsoid: return "ellipsoid";
-    case ShapeKind::box: return "box";
-    case ShapeKind::capsule: return "capsule";
-    case ShapeKind::surface: return "surface";
-    case ShapeKind::revolution: return "revolution";
-    case ShapeKind::cone: return "cone";
-    case ShapeKind::torus: return "torus";
-  }
-  return "unknown";
-}
 
 double relative_error(double computed, double exact) { return std::abs(computed - exact) / std::abs(exact); }
 
@@ -51,17 +37,6 @@ std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
 }
 
 }  // namespace
-
-nlohmann::json to_json(const Eigen::MatrixXd& m) {
-  if (m.cols() == 1) return std::vector<double>(m.data(), m.data() + m.rows());
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 nlohmann::json results_header(const TankProblem& problem) {
   nlohmann::json input = {{"file", problem.source_file},

@@ -7,11 +7,10 @@
 #include "fem/liquid_mesh.hpp"
 #include "fem/tank.hpp"
 #include "io/pipeline/pipeline.hpp"
+#include "io/results/eigen_json.hpp"
 #include "io/results/vtu_writer.hpp"
 
 namespace sloshfem {
-
-nlohmann::json to_json(const Eigen::MatrixXd& m);  // vectors as lists, matrices as lists of rows
 
 // Schema tag, software version and the echoed input.
 nlohmann::json results_header(const TankProblem& problem);

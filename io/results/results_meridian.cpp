@@ -5,6 +5,7 @@
 #include <set>
 
 #include "fem/meridian_fe.hpp"
+#include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
 #include "io/results/results_json.hpp"
 
@@ -31,7 +32,7 @@ void describe_picture_mesh(nlohmann::json& mesh, const TankAnalysis& a) {
 }  // namespace
 
 void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
-  results["method"] = a.method;
+  results["method"] = analysis_method_name(a.method);
   results["method_reason"] = a.method_reason;
   if (!a.meridian) return;
   const MeridianAnalysis& m = *a.meridian;

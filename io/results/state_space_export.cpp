@@ -1,22 +1,9 @@
 #include "io/results/state_space_export.hpp"
 
 #include "fem/number_format.hpp"
+#include "io/results/eigen_json.hpp"
 
 namespace sloshfem {
-
-namespace {
-
-nlohmann::json rows_of(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-}  // namespace
 
 std::string state_space_csv(const StateSpaceModel& ss, StateSpaceMatrix which) {
   const Eigen::MatrixXd* m = nullptr;
@@ -53,11 +40,11 @@ nlohmann::json state_space_json(const StateSpaceModel& ss) {
                  "minus the total"},
       {"states", "modal amplitudes of the free surface measured from the level plane, a_n + c_tilde_n . theta, "
                  "and their rates"}};
-  j["A"] = rows_of(ss.A);
-  j["B"] = rows_of(ss.B);
-  j["C"] = rows_of(ss.C);
-  j["D"] = rows_of(ss.D);
-  j["static_stiffness"] = rows_of(ss.static_stiffness);
+  j["A"] = json_rows(ss.A);
+  j["B"] = json_rows(ss.B);
+  j["C"] = json_rows(ss.C);
+  j["D"] = json_rows(ss.D);
+  j["static_stiffness"] = json_rows(ss.static_stiffness);
   j["static_stiffness_units"] = {{"force/translation", "N/m"}, {"moment/rotation", "N m/rad"}};
   j["reference_point"] = {ss.reference_point.x(), ss.reference_point.y(), ss.reference_point.z()};
   j["state_names"] = ss.state_names;

@@ -30,9 +30,7 @@ TankAnalysis analyse(TankProblem problem, AnalysisMethod method, int modes) {
   a.problem.method = method;
   a.problem.modes = modes;
   a.picture_mesh = false;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   return a;
 }
 
@@ -117,7 +115,7 @@ MeridianMesh cylinder_mesh(double h, double size) {
   a.problem.mesh.size = a.problem.mesh.surface_size = size;
   a.problem.method = AnalysisMethod::axisymmetric;
   a.picture_mesh = false;
-  run_mesh_stage(a, {});
+  run_analysis(a, Stage::mesh);
   return a.meridian->mesh;
 }
 

@@ -38,11 +38,8 @@ TankAnalysis analyse_cylinder(double depth, double nu) {
                 depth + 0.5, depth, nu);
   TankAnalysis a;
   a.problem = read_tank_file(tmp.write("tank.yaml", yaml));
-  const ProgressFunction quiet = [](const std::string&, double) {};
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, quiet);
-  run_fe_stage(a, quiet);
-  run_modes_stage(a, quiet);
+  run_analysis(a, Stage::modes);
   return a;
 }
 
@@ -112,11 +109,8 @@ TEST(Damping, CorrelationsOnlyForUprightCylinders) {
                                        "tank: {shape: sphere, radius: 1.0}\nfill: {fraction: 0.5}\n"
                                        "liquid: {density: 1000.0, name: water}\nmesh: {size: 0.3, order: 1}\n"
                                        "analysis: {modes: 2}\n"));
-  const ProgressFunction quiet = [](const std::string&, double) {};
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, quiet);
-  run_fe_stage(a, quiet);
-  run_modes_stage(a, quiet);
+  run_analysis(a, Stage::modes);
   ASSERT_TRUE(a.damping.has_value());
   for (const auto& m : a.damping->modes) {
     EXPECT_FALSE(m.stephens.has_value());
@@ -136,8 +130,8 @@ TEST(Damping, SphereCorrelationFormAndFillDependence) {
   EXPECT_NEAR(mikishev_sphere_damping_ratio(nu, R, R * (1 + 1e-12), kG), half, 1e-12 * half);
   EXPECT_NEAR(mikishev_sphere_damping_ratio(nu, R, 0.5 * R, kG), 2.0 * half, 1e-15);  // R/h
   EXPECT_NEAR(mikishev_sphere_damping_ratio(nu, R, 1.5 * R, kG), half * 1.23 / 0.73, 1e-12);
-  EXPECT_THROW(mikishev_sphere_damping_ratio(nu, R, 0.0, kG), InputError);
-  EXPECT_THROW(mikishev_sphere_damping_ratio(nu, R, 2.0 * R, kG), InputError);
+  EXPECT_THROW(mikishev_sphere_damping_ratio(nu, R, 0.0, kG), std::invalid_argument);
+  EXPECT_THROW(mikishev_sphere_damping_ratio(nu, R, 2.0 * R, kG), std::invalid_argument);
 }
 
 // The boundary-layer estimate against the sphere correlation, R = 1, water, curved P2 at size
@@ -149,7 +143,6 @@ TEST(Damping, SphereCorrelationFormAndFillDependence) {
 // viscosity, and its fill factor rises towards full where laminar theory falls (docs/damping.md).
 TEST(Damping, SphereBoundaryLayerAgainstMikishevBand) {
   const test_support::TempDir tmp("sloshfem_damping");
-  const ProgressFunction quiet = [](const std::string&, double) {};
   for (const double h : {0.6, 1.4}) {
     char yaml[512];
     std::snprintf(yaml, sizeof yaml,
@@ -159,9 +152,7 @@ TEST(Damping, SphereBoundaryLayerAgainstMikishevBand) {
                   h);
     TankAnalysis a;
     a.problem = read_tank_file(tmp.write("sphere.yaml", yaml));
-    run_mesh_stage(a, quiet);
-    run_fe_stage(a, quiet);
-    run_modes_stage(a, quiet);
+    run_analysis(a, Stage::modes);
     ASSERT_TRUE(a.damping.has_value());
     int compared = 0;
     for (int n = 0; n < 2; ++n) {  // the first lateral pair

@@ -25,12 +25,8 @@ TankAnalysis analyse(const std::string& yaml, int modes) {
   a.problem = read_tank_file(tmp.write("tank.yaml", yaml));
   a.problem.modes = modes;
   a.problem.body.reset();
-  const ProgressFunction quiet = [](const std::string&, double) {};
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, quiet);
-  run_fe_stage(a, quiet);
-  run_modes_stage(a, quiet);
-  run_coupling_stage(a, quiet);
+  run_analysis(a, Stage::coupling);
   return a;
 }
 

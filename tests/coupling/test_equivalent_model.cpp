@@ -629,10 +629,10 @@ TEST(EquivalentModel, BadInputIsRejected) {
   const ReducedModel r = build_reduced_model(cylinder(1.0), 6, true);
   EquivalentModelOptions o;
   o.band_high = 0.9;
-  EXPECT_THROW(fit_equivalent_model(r, o), InputError);
+  EXPECT_THROW(fit_equivalent_model(r, o), std::invalid_argument);
   o = EquivalentModelOptions();
   o.num_oscillators = -2;
-  EXPECT_THROW(fit_equivalent_model(r, o), InputError);
+  EXPECT_THROW(fit_equivalent_model(r, o), std::invalid_argument);
   // No modes: the fixed part only, reported.
   const EquivalentModelFit none = fit_equivalent_model(build_reduced_model(cylinder(1.0), 0, true), EquivalentModelOptions());
   EXPECT_TRUE(none.model.oscillators.empty());

@@ -25,12 +25,8 @@ TankAnalysis analyse(TankProblem problem) {
   TankAnalysis a;
   a.problem = std::move(problem);
   a.problem.body.reset();
-  const ProgressFunction quiet = [](const std::string&, double) {};
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, quiet);
-  run_fe_stage(a, quiet);
-  run_modes_stage(a, quiet);
-  run_coupling_stage(a, quiet);
+  run_analysis(a, Stage::coupling);
   return a;
 }
 
@@ -179,7 +175,7 @@ TEST(EquivalentPairs, PairToleranceFollowsTheErrorEstimate) {
   EXPECT_EQ(pairs(options), 0);
   options.pair_tolerance = -1.0;
   std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_FALSE(options.is_valid(&error));
   EXPECT_NE(error.find("pair_tolerance"), std::string::npos);
 }
 

@@ -44,7 +44,7 @@ TEST(FlowRegime, LowBondNumberWarns) {
   const FlowRegime none = flow_regime(1000.0, 1e-6, M_PI, kLambda, std::nullopt, std::nullopt);
   EXPECT_FALSE(none.bond_number.has_value());
   EXPECT_TRUE(none.warnings.empty());
-  EXPECT_THROW(flow_regime(1000.0, 0.0, M_PI, kLambda, sigma, std::nullopt), InputError);
+  EXPECT_THROW(flow_regime(1000.0, 0.0, M_PI, kLambda, sigma, std::nullopt), std::invalid_argument);
 }
 
 std::string tank(const std::string& liquid, const std::string& gravity = "[0, 0, -9.81]") {

@@ -13,6 +13,7 @@
 #include "coupling/reduced_model.hpp"
 #include "coupling/time_integration.hpp"
 #include "fem/errors.hpp"
+#include "io/formats/simulation_file.hpp"
 
 namespace sloshfem {
 namespace {
@@ -71,11 +72,11 @@ TEST(Excitation, StepAndSweeps) {
 
   Excitation bad = sweep();
   bad.duration = 0.0;
-  EXPECT_THROW(validate_excitation(bad), InputError);
+  EXPECT_THROW(validate_excitation(bad), DataError);
   bad = sweep();
   bad.sweep_law = SweepLaw::logarithmic;
   bad.f0 = 0.0;
-  EXPECT_THROW(validate_excitation(bad), InputError);
+  EXPECT_THROW(validate_excitation(bad), DataError);
 }
 
 TEST(Excitation, TableFromCsv) {

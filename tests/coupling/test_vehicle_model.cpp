@@ -49,17 +49,15 @@ const SharedAnalysis& shared() {
     a.problem.mesh.order = 2;
     a.problem.modes = 6;
     a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-    run_mesh_stage(a, {});
-    run_fe_stage(a, {});
-    run_modes_stage(a, {});
-    run_coupling_stage(a, {}, a.problem.modes);
+    run_analysis(a, Stage::coupling, AnalysisRun{.retained_modes = a.problem.modes});
     r.free_coupling = a.coupling;
     r.modes = int(a.coupling.lambda.size());
     r.body.mass = 300.0;
     r.body.cg = Eigen::Vector3d(0.15, -0.1, 1.4);
     r.body.inertia << 80.0, 2.0, -1.0, 2.0, 95.0, 0.5, -1.0, 0.5, 40.0;
     a.problem.body = r.body;
-    run_coupling_stage(a, {}, a.problem.modes);
+    a.done = Stage::modes;  // the coupling stage again, now with the body
+    run_analysis(a, Stage::coupling, AnalysisRun{.retained_modes = a.problem.modes});
     r.body_coupling = a.coupling;
     r.body_reduced = a.reduced;
     r.body_modes = *a.coupled_modes;

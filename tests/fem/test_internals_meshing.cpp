@@ -68,9 +68,7 @@ TEST(InternalsMeshing, ThinInternalsMeshAndGiveFiniteModes) {
     a.problem.modes = 3;
     a.picture_mesh = false;
     try {
-      run_mesh_stage(a, {});
-      run_fe_stage(a, {});
-      run_modes_stage(a, {});
+      run_analysis(a, Stage::modes);
     } catch (const std::exception& e) {
       ADD_FAILURE() << c.name << ": " << e.what();
       continue;

@@ -120,9 +120,7 @@ TEST(Revolution, ProfileCylinderHasTheCylinderFrequencies) {
     a.problem.mesh.size = 0.3;
     a.problem.modes = 4;
     a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-    run_mesh_stage(a, {});
-    run_fe_stage(a, {});
-    run_modes_stage(a, {});
+    run_analysis(a, Stage::modes);
     return a.quantities.lambda;
   };
   const Eigen::VectorXd a = lambdas(cylinder(1.0, 1.5)), b = lambdas(revolution({{0, 0}, {0, 1}, {1.5, 1}, {1.5, 0}}));

@@ -72,9 +72,7 @@ TEST(ThinLayers, RimVerticesUnderACapLieOnTheRim) {
 double first_eigenvalue(const std::string& tank_text) {
   TankAnalysis a;
   a.problem = parse_tank_text("thin.yaml", tank_text);
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   for (Eigen::Index k = 0; k < a.modes.lambda.size(); ++k) EXPECT_TRUE(std::isfinite(a.modes.lambda(k)));
   return a.modes.lambda(0);
 }

@@ -256,9 +256,7 @@ Eigen::VectorXd cylinder_lambdas(double length, double h, const std::vector<Inte
   a.problem.mesh.size = size;
   a.problem.mesh.graded = false;
   a.problem.modes = modes;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   std::printf("  %zu internals: %d tetrahedra, lambda_1 = %.8f\n", internals.size(), a.mesh_summary.tetrahedra,
               a.quantities.lambda(0));
   return a.quantities.lambda;

@@ -26,6 +26,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The shape names are listed once (io/formats/tank_file.cpp); the results schema's enum of
+// input.shape must name the same shapes in the same order.
+TEST(TankFile, TheSchemaListsTheShapeNames) {
+  std::ifstream in(std::string(SLOSHFEM_SOURCE_DIR) + "/schemas/results.schema.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string schema = text.str();
+  const std::string key = "\"shape\": {\"enum\": [";
+  const auto at = schema.find(key);
+  ASSERT_NE(at, std::string::npos) << "no shape enum in schemas/results.schema.json";
+  const std::string list = schema.substr(at + key.size(), schema.find(']', at) - at - key.size());
+  std::string expected;
+  for (const std::string& name : shape_names()) expected += (expected.empty() ? "\"" : ", \"") + name + "\"";
+  EXPECT_EQ(list, expected);
+  EXPECT_EQ(shape_name(ShapeKind::cylinder), "cylinder");
+  EXPECT_EQ(shape_name(ShapeKind::torus), "torus");
+}
+
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
 using TempDir = sloshfem::test_support::TempDir;

@@ -85,6 +85,17 @@ TEST(VehicleFile, ErrorsNameTheEntry) {
   EXPECT_NE(error_of(kBody + kTanks + "acceleration: [0, 0, 0]\n").find("acceleration: zero vector"), std::string::npos);
 }
 
+// One body rule for tank and vehicle files (io/formats/body_block.cpp): a massless vehicle body was
+// accepted before, and an asymmetric inertia was refused in other words than a tank file says.
+TEST(VehicleFile, TheBodyHasTheTankFilesRule) {
+  const std::string inertia = "inertia: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]";
+  EXPECT_NE(error_of("body: {mass: 0, cg: [0, 0, 0], " + inertia + "}\n" + kTanks).find("body.mass: "),
+            std::string::npos);
+  EXPECT_NE(error_of("body: {mass: 5, cg: [0, 0, 0], inertia: [[1, 0.5, 0], [0.4, 1, 0], [0, 0, 1]]}\n" + kTanks)
+                .find("body.inertia: the matrix is not symmetric"),
+            std::string::npos);
+}
+
 // The vehicle file goes through the tank file's reader: the same grammar, ranges and limits.
 TEST(VehicleFile, SharesTheTankFileChecks) {
   EXPECT_NE(error_of(kBody + kTanks + "body: {}\n").find("body: duplicate key"), std::string::npos);

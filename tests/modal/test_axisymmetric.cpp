@@ -30,10 +30,9 @@ TankAnalysis analyse(const std::string& yaml, int modes, bool coupling = true) {
   TankAnalysis a;
   a.problem = read_tank_file(tmp.write("tank.yaml", yaml));
   a.problem.modes = modes;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  if (a.has_free_surface) run_modes_stage(a, {});
-  if (coupling) run_coupling_stage(a, {});
+  // A filled cavity has no modes: the coupling stage goes on without them.
+  run_analysis(a, coupling ? Stage::coupling : Stage::fe);
+  if (!coupling && a.has_free_surface) run_analysis(a, Stage::modes);
   return a;
 }
 
@@ -87,7 +86,7 @@ CylinderErrors cylinder_errors(const TankAnalysis& a, double depth, int count) {
 TEST(Axisymmetric, CylinderDefaultSizingMeetsTheDefaultAccuracy) {
   for (const auto& [depth, length] : std::vector<std::pair<double, double>>{{0.5, 3.0}, {1.0, 3.0}, {2.0, 3.0}, {1.0, 2.0}}) {
     const TankAnalysis a = analyse(cylinder_yaml(depth, "", length), 10);
-    ASSERT_EQ(a.method, "axisymmetric");
+    ASSERT_EQ(a.method, AnalysisMethod::axisymmetric);
     const CylinderErrors e = cylinder_errors(a, depth, 6);
     EXPECT_LT(e.lambda, 1e-4) << "h = " << depth;
     EXPECT_LT(e.slosh_mass, 1e-5) << "h = " << depth;
@@ -136,7 +135,7 @@ TEST(Axisymmetric, FilledEllipsoidLiquidInertiaIsZhukovskys) {
                                        : "{shape: ellipsoid, semi_axes: [1.0, 1.0, " + std::to_string(c) + "]}";
     const TankAnalysis a =
         analyse("tank: " + shape + "\nfill: {fraction: 1.0}\nliquid: {density: 1000.0}\ngravity: [0, 0, -9.81]\n", 4);
-    ASSERT_EQ(a.method, "axisymmetric");
+    ASSERT_EQ(a.method, AnalysisMethod::axisymmetric);
     ASSERT_FALSE(a.has_free_surface);
     const double mL = 1000.0 * 4.0 / 3.0 * M_PI * c;
     const double exact = mL / 5.0 * std::pow(1.0 - c * c, 2) / (1.0 + c * c);
@@ -172,7 +171,7 @@ TEST(Axisymmetric, AutoPicksTheMeridianPathOnlyForTanksOfRevolutionAlongGravity)
     a.geometry = TankGeometry::create(a.problem.shape);
     a.plane = free_surface_plane(*a.geometry, a.problem.gravity, a.problem.fill);
     use_axisymmetric_method(a);
-    return a.method + ": " + a.method_reason;
+    return analysis_method_name(a.method) + ": " + a.method_reason;
   };
   // auto is the default, in the problem and in a tank file without analysis.method.
   EXPECT_EQ(TankProblem{}.method, AnalysisMethod::automatic);

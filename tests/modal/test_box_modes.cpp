@@ -41,9 +41,7 @@ void check_box(const std::string& name, TankProblem problem) {
   const auto start = std::chrono::steady_clock::now();
   TankAnalysis a;
   a.problem = std::move(problem);
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double len_a = a.problem.shape.size.x(), len_b = a.problem.shape.size.y();
   const double depth = a.problem.fill.value;

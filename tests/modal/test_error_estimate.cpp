@@ -77,9 +77,7 @@ TankAnalysis modes_of(const TankProblem& problem) {
   a.problem = problem;
   a.estimate_errors = true;
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   return a;
 }
 
@@ -154,9 +152,9 @@ TEST(AccuracySizing, MoreModesDoNotRefineTheMesh) {
   few.problem = upright_cylinder(1.0, 1.0, 4);
   many.problem = upright_cylinder(1.0, 1.0, 24);
   few.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(few, {});
+  run_analysis(few, Stage::mesh);
   many.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(many, {});
+  run_analysis(many, Stage::mesh);
   EXPECT_EQ(few.mesh.tetrahedra.rows(), many.mesh.tetrahedra.rows());
   EXPECT_EQ(few.mesh.vertices, many.mesh.vertices);
 }
@@ -168,9 +166,9 @@ TEST(AccuracySizing, TighterAccuracyGivesAFinerMesh) {
   loose.problem.mesh.accuracy = 1e-3;
   tight.problem.mesh.accuracy = 1e-4;
   loose.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(loose, {});
+  run_analysis(loose, Stage::mesh);
   tight.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(tight, {});
+  run_analysis(tight, Stage::mesh);
   EXPECT_LT(tight.mesh_summary.surface_size, 0.6 * loose.mesh_summary.surface_size);
   EXPECT_GT(tight.mesh.tetrahedra.rows(), loose.mesh.tetrahedra.rows());
 }
@@ -181,8 +179,7 @@ TEST(MeshEstimate, PredictsTheMeshWithinAThird) {
     a.problem = upright_cylinder(1.0, 1.0, 6);
     a.problem.mesh.accuracy = accuracy;
     a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-    run_mesh_stage(a, {});
-    run_fe_stage(a, {});
+    run_analysis(a, Stage::fe);
     MeshingOptions options;
     options.size = a.problem.mesh.size;
     options.graded_modes = kAccuracyModes;

@@ -23,8 +23,7 @@ TankAnalysis meshed(ShapeKind kind, double size) {
   a.problem.mesh.graded = false;
   a.problem.modes = 8;
   a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
+  run_analysis(a, Stage::fe);
   return a;
 }
 
@@ -73,10 +72,10 @@ TEST(OneFactorisation, PinnedRouteGivesTheShiftedRouteModesOnABox) { expect_same
 
 TEST(OneFactorisation, TheCouplingStageReusesTheModesFactorisation) {
   TankAnalysis a = meshed(ShapeKind::cylinder, 0.2);
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   ASSERT_TRUE(a.neumann);
   const NeumannSolver* modes_solver = a.neumann.get();
-  run_coupling_stage(a, {});
+  run_analysis(a, Stage::coupling);
   EXPECT_EQ(a.neumann.get(), modes_solver);
   EXPECT_LT(a.stokes_zhukovsky.residuals.translation_momentum, 1e-10);
   EXPECT_LT(a.stokes_zhukovsky.residuals.rotation_moment, 1e-10);

@@ -40,9 +40,7 @@ Spectrum spectrum(TankProblem problem, AnalysisMethod method, double size, int m
   a.problem.mesh.accuracy = accuracy;
   a.estimate_errors = estimate;
   a.picture_mesh = false;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   Spectrum s{a.quantities.lambda, a.modes.azimuthal->m, a.lambda_error_estimate, a.mesh_summary.tetrahedra};
   return s;
 }

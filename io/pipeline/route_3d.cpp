@@ -1,0 +1,247 @@
+// The 3-D route of the analysis (io/pipeline/analysis_route.hpp): a tetrahedral mesh of the liquid
+// (CGAL Mesh_3), the P1/P2 FE space on it, the sloshing modes through the one pinned-Neumann
+// factorisation, the Richardson error estimate against a coarser mesh solved beside it, and the
+// Stokes-Zhukovsky solves.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <future>
+
+#include "fem/assembly.hpp"
+#include "fem/cancellation.hpp"
+#include "fem/errors.hpp"
+#include "fem/mesh_sizing.hpp"
+#include "fem/neumann.hpp"
+#include "fem/ordering.hpp"
+#include "fem/stopwatch.hpp"
+#include "fem/viscous_integrals.hpp"
+#include "io/formats/input_limits.hpp"
+#include "io/pipeline/analysis_route.hpp"
+#include "io/pipeline/blas_info.hpp"
+#include "io/pipeline/memory_guard.hpp"
+#include "io/pipeline/stage_guard.hpp"
+#include "modal/error_estimate.hpp"
+
+namespace sloshfem {
+namespace {
+
+// Share of the meshing time already spent when the mesher announces a step: Mesh_3 dominates.
+double meshing_fraction(const std::string& message) {
+  if (message.rfind("clipping", 0) == 0) return 0.1;
+  if (message.rfind("meshing the liquid volume", 0) == 0) return 0.2;
+  if (message.rfind("tagging", 0) == 0) return 0.9;
+  return 0.0;
+}
+
+// The setting that sized the mesh, for messages.
+std::string sizing_field(const MeshOptions& mesh) {
+  if (!mesh.graded) return "mesh.size";
+  return mesh.surface_size > 0 ? "mesh.surface_size" : "mesh.accuracy";
+}
+
+std::string sizing_value(const MeshOptions& mesh) {
+  return format_number(!mesh.graded ? mesh.size : mesh.surface_size > 0 ? mesh.surface_size : mesh.accuracy);
+}
+
+// InputError when the predicted peak memory of the run exceeds its limit, naming the setting that
+// drives it: the dense mode blocks grow with analysis.modes, the rest with the mesh.
+void check_memory(const TankAnalysis& a, double tetrahedra, double dofs, double surface_dofs, const char* before) {
+  const double limit = double(a.memory_limit > 0 ? a.memory_limit : available_memory_bytes());
+  // The coarse analysis of the error estimate runs beside this one with about a sixth of its size.
+  const double share = a.estimate_errors ? 1.2 : 1.0;
+  const double peak = share * predicted_peak_bytes(tetrahedra, dofs, surface_dofs, a.problem.modes);
+  if (peak <= limit) return;
+  const bool modes_drive = share * predicted_peak_bytes(tetrahedra, dofs, surface_dofs, 10) <= limit;
+  char counts[96];
+  std::snprintf(counts, sizeof counts, "%.3g dofs, %.3g free-surface dofs", dofs, surface_dofs);
+  const std::string field =
+      modes_drive ? "analysis.modes: " + std::to_string(a.problem.modes) : sizing_field(a.problem.mesh) + ": " +
+                                                                              sizing_value(a.problem.mesh);
+  throw InputError(a.problem.source_file + ": " + field + " needs about " + counts + " and " + format_bytes(peak) +
+                   " of memory before " + before + ", more than the " + format_bytes(limit) +
+                   (a.memory_limit > 0 ? " of --max-memory" : " available") +
+                   (modes_drive ? " (expected fewer modes)" : " (expected a coarser mesh setting)"));
+}
+
+// Starts solve_coarse_modes for the analysis whose sizes run_mesh_stage has just resolved; the
+// analysis mesh's surface size is the estimate's (the mesher's own differs by the perimeter of
+// its tessellation, and the ratio actually used is measured afterwards).
+void start_coarse_modes(TankAnalysis& a, double surface_size) {
+  // Group completion adds at most two modes; four more keep the coarse set ahead of the fine one.
+  const int modes = a.problem.modes + 6;
+  CoarseLimits limits;
+  limits.largest_size = 0.5 * a.geometry->size_scale();
+  limits.liquid_depth = a.plane.offset - a.geometry->support_min(a.plane.up);
+  limits.memory = a.memory_limit;
+  a.coarse_modes = CoarseSolve([problem = a.problem, surface_size, modes, limits](const std::atomic<bool>* cancel) {
+    return solve_coarse_modes(problem, surface_size, modes, limits, cancel);
+  });
+}
+
+// The pinned-Neumann factorisation of the modes stage with a.factor_blas_threads BLAS threads (see
+// TankAnalysis), the process's count restored afterwards; threads_used: the count it ran with.
+std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a, int& threads_used) {
+  const auto factorise = [&a] {
+    if (a.elimination_order.size() > 0) return std::make_shared<const NeumannSolver>(a.space, a.A, a.elimination_order);
+    return std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
+  };
+  const int previous = loaded_blas().threads;
+  threads_used = previous;
+  if (a.factor_blas_threads <= 1 || previous <= 0) return factorise();
+  a.coarse_modes.wait();
+  if (!set_blas_threads_unless_fixed(a.factor_blas_threads)) return factorise();
+  threads_used = a.factor_blas_threads;
+  struct Restore {
+    int threads;
+    ~Restore() { set_blas_threads_unless_fixed(threads); }
+  } restore{previous};
+  return factorise();
+}
+
+void estimate_mode_errors(TankAnalysis& a) {
+  std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
+  if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
+    throw NumericalError("error estimate: no second mesh of this liquid could be solved (coarser ones are too "
+                         "coarse for the layer and the finer one does not fit)");
+  const bool curved_wall = a.problem.shape.kind != ShapeKind::box && a.problem.shape.kind != ShapeKind::surface;
+  const bool exact = a.problem.mesh.order == 2 && (a.problem.mesh.curved || !curved_wall);
+  const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
+  a.lambda_error_estimate = richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio,
+                                                       eigenvalue_error_order(a.problem.mesh.order, exact));
+}
+
+class ThreeDRoute final : public AnalysisRoute {
+ public:
+  void mesh(TankAnalysis& a, const ProgressFunction& progress) const override {
+    MeshOptions& mesh = a.problem.mesh;
+    if (mesh.size == 0.0) {
+      const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
+      mesh.size = std::max(automatic_bulk_size(a.geometry->size_scale(), depth), mesh.surface_size);
+    }
+    if (mesh.graded && mesh.surface_size > mesh.size)
+      throw InputError(a.problem.source_file + ": mesh.surface_size: " + format_number(mesh.surface_size) +
+                       " is larger than mesh.size " + format_number(mesh.size) + " (expected at most mesh.size)");
+    if (a.problem.mesh.size > 0.5 * a.geometry->size_scale())
+      throw InputError(a.problem.source_file + ": mesh.size: " + format_number(a.problem.mesh.size) +
+                       " is too large for this tank (expected at most half its bounding-box diagonal, " +
+                       format_number(0.5 * a.geometry->size_scale()) + " m)");
+    a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
+    MeshingOptions options;
+    options.size = mesh.size;
+    options.graded_modes = mesh.graded ? kAccuracyModes : 0;
+    options.surface_size = mesh.surface_size;
+    options.accuracy = mesh.accuracy;
+    const MeshEstimate estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
+    check_memory(a, estimate.tetrahedra, estimate.dofs, estimate.surface_dofs, "meshing");
+    check_estimated_mode_count(a, estimate, sizing_field(mesh) + " " + sizing_value(mesh));
+    check_free_surface_width(a, estimate.surface_size, sizing_field(mesh) + " " + sizing_value(mesh));
+    if (a.estimate_errors && a.has_free_surface) start_coarse_modes(a, estimate.surface_size);
+    options.cancel = a.cancel;
+    if (progress)
+      options.progress = [&progress](const std::string& message) {
+        progress("meshing: " + message, meshing_fraction(message));
+      };
+    a.mesh = mesh_liquid(*a.geometry, a.plane, a.has_free_surface, options, a.mesh_summary);
+    mesh.surface_size = a.mesh_summary.surface_size;
+    a.timings["mesh"] = a.mesh_summary.seconds;
+  }
+
+  void fe(TankAnalysis& a, const ProgressFunction& progress) const override {
+    const auto start = std::chrono::steady_clock::now();
+    report_progress(progress, "assembly (P" + std::to_string(a.problem.mesh.order) + " space)", 0.0);
+    check_cancelled(a.cancel, "assembly");
+    const bool curved = a.problem.mesh.order == 2 && a.problem.mesh.curved;
+    a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
+    std::future<Eigen::VectorXi> ordering;
+    if (a.space.order == 2)
+      ordering = std::async(std::launch::async, [&space = a.space] { return vertex_graph_ordering(space); });
+    a.A = stiffness_matrix(a.space);
+    a.B = free_surface_mass(a.space);
+    a.M_G = free_surface_mass_restricted(a.space);
+    if (ordering.valid()) a.elimination_order = ordering.get();
+    check_cancelled(a.cancel, "assembly");
+    a.timings["assembly"] = seconds_since(start);
+  }
+
+  void modes(TankAnalysis& a, const ProgressFunction& progress) const override {
+    check_memory(a, double(a.mesh.tetrahedra.rows()), double(a.space.nodes.rows()), double(a.space.surface_nodes.size()),
+                 "factorising");
+    const auto start = std::chrono::steady_clock::now();
+    report_progress(progress,
+                    "factorisation and eigen-solve (" + std::to_string(a.problem.modes) + " sloshing modes, " +
+                        std::to_string(a.space.surface_nodes.size()) + " free-surface dofs)",
+                    0.0);
+    SloshModeOptions options;
+    options.count = a.problem.modes;
+    options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
+    options.cancel = a.cancel;
+    check_cancelled(a.cancel, "factorisation");
+    const auto factor_start = std::chrono::steady_clock::now();
+    int factor_threads = 0;
+    a.neumann = factorise_stiffness(a, factor_threads);
+    const double factor_seconds = seconds_since(factor_start);
+    a.modes = solve_sloshing_modes(a.neumann->factor(), a.A, a.B, a.space.surface_nodes, a.space.nodes, options,
+                                   &a.modes_summary);
+    a.modes_summary.factor_seconds = factor_seconds;
+    a.modes_summary.factor_blas_threads = factor_threads;
+    a.modes_summary.total_seconds += factor_seconds;
+    Eigen::MatrixXd surface_positions(a.space.surface_nodes.size(), 3);
+    for (Eigen::Index k = 0; k < a.space.surface_nodes.size(); ++k)
+      surface_positions.row(k) = a.space.nodes.row(a.space.surface_nodes[k]);
+    a.quantities = modal_quantities(a.modes, surface_positions, a.M_G, a.problem.density, a.problem.gravity.norm());
+    for (Eigen::Index n = 0; n < a.quantities.lambda.size(); ++n)
+      if (!std::isfinite(a.quantities.lambda[n]) || !(a.quantities.lambda[n] > 0))
+        throw NumericalError("sloshing mode " + std::to_string(n + 1) + " has a non-positive or non-finite eigenvalue");
+    a.timings["modes"] = seconds_since(start);
+    if (a.estimate_errors) {
+      const auto estimate_start = std::chrono::steady_clock::now();
+      report_progress(progress, "error estimate (waiting for the coarser mesh)", 0.7);
+      estimate_mode_errors(a);
+      a.timings["error_estimate"] = seconds_since(estimate_start);
+    }
+  }
+
+  void liquid_coupling(TankAnalysis& a, const ProgressFunction& progress) const override {
+    const auto start = std::chrono::steady_clock::now();
+    // The modes stage's factorisation serves these solves; a filled cavity (no modes) makes its own.
+    if (!a.neumann) {
+      report_progress(progress, "factorisation (Neumann problem)", 0.0);
+      a.neumann = std::make_shared<const NeumannSolver>(a.space, a.A, PinnedStiffnessFactor::Ordering::free);
+    }
+    const NeumannSolver& solver = *a.neumann;
+    report_progress(progress, "Stokes-Zhukovsky solves (alpha, beta)", 0.2);
+    const Eigen::Vector3d xi = default_reference_point(a.space, a.problem.body);
+    const double g = a.problem.gravity.norm();
+    a.stokes_zhukovsky = compute_stokes_zhukovsky(a.space, a.A, solver, a.problem.density, xi, a.plane.up);
+    SloshModes none;
+    none.zeta.resize(a.space.surface_nodes.size(), 0);
+    const SloshModes& modes = a.has_free_surface ? a.modes : none;
+    a.coupling = make_liquid_coupling(a.stokes_zhukovsky, modes, a.space, a.M_G, a.problem.density, g, a.plane.up,
+                                      a.problem.body);
+    a.timings["stokes_zhukovsky"] = seconds_since(start);
+  }
+
+  ModeCapacity mode_capacity(const TankAnalysis& a) const override {
+    const long long n_G = static_cast<long long>(a.space.surface_nodes.size());
+    return {n_G, std::max(0LL, n_G - 2)};
+  }
+
+  // The integrals of the 3-D FE modes (the hessian with P2 only).
+  void dissipation_integrals(const TankAnalysis& a, ModeDissipationIntegrals& in) const override {
+    const Eigen::MatrixXd& U = a.modes.potential;
+    in.energy = (U.transpose() * (a.A * U)).diagonal();
+    in.wall = boundary_gradient_energies(a.space, FacetSelection::wall, U);
+    in.surface = boundary_gradient_energies(a.space, FacetSelection::free_surface, U);
+    if (a.space.order == 2) in.hessian = hessian_energies(a.space, U);
+  }
+};
+
+}  // namespace
+
+const AnalysisRoute& three_d_route() {
+  static const ThreeDRoute route;
+  return route;
+}
+
+}  // namespace sloshfem
