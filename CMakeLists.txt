@@ -106,6 +106,14 @@ if(SLOSHFEM_TESTS)
       ENVIRONMENT "SLOSHFEM_BIN=$<TARGET_FILE:sloshfem>")
   endforeach()
 
+  # The house rules that a script can check: includes run down the layers, and every pointer of
+  # docs/README.md resolves to a file and a symbol in it.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check_layers.py ${CMAKE_SOURCE_DIR})
+  add_test(NAME doc_pointers COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check_doc_pointers.py
+           ${CMAKE_SOURCE_DIR})
+  set_tests_properties(layering doc_pointers PROPERTIES LABELS unit TIMEOUT 60)
+
   # Parser layer under ASan + UBSan and a short libFuzzer run of each target (docs/hardening.md):
   # a separate clang build in BUILD/fuzz; missing clang or libFuzzer fails fuzz_build, not skips it.
   set(FUZZ_RUN ${CMAKE_SOURCE_DIR}/tests/fuzz/run.sh)
