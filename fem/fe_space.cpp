@@ -483,16 +483,4 @@ std::vector<std::pair<double, double>> gauss_legendre_01(int n) {
   return rule;
 }
 
-TriangleP2Table tabulate_p2_triangle(const QuadratureRule& rule) {
-  TriangleP2Table table;
-  for (Eigen::Index k = 0; k < rule.weights.size(); ++k) {
-    Eigen::VectorXd N;
-    Eigen::MatrixXd dN;
-    triangle_basis(2, rule.points.row(k).transpose(), N, dN);
-    table.N.emplace_back(N);
-    table.dN.emplace_back(dN);
-  }
-  return table;
-}
-
 }  // namespace sloshfem

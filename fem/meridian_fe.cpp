@@ -1,6 +1,7 @@
 #include "fem/meridian_fe.hpp"
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -13,60 +14,43 @@ namespace {
 
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
-// Gauss-Legendre on [0, 1], 5 points: degree 9 (P2 products times r^3 on straight edges).
-const std::vector<std::pair<double, double>>& edge_rule() {
-  static const std::vector<std::pair<double, double>> rule = [] {
-    const double x[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
-    const double w[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
-                         0.2369268850561891};
-    std::vector<std::pair<double, double>> r;
-    for (int k = 0; k < 5; ++k) r.emplace_back(0.5 * (x[k] + 1.0), 0.5 * w[k]);
+// Gauss-Legendre on the boundary edges with p + 3 points (degree 2p + 5: order-p products times
+// r^3 on straight edges; 5 points for P2).
+const std::vector<std::pair<double, double>>& edge_rule(int order) {
+  static const std::array<std::vector<std::pair<double, double>>, kMaxTriangleOrder + 1> rules = [] {
+    std::array<std::vector<std::pair<double, double>>, kMaxTriangleOrder + 1> r;
+    for (int p = 1; p <= kMaxTriangleOrder; ++p) r[p] = gauss_legendre_01(p + 3);
     return r;
   }();
-  return rule;
+  return rules[order];
 }
 
-// Straight elements: degree 7 is exact for the r-weighted P2 stiffness (degree 3) and masses
-// (degree 5); curved ones get degree 11 for the rational Jacobian terms.
-const QuadratureRule& straight_rule() {
-  static const QuadratureRule rule = gauss_jacobi_triangle(4);
-  return rule;
-}
-const QuadratureRule& curved_rule() {
-  static const QuadratureRule rule = gauss_jacobi_triangle(6);
-  return rule;
-}
-
-const QuadratureRule& rule_of(const MeridianMesh& mesh, Eigen::Index t) {
-  return mesh.element_curved[t] ? curved_rule() : straight_rule();
-}
-
-const TriangleP2Table& basis_of(const MeridianMesh& mesh, Eigen::Index t) {
-  static const TriangleP2Table straight = tabulate_p2_triangle(straight_rule()),
-                               curved = tabulate_p2_triangle(curved_rule());
-  return mesh.element_curved[t] ? curved : straight;
+// Straight elements: p + 2 Gauss-Jacobi points per direction (degree 2p + 3 >= the r-weighted
+// masses, 2p + 1); curved ones p + 4 for the rational Jacobian terms (4 and 6 for P2).
+const MeridianRule& rule_of(const MeridianMesh& mesh, Eigen::Index t) {
+  return meridian_rule(mesh.order, mesh.order + (mesh.element_curved[t] ? 4 : 2));
 }
 
 // Geometry of quadrature point k of triangle t (rule_of): position, Jacobian determinant and
 // physical basis gradients.
 struct PointData {
-  Eigen::Matrix<double, 6, 1> N;
-  Eigen::Matrix<double, 6, 2> dN;  // physical gradients (d/dr, d/dz)
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;  // physical gradients (d/dr, d/dz)
   double r = 0, z = 0, detJ = 0;
 };
 
-PointData point_data(const MeridianMesh& mesh, Eigen::Index t, Eigen::Index k) {
-  const TriangleP2Table& basis = basis_of(mesh, t);
+Eigen::MatrixXd element_nodes(const MeridianMesh& mesh, Eigen::Index t) {
+  Eigen::MatrixXd X(mesh.triangles.cols(), 2);
+  for (Eigen::Index i = 0; i < X.rows(); ++i) X.row(i) = mesh.nodes.row(mesh.triangles(t, i));
+  return X;
+}
+
+PointData point_data(const MeridianRule& q, const Eigen::MatrixXd& X, Eigen::Index t, Eigen::Index k) {
   PointData p;
-  p.N = basis.N[k];
-  const Eigen::Matrix<double, 6, 2>& dRef = basis.dN[k];
-  Eigen::Matrix2d J = Eigen::Matrix2d::Zero();  // d(r, z) / d(u, v)
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector2d xi = mesh.nodes.row(mesh.triangles(t, i)).transpose();
-    x += p.N[i] * xi;
-    J += xi * dRef.row(i);
-  }
+  p.N = q.table.N[k];
+  const Eigen::MatrixXd& dRef = q.table.dN[k];
+  const Eigen::Matrix2d J = X.transpose() * dRef;  // d(r, z) / d(u, v)
+  const Eigen::Vector2d x = X.transpose() * p.N;
   p.detJ = J.determinant();
   if (!(p.detJ > 0))
     throw NumericalError("meridian FE: triangle " + std::to_string(t) + " has a non-positive Jacobian determinant");
@@ -76,16 +60,15 @@ PointData point_data(const MeridianMesh& mesh, Eigen::Index t, Eigen::Index k) {
   return p;
 }
 
-// Position, outward normal and ds/dt at parameter t of boundary edge e (P2 edge: ends, middle).
-void edge_point(const MeridianMesh& mesh, Eigen::Index e, double t, double L[3], Eigen::Vector2d& x,
+// Position, outward normal and ds/dt at parameter t of boundary edge e (order-p edge: ends, then
+// the inner nodes), with the edge basis L.
+void edge_point(const MeridianMesh& mesh, Eigen::Index e, double t, Eigen::VectorXd& L, Eigen::Vector2d& x,
                 Eigen::Vector2d& normal, double& ds) {
-  L[0] = (1 - t) * (1 - 2 * t);
-  L[1] = t * (2 * t - 1);
-  L[2] = 4 * t * (1 - t);
-  const double dL[3] = {4 * t - 3, 4 * t - 1, 4 - 8 * t};
+  Eigen::VectorXd dL;
+  lagrange_edge_basis(mesh.order, t, L, dL);
   x.setZero();
   Eigen::Vector2d tangent = Eigen::Vector2d::Zero();
-  for (int k = 0; k < 3; ++k) {
+  for (Eigen::Index k = 0; k < L.size(); ++k) {
     const Eigen::Vector2d xk = mesh.nodes.row(mesh.boundary_edges(e, k)).transpose();
     x += L[k] * xk;
     tangent += dL[k] * xk;
@@ -94,41 +77,59 @@ void edge_point(const MeridianMesh& mesh, Eigen::Index e, double t, double L[3],
   normal = Eigen::Vector2d(tangent.y(), -tangent.x()) / ds;  // domain on the left of the tangent
 }
 
+void add_local(Triplets& triplets, const MeridianMesh& mesh, Eigen::Index t, const Eigen::MatrixXd& local) {
+  for (Eigen::Index i = 0; i < local.rows(); ++i)
+    for (Eigen::Index j = 0; j < local.cols(); ++j)
+      triplets.emplace_back(mesh.triangles(t, i), mesh.triangles(t, j), local(i, j));
+}
+
 }  // namespace
 
-Eigen::SparseMatrix<double> meridian_stiffness(const MeridianMesh& mesh, int m) {
-  Triplets triplets;
-  triplets.reserve(std::size_t(mesh.triangles.rows()) * 36);
-  const double m2 = double(m) * m;
+MeridianStiffnessParts meridian_stiffness_parts(const MeridianMesh& mesh) {
+  Triplets grad, axial;
+  const std::size_t n_local = std::size_t(mesh.triangles.cols());
+  grad.reserve(std::size_t(mesh.triangles.rows()) * n_local * n_local);
+  axial.reserve(grad.capacity());
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const QuadratureRule& q = rule_of(mesh, t);
-    Eigen::Matrix<double, 6, 6> local = Eigen::Matrix<double, 6, 6>::Zero();
-    // a_m(u, v) = int (u_r v_r + u_z v_z + m^2 u v / r^2) r dr dz
-    for (Eigen::Index k = 0; k < q.weights.size(); ++k) {
-      const PointData p = point_data(mesh, t, k);
-      const double w = q.weights[k] * p.detJ;
-      local += (w * p.r) * (p.dN * p.dN.transpose());
-      if (m != 0) local += (w * m2 / p.r) * (p.N * p.N.transpose());
+    const MeridianRule& q = rule_of(mesh, t);
+    const Eigen::MatrixXd X = element_nodes(mesh, t);
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(X.rows(), X.rows()), a = g;
+    // int (u_r v_r + u_z v_z) r dr dz and int u v / r dr dz
+    for (Eigen::Index k = 0; k < q.rule.weights.size(); ++k) {
+      const PointData p = point_data(q, X, t, k);
+      const double w = q.rule.weights[k] * p.detJ;
+      g.noalias() += (w * p.r) * (p.dN * p.dN.transpose());
+      a.noalias() += (w / p.r) * (p.N * p.N.transpose());
     }
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) triplets.emplace_back(mesh.triangles(t, i), mesh.triangles(t, j), local(i, j));
+    add_local(grad, mesh, t, g);
+    add_local(axial, mesh, t, a);
   }
-  Eigen::SparseMatrix<double> A(mesh.nodes.rows(), mesh.nodes.rows());
-  A.setFromTriplets(triplets.begin(), triplets.end());
-  return A;
+  MeridianStiffnessParts out;
+  out.gradient.resize(mesh.nodes.rows(), mesh.nodes.rows());
+  out.gradient.setFromTriplets(grad.begin(), grad.end());
+  out.azimuthal.resize(mesh.nodes.rows(), mesh.nodes.rows());
+  out.azimuthal.setFromTriplets(axial.begin(), axial.end());
+  return out;
+}
+
+Eigen::SparseMatrix<double> meridian_stiffness(const MeridianMesh& mesh, int m) {
+  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
+  return parts.of(m);
 }
 
 Eigen::SparseMatrix<double> meridian_surface_mass(const MeridianMesh& mesh) {
   Triplets triplets;
+  const Eigen::Index n = mesh.boundary_edges.cols();
   for (Eigen::Index e = 0; e < mesh.boundary_edges.rows(); ++e) {
     if (mesh.edge_tags[e] != int(MeridianEdgeTag::free_surface)) continue;
     // int_Gamma0 u v r dr
-    for (const auto& [t, w] : edge_rule()) {
-      double L[3], ds;
-      Eigen::Vector2d x, n;
-      edge_point(mesh, e, t, L, x, n, ds);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
+    for (const auto& [t, w] : edge_rule(mesh.order)) {
+      Eigen::VectorXd L;
+      double ds;
+      Eigen::Vector2d x, normal;
+      edge_point(mesh, e, t, L, x, normal, ds);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j)
           triplets.emplace_back(mesh.boundary_edges(e, i), mesh.boundary_edges(e, j), w * ds * x.x() * L[i] * L[j]);
     }
   }
@@ -142,7 +143,7 @@ Eigen::VectorXi meridian_free_nodes(const MeridianMesh& mesh, int m) {
   if (m != 0)
     for (Eigen::Index e = 0; e < mesh.boundary_edges.rows(); ++e)
       if (mesh.edge_tags[e] == int(MeridianEdgeTag::axis))
-        for (int k = 0; k < 3; ++k) axis[mesh.boundary_edges(e, k)] = 1;
+        for (Eigen::Index k = 0; k < mesh.boundary_edges.cols(); ++k) axis[mesh.boundary_edges(e, k)] = 1;
   std::vector<int> free;
   for (Eigen::Index i = 0; i < mesh.nodes.rows(); ++i)
     if (!axis[i]) free.push_back(int(i));
@@ -155,12 +156,13 @@ Eigen::VectorXd meridian_neumann_load(const MeridianMesh& mesh,
   for (Eigen::Index e = 0; e < mesh.boundary_edges.rows(); ++e) {
     if (mesh.edge_tags[e] == int(MeridianEdgeTag::axis)) continue;
     // int g v r ds
-    for (const auto& [t, w] : edge_rule()) {
-      double L[3], ds;
+    for (const auto& [t, w] : edge_rule(mesh.order)) {
+      Eigen::VectorXd L;
+      double ds;
       Eigen::Vector2d x, n;
       edge_point(mesh, e, t, L, x, n, ds);
       const double value = w * ds * x.x() * g(x.x(), x.y(), n.x(), n.y());
-      for (int i = 0; i < 3; ++i) b[mesh.boundary_edges(e, i)] += value * L[i];
+      for (Eigen::Index i = 0; i < L.size(); ++i) b[mesh.boundary_edges(e, i)] += value * L[i];
     }
   }
   return b;
@@ -169,12 +171,13 @@ Eigen::VectorXd meridian_neumann_load(const MeridianMesh& mesh,
 Eigen::Vector3d meridian_gradient_integrals(const MeridianMesh& mesh, const Eigen::VectorXd& u) {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const QuadratureRule& q = rule_of(mesh, t);
-    Eigen::Matrix<double, 6, 1> ut;
-    for (int k = 0; k < 6; ++k) ut[k] = u[mesh.triangles(t, k)];
-    for (Eigen::Index k = 0; k < q.weights.size(); ++k) {
-      const PointData p = point_data(mesh, t, k);
-      const double w = q.weights[k] * p.detJ;
+    const MeridianRule& q = rule_of(mesh, t);
+    const Eigen::MatrixXd X = element_nodes(mesh, t);
+    Eigen::VectorXd ut(X.rows());
+    for (Eigen::Index k = 0; k < X.rows(); ++k) ut[k] = u[mesh.triangles(t, k)];
+    for (Eigen::Index k = 0; k < q.rule.weights.size(); ++k) {
+      const PointData p = point_data(q, X, t, k);
+      const double w = q.rule.weights[k] * p.detJ;
       const Eigen::Vector2d grad = p.dN.transpose() * ut;
       total += w * Eigen::Vector3d(grad.x() * p.r, grad.y() * p.r, p.N.dot(ut));
     }
@@ -185,10 +188,11 @@ Eigen::Vector3d meridian_gradient_integrals(const MeridianMesh& mesh, const Eige
 Eigen::Vector4d meridian_moments(const MeridianMesh& mesh) {
   Eigen::Vector4d total = Eigen::Vector4d::Zero();
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const QuadratureRule& q = rule_of(mesh, t);
-    for (Eigen::Index k = 0; k < q.weights.size(); ++k) {
-      const PointData p = point_data(mesh, t, k);
-      const double w = q.weights[k] * p.detJ * p.r;
+    const MeridianRule& q = rule_of(mesh, t);
+    const Eigen::MatrixXd X = element_nodes(mesh, t);
+    for (Eigen::Index k = 0; k < q.rule.weights.size(); ++k) {
+      const PointData p = point_data(q, X, t, k);
+      const double w = q.rule.weights[k] * p.detJ * p.r;
       total += w * Eigen::Vector4d(1.0, p.z, p.z * p.z, p.r * p.r);
     }
   }
@@ -199,12 +203,13 @@ double meridian_surface_moment(const MeridianMesh& mesh, const Eigen::VectorXd& 
   double total = 0.0;
   for (Eigen::Index e = 0; e < mesh.boundary_edges.rows(); ++e) {
     if (mesh.edge_tags[e] != int(MeridianEdgeTag::free_surface)) continue;
-    for (const auto& [t, w] : edge_rule()) {
-      double L[3], ds;
+    for (const auto& [t, w] : edge_rule(mesh.order)) {
+      Eigen::VectorXd L;
+      double ds;
       Eigen::Vector2d x, n;
       edge_point(mesh, e, t, L, x, n, ds);
       double value = 0.0;
-      for (int i = 0; i < 3; ++i) value += L[i] * u[mesh.boundary_edges(e, i)];
+      for (Eigen::Index i = 0; i < L.size(); ++i) value += L[i] * u[mesh.boundary_edges(e, i)];
       total += w * ds * std::pow(x.x(), p) * value;
     }
   }

@@ -1,4 +1,5 @@
-// Weak forms of the azimuthal Fourier components on the meridian mesh (P2, isoparametric). A
+// Weak forms of the azimuthal Fourier components on the meridian mesh (Lagrange of the mesh's
+// order, isoparametric). A
 // field u(r, z) cos(m theta) (or sin) of the 3-D problem has energy pi a_m(u, u) (2 pi for m = 0):
 //   a_m(u, v) = int (u_r v_r + u_z v_z + m^2 u v / r^2) r dr dz,
 // free-surface mass int_Gamma0 u v r dr and Neumann loads int_boundary g v r ds. Quadrature
@@ -12,6 +13,14 @@
 #include "fem/meridian_mesh.hpp"
 
 namespace sloshfem {
+
+// a_m = gradient + m^2 azimuthal: int (u_r v_r + u_z v_z) r dr dz and int u v / r dr dz on all
+// nodes, #N x #N each, assembled once for every m.
+struct MeridianStiffnessParts {
+  Eigen::SparseMatrix<double> gradient, azimuthal;
+  Eigen::SparseMatrix<double> of(int m) const { return m == 0 ? gradient : Eigen::SparseMatrix<double>(gradient + double(m) * m * azimuthal); }
+};
+MeridianStiffnessParts meridian_stiffness_parts(const MeridianMesh& mesh);
 
 // a_m on all nodes, #N x #N (both triangles stored). Rows/columns of axis nodes are kept; drop
 // them with meridian_free_nodes for m >= 1.
@@ -37,7 +46,7 @@ Eigen::Vector3d meridian_gradient_integrals(const MeridianMesh& mesh, const Eige
 // 2 pi int r, and int_Omega x x^T has int X^2 = pi int r^3, int Z^2 = 2 pi int r z^2.
 Eigen::Vector4d meridian_moments(const MeridianMesh& mesh);
 
-// int_Gamma0 u r^p dr for a nodal field u (#N), exact for P2 and p <= 3 (straight Gamma0).
+// int_Gamma0 u r^p dr for a nodal field u (#N), exact for p <= 3 (straight Gamma0).
 double meridian_surface_moment(const MeridianMesh& mesh, const Eigen::VectorXd& u, int p);
 
 }  // namespace sloshfem

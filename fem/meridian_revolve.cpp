@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fem/fe_space.hpp"
+#include "fem/reference_tables.hpp"
 
 namespace sloshfem {
 
@@ -136,10 +137,10 @@ Eigen::MatrixXd evaluate_meridian_fields(const MeridianMesh& m, const Eigen::Mat
     }
     best_uv = best_uv.cwiseMax(0.0);
     if (best_uv.sum() > 1.0) best_uv /= best_uv.sum();
-    triangle_basis(2, best_uv, N, dN);
+    lagrange_triangle_basis(m.order, best_uv, N, dN);
     for (Eigen::Index c = 0; c < u.cols(); ++c) {
       double v = 0.0;
-      for (int k = 0; k < 6; ++k) v += N[k] * u(m.triangles(best, k), c);
+      for (Eigen::Index k = 0; k < N.size(); ++k) v += N[k] * u(m.triangles(best, k), c);
       values(p, c) = v;
     }
   }

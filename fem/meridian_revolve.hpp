@@ -1,5 +1,5 @@
 // 3-D pictures of meridian solutions: the meridian mesh revolved into tetrahedra, and point
-// evaluation of P2 meridian fields (for mesh.vtu / modes.vtu and the report of the axisymmetric path).
+// evaluation of meridian fields (for mesh.vtu / modes.vtu and the report of the axisymmetric path).
 #pragma once
 #include <Eigen/Core>
 
@@ -19,7 +19,7 @@ struct RevolvedMesh {
 };
 RevolvedMesh revolve_meridian_mesh(const MeridianMesh& mesh, const SurfacePlane& plane, int sectors);
 
-// Values #P x K of the nodal P2 fields u (#N x K of `mesh`) at points #P x 2 (r, z), through the
+// Values #P x K of the nodal fields (the mesh's order) u (#N x K of `mesh`) at points #P x 2 (r, z), through the
 // straight-sided map of the containing triangle; a point outside every triangle (beyond a chord
 // of the curved wall) takes the value at the closest point of the nearest triangle.
 Eigen::MatrixXd evaluate_meridian_fields(const MeridianMesh& mesh, const Eigen::MatrixXd& u, const Eigen::MatrixX2d& points);

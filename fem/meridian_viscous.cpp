@@ -15,42 +15,20 @@
 namespace sloshfem {
 namespace {
 
-// Degree 11 on every triangle: the integrands are rational in r (1/r, 1/r^2 factors), and the
-// curved elements add their Jacobian; the same rule as the curved meridian stiffness.
-const QuadratureRule& triangle_rule() {
-  static const QuadratureRule rule = gauss_jacobi_triangle(6);
-  return rule;
-}
+// p + 4 Gauss-Jacobi points per direction on every triangle (degree 11 for P2): the integrands
+// are rational in r (1/r, 1/r^2 factors), and the curved elements add their Jacobian; the same
+// rule as the curved meridian stiffness.
+const MeridianRule& triangle_rule(int order) { return meridian_rule(order, order + 4); }
 
-// Gauss-Legendre on [0, 1] with 8 points (degree 15): the boundary integrands carry 1/r and the
-// arc length of curved wall edges.
-const std::vector<std::pair<double, double>>& edge_rule() {
-  static const std::vector<std::pair<double, double>> rule = gauss_legendre_01(8);
-  return rule;
-}
-
-// Reference P2 basis at the rule's points and the constant reference Hessians of the six basis
-// functions: vertex l_i (2 l_i - 1) has 4 g_i g_i^T, edge 4 l_i l_j has 4 (g_i g_j^T + g_j g_i^T)
-// (g the barycentric gradients; edges 01, 12, 20 as in the meridian triangles).
-struct ReferenceP2 : TriangleP2Table {
-  std::array<Eigen::Matrix2d, 6> D2N;
-};
-
-const ReferenceP2& reference_p2() {
-  static const ReferenceP2 basis = [] {
-    ReferenceP2 b;
-    static_cast<TriangleP2Table&>(b) = tabulate_p2_triangle(triangle_rule());
-    const std::array<Eigen::Vector2d, 3> g = {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)};
-    const int edges[3][2] = {{0, 1}, {1, 2}, {2, 0}};
-    for (int i = 0; i < 3; ++i) b.D2N[i] = 4.0 * g[i] * g[i].transpose();
-    for (int e = 0; e < 3; ++e) {
-      const Eigen::Vector2d& a = g[edges[e][0]];
-      const Eigen::Vector2d& c = g[edges[e][1]];
-      b.D2N[3 + e] = 4.0 * (a * c.transpose() + c * a.transpose());
-    }
-    return b;
+// Gauss-Legendre on [0, 1] with p + 6 points (8, degree 15, for P2): the boundary integrands
+// carry 1/r and the arc length of curved wall edges.
+const std::vector<std::pair<double, double>>& edge_rule(int order) {
+  static const std::array<std::vector<std::pair<double, double>>, kMaxTriangleOrder + 1> rules = [] {
+    std::array<std::vector<std::pair<double, double>>, kMaxTriangleOrder + 1> r;
+    for (int p = 1; p <= kMaxTriangleOrder; ++p) r[p] = gauss_legendre_01(p + 6);
+    return r;
   }();
-  return basis;
+  return rules[order];
 }
 
 double theta_integral(int m) { return m == 0 ? 2.0 * std::numbers::pi : std::numbers::pi; }
@@ -58,41 +36,34 @@ double theta_integral(int m) { return m == 0 ? 2.0 * std::numbers::pi : std::num
 // Adds the volume integrals (energy, hessian) of triangle t to `out`, all columns.
 void add_triangle(const MeridianMesh& mesh, Eigen::Index t, const Eigen::MatrixXd& U, const Eigen::VectorXd& m2,
                   MeridianDissipationIntegrals& out) {
-  const ReferenceP2& ref = reference_p2();
-  const QuadratureRule& q = triangle_rule();
-  Eigen::Matrix<double, 6, 2> X;
-  for (int i = 0; i < 6; ++i) X.row(i) = mesh.nodes.row(mesh.triangles(t, i));
-  // Second derivatives of the element map, d^2 r / d(xi, eta)^2 and d^2 z / d(xi, eta)^2: constant
-  // (P2 map), zero on straight triangles.
-  std::array<Eigen::Matrix2d, 2> D2x = {Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
-  for (int i = 0; i < 6; ++i)
-    for (int a = 0; a < 2; ++a) D2x[a] += X(i, a) * ref.D2N[i];
-  const Eigen::Index K = U.cols();
-  Eigen::MatrixXd Ut(6, K);
-  for (int i = 0; i < 6; ++i) Ut.row(i) = U.row(mesh.triangles(t, i));
-  // Reference Hessians of the fields (constant per element): entries (xixi, xieta, etaeta) x K.
-  Eigen::MatrixXd Href = Eigen::MatrixXd::Zero(3, K);
-  for (int i = 0; i < 6; ++i) {
-    Href.row(0) += ref.D2N[i](0, 0) * Ut.row(i);
-    Href.row(1) += ref.D2N[i](0, 1) * Ut.row(i);
-    Href.row(2) += ref.D2N[i](1, 1) * Ut.row(i);
+  const MeridianRule& q = triangle_rule(mesh.order);
+  const Eigen::Index n = mesh.triangles.cols(), K = U.cols();
+  Eigen::MatrixXd X(n, 2), Ut(n, K);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    X.row(i) = mesh.nodes.row(mesh.triangles(t, i));
+    Ut.row(i) = U.row(mesh.triangles(t, i));
   }
-  for (Eigen::Index k = 0; k < q.weights.size(); ++k) {
-    const Eigen::Matrix2d J = X.transpose() * ref.dN[k];  // J(a, b) = d x_a / d xi_b
+  for (Eigen::Index k = 0; k < q.rule.weights.size(); ++k) {
+    const Eigen::MatrixXd& dN = q.table.dN[k];
+    const Eigen::MatrixXd& d2N = q.table.d2N[k];  // n x 3: (uu, uv, vv)
+    const Eigen::Matrix2d J = X.transpose() * dN;  // J(a, b) = d x_a / d xi_b
     const double detJ = J.determinant();
     if (!(detJ > 0))
       throw NumericalError("meridian damping integrals: triangle " + std::to_string(t) +
                            " has a non-positive Jacobian determinant");
     const Eigen::Matrix2d Jinv = J.inverse();
-    const Eigen::Vector2d x = X.transpose() * ref.N[k];
-    const double r = x.x(), w = q.weights[k] * detJ * r;
-    const Eigen::VectorXd u = Ut.transpose() * ref.N[k];
-    const Eigen::MatrixXd grad = Jinv.transpose() * (ref.dN[k].transpose() * Ut);  // 2 x K: (u_r, u_z)
+    const Eigen::Vector2d x = X.transpose() * q.table.N[k];
+    const double r = x.x(), w = q.rule.weights[k] * detJ * r;
+    // Second derivatives of the element map (rows r, z; columns uu, uv, vv) and of the fields.
+    const Eigen::Matrix<double, 2, 3> D2x = X.transpose() * d2N;
+    const Eigen::MatrixXd Href = d2N.transpose() * Ut;  // 3 x K
+    const Eigen::VectorXd u = Ut.transpose() * q.table.N[k];
+    const Eigen::MatrixXd grad = Jinv.transpose() * (dN.transpose() * Ut);  // 2 x K: (u_r, u_z)
     for (Eigen::Index c = 0; c < K; ++c) {
       // H_ref = J^T H_x J + sum_a (du/dx_a) D2x_a, hence H_x = J^-T (H_ref - sum_a u_a D2x_a) J^-1.
+      const Eigen::Vector3d h = Href.col(c) - grad(0, c) * D2x.row(0).transpose() - grad(1, c) * D2x.row(1).transpose();
       Eigen::Matrix2d Hr;
-      Hr << Href(0, c), Href(1, c), Href(1, c), Href(2, c);
-      Hr -= grad(0, c) * D2x[0] + grad(1, c) * D2x[1];
+      Hr << h[0], h[1], h[1], h[2];
       const Eigen::Matrix2d H = Jinv.transpose() * Hr * Jinv;
       const double ur = grad(0, c), uz = grad(1, c), s = m2[c];
       const double hthth = ur / r - s * u[c] / (r * r), hrth2 = s * std::pow(ur / r - u[c] / (r * r), 2);
@@ -106,17 +77,15 @@ void add_triangle(const MeridianMesh& mesh, Eigen::Index t, const Eigen::MatrixX
 // Adds int (u_s^2 + m^2 u^2 / r^2) r ds over boundary edge e to `sum`, all columns.
 void add_edge(const MeridianMesh& mesh, Eigen::Index e, const Eigen::MatrixXd& U, const Eigen::VectorXd& m2,
               Eigen::VectorXd& sum) {
-  const Eigen::Index K = U.cols();
-  Eigen::Matrix<double, 3, 2> X;
-  Eigen::MatrixXd Ue(3, K);
-  for (int i = 0; i < 3; ++i) {
+  const Eigen::Index n = mesh.boundary_edges.cols(), K = U.cols();
+  Eigen::MatrixXd X(n, 2), Ue(n, K);
+  for (Eigen::Index i = 0; i < n; ++i) {
     X.row(i) = mesh.nodes.row(mesh.boundary_edges(e, i));
     Ue.row(i) = U.row(mesh.boundary_edges(e, i));
   }
-  for (const auto& [t, w] : edge_rule()) {
-    // P2 edge: ends 0, 1 at t = 0, 1, middle node 2.
-    const Eigen::Vector3d L((1 - t) * (1 - 2 * t), t * (2 * t - 1), 4 * t * (1 - t));
-    const Eigen::Vector3d dL(4 * t - 3, 4 * t - 1, 4 - 8 * t);
+  Eigen::VectorXd L, dL;
+  for (const auto& [t, w] : edge_rule(mesh.order)) {
+    lagrange_edge_basis(mesh.order, t, L, dL);
     const double r = L.dot(X.col(0)), ds = (X.transpose() * dL).norm();
     const Eigen::VectorXd u = Ue.transpose() * L, us = Ue.transpose() * dL / ds;
     sum += (w * ds * r) * (us.array().square() + m2.array() * u.array().square() / (r * r)).matrix();

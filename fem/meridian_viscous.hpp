@@ -1,6 +1,6 @@
 // The integrals of the viscous damping estimates (docs/damping.md, (D3)-(D5); the 3-D versions are
 // in fem/viscous_integrals.hpp) for 3-D fields phi = u(r, z) cos(m theta) (or sin) given by their
-// meridian part u on the P2 meridian mesh, with the theta integrals done analytically
+// meridian part u on the meridian mesh (any order), with the theta integrals done analytically
 // (Theta_m = int cos^2(m theta) dtheta = 2 pi for m = 0, pi for m >= 1; docs/axisymmetric.md).
 #pragma once
 #include <Eigen/Core>

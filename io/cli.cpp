@@ -56,7 +56,7 @@ constexpr const char* kUsage =
     "  --surface-size S    mesh graded from the free surface, edge length S there [m]\n"
     "  --accuracy E        automatic graded mesh for relative eigenvalue errors E [1e-4]\n"
     "  --max-memory M      refuse runs predicted to need more than M (e.g. 4G) [available memory]\n"
-    "  --order 1|2         finite-element order\n"
+    "  --order auto|1..4   finite-element order (3, 4: meridian path only)\n"
     "  --modes N           number of sloshing modes\n"
     "  --fill-height H     liquid depth along gravity [m]\n"
     "  --fill-fraction F   liquid volume fraction in (0, 1]\n"

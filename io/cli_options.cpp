@@ -81,8 +81,8 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem) {
   // Before --size and --surface-size, which override the automatic sizing it selects.
   if (auto it = cl.options.find("--accuracy"); it != cl.options.end()) {
     problem.mesh.accuracy = parse_number("--accuracy", it->second);
-    if (!(problem.mesh.accuracy >= 1e-8 && problem.mesh.accuracy <= 0.1))
-      throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-8, 0.1]");
+    if (!(problem.mesh.accuracy >= 1e-12 && problem.mesh.accuracy <= 0.1))
+      throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-12, 0.1]");
     problem.mesh.graded = true;
     problem.mesh.size = 0.0;
     problem.mesh.surface_size = 0.0;
@@ -101,7 +101,7 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem) {
     problem.mesh.graded = true;
   }
   if (auto it = cl.options.find("--order"); it != cl.options.end()) {
-    problem.mesh.order = parse_integer("--order", it->second, 1, 2);
+    problem.mesh.order = it->second == "auto" ? 0 : parse_integer("--order", it->second, 1, 4);
   }
   if (auto it = cl.options.find("--modes"); it != cl.options.end()) {
     problem.modes = parse_integer("--modes", it->second, 1, limits::kMaxModes);

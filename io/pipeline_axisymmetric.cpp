@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -20,16 +21,22 @@
 namespace sloshfem {
 namespace {
 
-// P2 eigenvalue error model of the graded Mesh_2 sections: the relative error of a mode of
-// wavenumber k is about kMeridianErrorCoefficient (k h_s)^4 at free-surface edge length h_s
-// (measured on the upright cylinder, benchmarks/axisymmetric.cpp sizing table).
-constexpr double kMeridianErrorCoefficient = 1e-3;
-// Bulk size: this fraction of the tank size, and a quarter of the liquid depth at most.
+// Eigenvalue error model of the graded Mesh_2 sections: the relative error of a mode of
+// wavenumber k is about kMeridianErrorCoefficient[p] (k h_s)^(2p) at free-surface edge length h_s
+// for order p. Measured on the upright cylinder R = 1, depth 1, 40 modes
+// (`build/bin/meridian_convergence orders`): 1e-3 for P2 (errors 0.9 of the request), 1e-5 for P3
+// and 4e-8 for P4; the P3 and P4 values here are 1.5 times those, so the errors come out at about
+// a third of the request.
+constexpr double kMeridianErrorCoefficient[5] = {0, 0, 1e-3, 1.5e-5, 6e-8};
+// Bulk size: this fraction of the tank size times p / 2, and a quarter of the liquid depth at most.
 constexpr double kMeridianBulkFraction = 0.02;
 // Wall turning across one wall edge at mesh.accuracy kReferenceAccuracy [rad]. Sizes and turning
-// scale like accuracy^(1/4): P2 isoparametric errors go like h^4 and (h / radius of curvature)^4.
+// scale like accuracy^(1/(2p)): order-p isoparametric errors go like h^(2p) and (h / radius of
+// curvature)^(2p).
 constexpr double kReferenceAccuracy = 1e-4;
 constexpr double kWallTurning = 0.15;
+// Corner grading zone: this fraction of the tank size, and half the liquid depth at most.
+constexpr double kCornerZoneFraction = 0.1;
 // A filled cavity (no eigenvalue to aim at) is meshed as for this fraction of mesh.accuracy: its
 // I_l then comes out within about 1e-3 mesh.accuracy on (a, a, c) ellipsoids of c/a = 0.3 to 2.5
 // (benchmarks/axisymmetric.cpp ellipsoid table), in well under a second.
@@ -52,21 +59,26 @@ std::string vector_text(const Eigen::Vector3d& v) {
   return s.str();
 }
 
-// Graded sizing of the meridian mesh: surface size for the relative eigenvalue error
-// mesh.accuracy on the first kAccuracyModes 3-D modes, as on the 3-D path (fem/mesh_sizing.hpp)
-// with the meridian error model; mesh.size / mesh.surface_size of the tank file, when given, are
-// upper bounds (a size written for a 3-D mesh never makes the meridian one less accurate). The
-// wall edges turn by at most kWallTurning at the reference accuracy; a filled cavity has a
-// uniform bulk size following mesh.accuracy.
-MeridianMeshOptions meridian_options(const TankAnalysis& a) {
+// Graded sizing of the order-p meridian mesh: surface size for the relative eigenvalue error
+// mesh.accuracy on every requested 3-D mode (at least kAccuracyModes; the 3-D path aims at the
+// first kAccuracyModes only, the 2-D problem affords them all), as on the 3-D path (fem/mesh_sizing.hpp)
+// with the meridian error model of order p and its depth growth 1/(2p); mesh.size /
+// mesh.surface_size of the tank file, when given, are upper bounds (a size written for a 3-D mesh
+// never makes the meridian one less accurate). The wall edges turn by at most kWallTurning at the
+// reference accuracy; singular corners are graded for order p + 1 (the error estimate's raised
+// solve keeps its rate); a filled cavity has a uniform bulk size following mesh.accuracy.
+MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   const MeshOptions& options = a.problem.mesh;
   const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
-  const double scale = std::pow(options.accuracy / kReferenceAccuracy, 0.25);
+  const double scale = std::pow(options.accuracy / kReferenceAccuracy, 0.5 / order);
   MeridianMeshOptions m;
-  double bulk = std::min(kMeridianBulkFraction * a.geometry->size_scale(), 0.25 * depth);
+  m.order = order;
+  m.corner_order = order + 1;
+  m.corner_zone = std::min(kCornerZoneFraction * a.geometry->size_scale(), 0.5 * depth);
+  double bulk = std::min(kMeridianBulkFraction * 0.5 * order * a.geometry->size_scale(), 0.25 * depth);
   m.wall_turning = kWallTurning * scale;
   if (!a.has_free_surface) {
-    const double filled = std::pow(kFilledAccuracyFraction, 0.25);
+    const double filled = std::pow(kFilledAccuracyFraction, 0.5 / order);
     bulk *= scale * filled;
     m.wall_turning *= filled;
   }
@@ -77,19 +89,43 @@ MeridianMeshOptions meridian_options(const TankAnalysis& a) {
   }
   const SectionProperties section = free_surface_section(*a.geometry, a.plane);
   const double perimeter = 2.0 * std::sqrt(std::numbers::pi * section.area);
-  m.grading = depth_grading(kAccuracyModes, section.area, perimeter, bulk, 0.0);
-  const double kh = std::pow(options.accuracy / (2.0 * kMeridianErrorCoefficient), 0.25);
+  m.grading = depth_grading(std::max(kAccuracyModes, a.problem.modes), section.area, perimeter, bulk, 0.0);
+  m.growth = 0.5 / order;
+  const double kh = std::pow(options.accuracy / (2.0 * kMeridianErrorCoefficient[order]), 0.5 / order);
   m.grading.surface_size = std::min(bulk, kh / m.grading.k_max);
   if (options.surface_size > 0) m.grading.surface_size = std::min(m.grading.surface_size, options.surface_size);
   return m;
 }
 
-// The same mesh family with every length (and the wall turning) times `factor`.
-MeridianMeshOptions scaled(MeridianMeshOptions m, double factor) {
-  m.grading.surface_size *= factor;
-  m.grading.bulk_size *= factor;
-  m.wall_turning *= factor;
-  return m;
+// Every mode says whether its error estimate can be trusted; an untrusted one carries the reason
+// instead of a number (docs/axisymmetric.md).
+void add_estimate_trust(nlohmann::json& results, const TankAnalysis& a) {
+  if (!results.contains("modes") || !a.meridian->expansion.meridian_index.size()) return;
+  const MeridianAnalysis& m = *a.meridian;
+  for (auto& mode : results["modes"]) {
+    const Eigen::Index n = mode["index"].get<Eigen::Index>() - 1;
+    if (n < 0 || n >= m.expansion.meridian_index.size()) continue;
+    const std::size_t k = std::size_t(m.expansion.meridian_index[n]);
+    if (k >= m.estimate.trusted.size()) continue;
+    mode["error_estimate_trusted"] = bool(m.estimate.trusted[k]);
+    if (!m.estimate.trusted[k]) {
+      mode.erase("relative_error_estimate");
+      mode["error_estimate_reason"] = m.estimate.reason[k];
+    }
+  }
+}
+
+// The singular corners of the section and how they were graded.
+nlohmann::json corners_json(const MeridianMesh& mesh, int graded_order) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const MeridianCorner& c : mesh.corners)
+    out.push_back({{"kind", c.kind},
+                   {"r", c.point.x()},
+                   {"z", c.point.y()},
+                   {"interior_angle_deg", c.angle * 180.0 / std::numbers::pi},
+                   {"singular_exponent", c.exponent},
+                   {"graded_for_order", c.exponent < graded_order ? graded_order : 0}});
+  return out;
 }
 
 // The `mesh` block on the meridian path describes the revolved picture mesh of mesh.vtu and
@@ -129,11 +165,25 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
   return {};
 }
 
+namespace {
+
+// The 3-D path has P1 and P2 only: auto means P2 there, and a higher explicit order is refused.
+bool three_d(TankAnalysis& a) {
+  if (a.problem.mesh.order == 0) a.problem.mesh.order = 2;
+  if (a.problem.mesh.order > 2)
+    throw InputError(a.problem.source_file + ": mesh.order: " + std::to_string(a.problem.mesh.order) +
+                     " runs on the meridian path only, and this tank takes the 3-D path (" + a.method_reason +
+                     ") (expected auto, 1 or 2)");
+  return false;
+}
+
+}  // namespace
+
 bool use_axisymmetric_method(TankAnalysis& a) {
   a.method = "3d";
   if (a.problem.method == AnalysisMethod::three_d) {
     a.method_reason = "analysis.method 3d asked for";
-    return false;
+    return three_d(a);
   }
   const std::string reason = a.problem.internals.empty()
                            ? axisymmetric_refusal(*a.geometry, a.plane, a.problem.source_file)
@@ -143,7 +193,7 @@ bool use_axisymmetric_method(TankAnalysis& a) {
       throw InputError(a.problem.source_file + ": analysis.method: axisymmetric does not apply: " + reason +
                        " (expected auto or 3d for this tank)");
     a.method_reason = "auto: " + reason;
-    return false;
+    return three_d(a);
   }
   a.method = "axisymmetric";
   a.method_reason = a.problem.method == AnalysisMethod::axisymmetric
@@ -171,24 +221,29 @@ double estimated_meridian_triangles(const TankAnalysis& a, const MeridianFrame& 
   for (int k = 0; k < kEstimateSlices; ++k) {
     const double z = bottom + (k + 0.5) * dz;
     const double width = meridian_wall_radius(*a.geometry, frame, z, a.problem.source_file);
-    const double h = a.has_free_surface ? graded_size(options.grading, std::max(0.0, surface - z))
+    const double h = a.has_free_surface ? meridian_graded_size(options, std::max(0.0, surface - z))
                                         : options.grading.bulk_size;
     triangles += width * dz / (std::sqrt(3.0) / 4.0 * h * h);
   }
   return kMesh2TriangleDensity * triangles;
 }
 
-// Peak resident memory of a meridian analysis of that many fine triangles, its two coarser
-// estimate meshes and the picture mesh included: 48 MB at 12,371 triangles, 177 MB at 50,205 and
-// 608 MB at 200,554 (cylinder.yaml, --size 0.02 / 0.01 / 0.005), about 3 kB per triangle.
-double predicted_meridian_peak_bytes(double triangles) { return 30e6 + 3.2e3 * triangles; }
+// Peak resident memory of a meridian analysis of that many triangles of order p, the order-raised
+// estimate solve and the picture mesh included. Measured for P2 with the former two coarser
+// estimate meshes (48 MB at 12,371 triangles, 177 MB at 50,205 and 608 MB at 200,554:
+// cylinder.yaml, --size 0.02 / 0.01 / 0.005, about 3.2 kB per triangle for 1.31 times the P2
+// nodes), scaled by the nodes of the solve and its raised partner, p^2 + (p + 1)^2 per triangle.
+double predicted_meridian_peak_bytes(double triangles, int order) {
+  const double nodes = double(order * order + (order + 1) * (order + 1)) / (1.3125 * 4.0);
+  return 30e6 + 3.2e3 * nodes * triangles;
+}
 
 // InputError before meshing when the meridian mesh would not fit in memory (the 3-D guard of
 // io/pipeline.cpp, for the section).
 void check_meridian_memory(const TankAnalysis& a, const MeridianFrame& frame, const MeridianMeshOptions& options) {
   const double limit = double(a.memory_limit > 0 ? a.memory_limit : available_memory_bytes());
   const double triangles = estimated_meridian_triangles(a, frame, options);
-  const double peak = predicted_meridian_peak_bytes(triangles);
+  const double peak = predicted_meridian_peak_bytes(triangles, options.order);
   if (peak <= limit) return;
   const MeshOptions& mesh = a.problem.mesh;
   const std::string field = mesh.size > 0           ? "mesh.size: " + format_number(mesh.size)
@@ -202,20 +257,39 @@ void check_meridian_memory(const TankAnalysis& a, const MeridianFrame& frame, co
                    " (expected a coarser mesh setting)");
 }
 
+// The order of the meridian mesh: mesh.order when given (1 means the meridian's lowest, 2), else
+// the one of 2, 3, 4 whose sizing needs the fewest unknowns for the solve and its order-raised
+// estimate, p^2 + (p + 1)^2 per triangle (a filled cavity, which has no eigenvalue to aim at,
+// keeps P2).
+int meridian_order(const TankAnalysis& a, const MeridianFrame& frame) {
+  const MeshOptions& options = a.problem.mesh;
+  if (options.order != 0) return std::max(2, options.order);
+  if (!a.has_free_surface) return 2;
+  int best = 2;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int p = 2; p <= 4; ++p) {
+    const double cost = (p * p + (p + 1) * (p + 1)) * estimated_meridian_triangles(a, frame, meridian_options(a, p));
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = p;
+    }
+  }
+  return best;
+}
+
 void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
   report(progress, "meshing: meridian section (Mesh_2)", 0.0);
   a.has_free_surface = a.plane.offset < a.geometry->support_max(a.plane.up);
   auto m = std::make_shared<MeridianAnalysis>();
   const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
-  const MeridianMeshOptions options = meridian_options(a);
+  const MeridianMeshOptions options = meridian_options(a, meridian_order(a, frame));
   check_meridian_memory(a, frame, options);
   const std::string& file = a.problem.source_file;
   m->mesh = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, options, file);
-  if (a.has_free_surface) {
-    m->coarse = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 2.0), file);
-    m->coarsest = mesh_meridian(*a.geometry, frame, a.plane, true, scaled(options, 4.0), file);
-  }
+  m->graded_order = options.corner_order;
+  m->order_auto = a.problem.mesh.order == 0;
+  a.problem.mesh.order = m->mesh.order;
   MeshingSummary& s = a.mesh_summary;
   s.surface_size = m->mesh.surface_size;
   s.bulk_size = m->mesh.bulk_size;
@@ -251,37 +325,6 @@ void run_meridian_fe_stage(TankAnalysis& a, const ProgressFunction& progress) {
 
 namespace {
 
-bool has_family(const MeridianModes& modes, int m, int radial) {
-  for (Eigen::Index k = 0; k < modes.m.size(); ++k)
-    if (modes.m[k] == m && modes.radial_index[k] == radial) return true;
-  return false;
-}
-
-bool covers(const MeridianModes& coarse, const MeridianModes& fine) {
-  for (Eigen::Index k = 0; k < fine.m.size(); ++k)
-    if (!has_family(coarse, fine.m[k], fine.radial_index[k])) return false;
-  return true;
-}
-
-// Modes of a coarser mesh with a partner for every (m, radial index) family of `fine`. The coarse
-// mesh orders its modes differently near the end of the list (its high modes are the least
-// accurate), so the count grows until every family is there or the mesh holds no more.
-MeridianModes covering_modes(const MeridianMesh& coarse, const MeridianModeOptions& fine_options,
-                             const MeridianModes& fine) {
-  MeridianModeOptions options = fine_options;
-  options.count = fine_options.count + 6;
-  MeridianModes modes = solve_meridian_modes(coarse, options);
-  while (!covers(modes, fine) && options.count < 4 * fine_options.count + 6) {
-    options.count *= 2;
-    try {
-      modes = solve_meridian_modes(coarse, options);
-    } catch (const NumericalError&) {
-      break;  // the coarse mesh holds fewer modes: check_estimates_cover names the limit
-    }
-  }
-  return modes;
-}
-
 // Every mode carries an error estimate: a family the coarser meshes cannot resolve at all means
 // more modes than this mesh can vouch for.
 void check_estimates_cover(const TankProblem& problem, const MeridianModes& fine, const Eigen::VectorXd& estimate) {
@@ -303,16 +346,18 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   options.count = a.problem.modes;
   report(progress, "meridian eigen-solves by azimuthal number", 0.0);
   m.modes = solve_meridian_modes(m.mesh, options);
-  report(progress, "meridian eigen-solves on the coarser meshes (error estimate)", 0.5);
-  m.coarse_modes = covering_modes(m.coarse, options, m.modes);
-  m.coarsest_modes = covering_modes(m.coarsest, options, m.modes);
-  const Eigen::VectorXd estimate = meridian_error_estimate(m.modes, m.coarse_modes, &m.coarsest_modes);
+  report(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
+  m.estimate = estimate_meridian_errors(*a.geometry, m.mesh, m.modes, m.graded_order);
+  const Eigen::VectorXd& estimate = m.estimate.relative_error;
   check_estimates_cover(a.problem, m.modes, estimate);
   const double rho = a.problem.density, g = a.problem.gravity.norm();
   m.expansion = expand_meridian_modes(m.modes, m.mesh, rho, g);
   const MeridianModeExpansion& e = m.expansion;
   const Eigen::Index N = e.modes.lambda.size();
   a.lambda_error_estimate = estimate(e.meridian_index);
+  for (Eigen::Index n = 0; n < N; ++n)
+    if (!m.estimate.trusted[std::size_t(e.meridian_index[n])])
+      a.lambda_error_estimate[n] = std::numeric_limits<double>::quiet_NaN();
   a.modes = e.modes;
   a.quantities = e.quantities;
   if (a.picture_mesh) {
@@ -365,9 +410,11 @@ void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
   results["input"]["mesh"]["surface_size"] = m.mesh.surface_size;
   if (results.contains("mesh") && a.picture_mesh) describe_picture_mesh(results["mesh"], a);
   results["meridian"] = {{"role", "computation"},
-                         {"description", "the meridian section every number is computed on: P2 triangles, "
-                                         "isoparametric on the wall, one node per dof of each azimuthal number"},
-                         {"order", 2},
+                         {"description", "the meridian section every number is computed on: Lagrange triangles of "
+                                         "`order`, isoparametric on the wall, graded towards its singular corners, "
+                                         "one node per dof of each azimuthal number"},
+                         {"order", m.mesh.order},
+                         {"order_chosen", m.order_auto ? "auto" : "mesh.order"},
                          {"curved", true},
                          {"dofs", m.mesh.nodes.rows()},
                          {"free_surface_dofs", m.mesh.surface_nodes.size()},
@@ -377,8 +424,12 @@ void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
                          {"surface_size", m.mesh.surface_size},
                          {"bulk_size", m.mesh.bulk_size},
                          {"min_angle_deg", m.mesh.min_angle_deg},
-                         {"error_estimate_triangles", {m.coarse.triangles.rows(), m.coarsest.triangles.rows()}},
+                         {"error_estimate", {{"method", MeridianErrorEstimate::method},
+                                             {"order", m.estimate.raised.order},
+                                             {"dofs", m.estimate.raised.nodes.rows()}}},
+                         {"corners", corners_json(m.mesh, m.graded_order)},
                          {"picture_sectors", m.sectors}};
+  add_estimate_trust(results, a);
   if (!results.contains("liquid")) return;
   const Eigen::Vector4d mom = meridian_moments(m.mesh);
   const double pi = std::numbers::pi, rho = a.problem.density;

@@ -11,16 +11,19 @@
 #include "fem/meridian_revolve.hpp"
 #include "io/pipeline.hpp"
 #include "modal/axisymmetric_modes.hpp"
+#include "modal/meridian_estimate.hpp"
 
 namespace sloshfem {
 
 struct MeridianAnalysis {
   MeridianMesh mesh;               // the computational meridian mesh
-  MeridianMesh coarse, coarsest;   // sizes x 2 and x 4, for the Richardson error estimate
+  int graded_order = 0;            // the order its corners are graded for
+  bool order_auto = false;         // its order was chosen for mesh.accuracy (mesh.order auto)
   MeridianMesh display;            // the picture mesh, revolved into TankAnalysis::mesh
   RevolvedMesh revolved;
   int sectors = 0;                 // angles of the revolved mesh
-  MeridianModes modes, coarse_modes, coarsest_modes;
+  MeridianModes modes;
+  MeridianErrorEstimate estimate;  // the order-raised solve behind the error estimates
   MeridianModeExpansion expansion;
   MeridianStokesZhukovsky stokes_zhukovsky;
 };

@@ -60,6 +60,7 @@ const std::array<ShapeSpec, 9> kShapes = {{
 MeshOptions automatic_mesh_options() {
   MeshOptions m;
   m.size = 0.0;
+  m.order = 0;  // auto: P2 on the 3-D path, chosen for mesh.accuracy on the meridian path
   m.graded = true;
   m.surface_size = 0.0;
   return m;
@@ -345,9 +346,9 @@ class TankParser : private yaml::Reader {
     check_map(node, "mesh", {"accuracy", "size", "surface_size", "order", "curved"}, expected);
     MeshOptions m = automatic_mesh_options();
     if (const YAML::Node accuracy = node["accuracy"]) {
-      const std::string what = "a relative eigenvalue error in [1e-8, 0.1]";
+      const std::string what = "a relative eigenvalue error in [1e-12, 0.1]";
       m.accuracy = positive(accuracy, "mesh.accuracy", what);
-      if (m.accuracy < 1e-8 || m.accuracy > 0.1)
+      if (m.accuracy < 1e-12 || m.accuracy > 0.1)
         fail("mesh.accuracy", describe(accuracy) + " is out of range", what);
     }
     if (const YAML::Node size = node["size"]) {
@@ -362,10 +363,12 @@ class TankParser : private yaml::Reader {
         fail("mesh.surface_size", describe(surface) + " is larger than mesh.size " + describe(node["size"]), what);
     }
     if (const YAML::Node order = node["order"]) {
-      const long long o = integer(order, "mesh.order", "1 (linear) or 2 (quadratic)");
-      if (o != 1 && o != 2)
-        fail("mesh.order", describe(order) + " is not 1 or 2", "1 (linear) or 2 (quadratic)");
-      m.order = static_cast<int>(o);
+      const char* what = "auto, 1 or 2 (3-D path), or 2, 3, 4 (meridian path)";
+      if (!(is_plain(order) && order.Scalar() == "auto")) {
+        const long long o = integer(order, "mesh.order", what);
+        if (o < 1 || o > 4) fail("mesh.order", describe(order) + " is not 1, 2, 3 or 4", what);
+        m.order = static_cast<int>(o);
+      }
     }
     if (const YAML::Node curved = node["curved"]) m.curved = boolean(curved, "mesh.curved");
     return m;

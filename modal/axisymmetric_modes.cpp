@@ -1,8 +1,6 @@
 #include "modal/axisymmetric_modes.hpp"
 
-#include <Eigen/SparseCholesky>
-#include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/SymGEigsShiftSolver.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "fem/cholmod_factor.hpp"
 #include "fem/errors.hpp"
 #include "fem/meridian_fe.hpp"
 
@@ -18,39 +17,19 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// P (n x #N) selecting the rows `keep`.
-SparseMatrix selection(const Eigen::VectorXi& keep, Eigen::Index n_all) {
+// The rows and columns of A (#N x #N) of the nodes with index[node] >= 0, renumbered by index.
+SparseMatrix restricted(const SparseMatrix& A, const std::vector<int>& index, Eigen::Index n) {
   std::vector<Eigen::Triplet<double>> t;
-  for (Eigen::Index k = 0; k < keep.size(); ++k) t.emplace_back(int(k), keep[k], 1.0);
-  SparseMatrix P(keep.size(), n_all);
-  P.setFromTriplets(t.begin(), t.end());
-  return P;
-}
-
-// Spectra operator y = (S_m - sigma M_G)^{-1} x on Gamma0: one solve of the shifted meridian
-// system with the load on the surface unknowns, then its trace (as in modal/sloshing_modes.cpp).
-class MeridianShiftInvert {
- public:
-  using Scalar = double;
-  MeridianShiftInvert(const Eigen::SimplicialLDLT<SparseMatrix>& K, const Eigen::VectorXi& surface, Eigen::Index n)
-      : K_(K), surface_(surface), n_(n) {}
-  Eigen::Index rows() const { return surface_.size(); }
-  Eigen::Index cols() const { return surface_.size(); }
-  void set_shift(double) {}
-  void perform_op(const double* x_in, double* y_out) const {
-    Eigen::VectorXd load = Eigen::VectorXd::Zero(n_);
-    for (Eigen::Index k = 0; k < surface_.size(); ++k) load[surface_[k]] = x_in[k];
-    const Eigen::VectorXd y = K_.solve(load);
-    for (Eigen::Index k = 0; k < surface_.size(); ++k) y_out[k] = y[surface_[k]];
-    ++applications;
+  t.reserve(std::size_t(A.nonZeros()));
+  for (int c = 0; c < A.outerSize(); ++c) {
+    if (index[c] < 0) continue;
+    for (SparseMatrix::InnerIterator it(A, c); it; ++it)
+      if (index[it.row()] >= 0) t.emplace_back(index[it.row()], index[c], it.value());
   }
-  mutable int applications = 0;
-
- private:
-  const Eigen::SimplicialLDLT<SparseMatrix>& K_;
-  const Eigen::VectorXi& surface_;
-  Eigen::Index n_;
-};
+  SparseMatrix R(n, n);
+  R.setFromTriplets(t.begin(), t.end());
+  return R;
+}
 
 struct AzimuthalSolve {
   Eigen::VectorXd lambda;
@@ -59,64 +38,82 @@ struct AzimuthalSolve {
   int applications = 0;
 };
 
-// Lowest `wanted` nonconstant modes of azimuthal number m.
-AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const SparseMatrix& B_all, int m, int wanted,
-                               const MeridianModeOptions& options) {
+// The unknowns of m = 0 (every node) or of m >= 1 (off the axis), interior ones first and the
+// free-surface ones last, with the restricted parts of a_m and the surface mass: the same for
+// every m of the class, so built once.
+struct AzimuthalSystem {
+  std::vector<int> order;  // node of each unknown
+  Eigen::Index surface = 0;
+  SparseMatrix gradient, azimuthal, mass;
+};
+
+AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffnessParts& parts, const SparseMatrix& B_all,
+                                 int m) {
   const Eigen::VectorXi free = meridian_free_nodes(mesh, m);
-  const SparseMatrix P = selection(free, mesh.nodes.rows());
-  const SparseMatrix A = P * meridian_stiffness(mesh, m) * P.transpose();
-  const SparseMatrix B = P * B_all * P.transpose();
   std::vector<char> is_surface(mesh.nodes.rows(), 0);
   for (Eigen::Index k = 0; k < mesh.surface_nodes.size(); ++k) is_surface[mesh.surface_nodes[k]] = 1;
-  std::vector<int> surface_list;
-  for (Eigen::Index k = 0; k < free.size(); ++k)
-    if (is_surface[free[k]]) surface_list.push_back(int(k));
-  const Eigen::VectorXi surface = Eigen::Map<Eigen::VectorXi>(surface_list.data(), Eigen::Index(surface_list.size()));
-  const Eigen::Index nG = surface.size();
-  const SparseMatrix PG = selection(surface, free.size());
-  const SparseMatrix M_G = PG * B * PG.transpose();
+  AzimuthalSystem s;
+  for (int pass = 0; pass < 2; ++pass)
+    for (Eigen::Index k = 0; k < free.size(); ++k)
+      if (is_surface[free[k]] == pass) s.order.push_back(free[k]);
+  s.surface = Eigen::Index(std::count_if(s.order.begin(), s.order.end(), [&](int v) { return is_surface[v]; }));
+  std::vector<int> index(mesh.nodes.rows(), -1);
+  for (std::size_t k = 0; k < s.order.size(); ++k) index[s.order[k]] = int(k);
+  const Eigen::Index n = Eigen::Index(s.order.size());
+  s.gradient = restricted(parts.gradient, index, n);
+  s.azimuthal = restricted(parts.azimuthal, index, n);
+  s.mass = restricted(B_all, index, n);
+  return s;
+}
 
+// Lowest `wanted` nonconstant modes of azimuthal number m. The shifted operator A - sigma B
+// (sigma < 0, so it is positive definite for m = 0 too) is factorised by CHOLMOD with the
+// free-surface unknowns last; the trailing block of the factor is the Cholesky factor of the
+// Schur complement S - sigma M_G on Gamma0, and the dense surface problem
+// (S - sigma M_G) zeta = (lambda - sigma) M_G zeta gives every mode of the section at once (a
+// few hundred surface unknowns: cheaper and more robust than Lanczos restarts). The potentials
+// follow from one solve with all the surface loads.
+AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& system, int m, int wanted,
+                               bool potentials) {
+  const std::vector<int>& order = system.order;
+  const Eigen::Index n = Eigen::Index(order.size()), nG = system.surface;
+  const int constant = m == 0 ? 1 : 0;
+  if (nG < 3 + constant) throw NumericalError("meridian modes: too few free-surface nodes for m = " + std::to_string(m));
   const double radius = mesh.nodes(mesh.surface_nodes[mesh.surface_nodes.size() - 1], 0);
   const double sigma = -1.0 / radius;
-  Eigen::SimplicialLDLT<SparseMatrix> K(A - sigma * B);
-  if (K.info() != Eigen::Success)
-    throw NumericalError("meridian modes: factorisation of the shifted system failed for m = " + std::to_string(m));
-  const int constant = m == 0 ? 1 : 0;
-  const Eigen::Index nev = std::min<Eigen::Index>(wanted + constant, nG - 2);
-  if (nev < 1 + constant) throw NumericalError("meridian modes: too few free-surface nodes for m = " + std::to_string(m));
-  const Eigen::Index ncv = std::min<Eigen::Index>(nG, std::max<Eigen::Index>(2 * nev + 1, nev + 20));
-  MeridianShiftInvert op(K, surface, free.size());
-  Spectra::SparseSymMatProd<double> mass(M_G);
-  Spectra::SymGEigsShiftSolver<MeridianShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
-      solver(op, mass, nev, ncv, sigma);
-  solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,
-                 Spectra::SortRule::SmallestAlge);
-  if (solver.info() != Spectra::CompInfo::Successful) {
-    std::ostringstream message;
-    message << "meridian modes: shift-invert Lanczos did not converge for m = " << m << " (" << nev << " modes)";
-    throw NumericalError(message.str());
-  }
-  const Eigen::VectorXd values = solver.eigenvalues();
-  const Eigen::MatrixXd Z = solver.eigenvectors();
-  if (m == 0 && !(std::abs(values[0]) <= 1e-8 * std::abs(values[nev - 1])))
+  const SparseMatrix& B = system.mass;
+  const SparseMatrix A = m == 0 ? system.gradient : SparseMatrix(system.gradient + double(m) * m * system.azimuthal);
+  const CholmodFactor factor(SparseMatrix(A - sigma * B), int(nG));
+  const Eigen::MatrixXd L = factor.trailing_factor();
+  const Eigen::MatrixXd S = L * L.transpose();
+  const Eigen::MatrixXd M_G = Eigen::MatrixXd(B.bottomRightCorner(nG, nG));
+  // M_G = C C^T; the symmetric problem C^-1 S C^-T y = mu y, zeta = C^-T y (M_G-orthonormal).
+  const Eigen::LLT<Eigen::MatrixXd> mass(M_G);
+  if (mass.info() != Eigen::Success)
+    throw NumericalError("meridian modes: the free-surface mass is not positive definite for m = " + std::to_string(m));
+  const Eigen::MatrixXd C_inv = mass.matrixL().solve(Eigen::MatrixXd::Identity(nG, nG));
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense(C_inv * S * C_inv.transpose(),
+                                                             potentials ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+  if (dense.info() != Eigen::Success)
+    throw NumericalError("meridian modes: the surface eigenproblem failed for m = " + std::to_string(m));
+  const Eigen::VectorXd values = dense.eigenvalues().array() + sigma;
+  if (m == 0 && !(std::abs(values[0]) <= 1e-8 * std::abs(values[std::min<Eigen::Index>(wanted, nG - 1)])))
     throw NumericalError("meridian modes: the m = 0 problem has no zero eigenvalue (lowest " +
                          std::to_string(values[0]) + "): the stiffness kernel is not the constants");
   AzimuthalSolve out;
-  out.applications = op.applications;
-  const Eigen::Index k = nev - constant;
+  const Eigen::Index k = std::min<Eigen::Index>(wanted, nG - constant);
   out.lambda = values.segment(constant, k);
+  out.applications = 1;
+  if (!potentials) return out;
+  // (A - sigma B) u = (lambda - sigma) B u, and B u only sees the trace zeta.
+  Eigen::MatrixXd load = Eigen::MatrixXd::Zero(n, k);
+  load.bottomRows(nG) = M_G * (mass.matrixL().transpose().solve(dense.eigenvectors().middleCols(constant, k)));
+  const Eigen::MatrixXd U = factor.solve(load) * (out.lambda.array() - sigma).matrix().asDiagonal();
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), k);
   for (Eigen::Index j = 0; j < k; ++j) {
-    const Eigen::VectorXd zeta = Z.col(j + constant);
-    Eigen::VectorXd load = Eigen::VectorXd::Zero(free.size());
-    const Eigen::VectorXd mz = M_G * zeta;
-    for (Eigen::Index s = 0; s < nG; ++s) load[surface[s]] = mz[s];
-    // (A - sigma B) u = (lambda - sigma) B u, and B u only sees the trace zeta.
-    const Eigen::VectorXd u = (out.lambda[j] - sigma) * K.solve(load);
-    const Eigen::VectorXd Bu = B * u;
+    const Eigen::VectorXd u = U.col(j), Bu = B * u;
     out.residual = std::max(out.residual, (A * u - out.lambda[j] * Bu).norm() / (out.lambda[j] * Bu.norm()));
-    out.u(free, j) = u;
+    for (Eigen::Index i = 0; i < n; ++i) out.u(order[std::size_t(i)], j) = u[i];
   }
   return out;
 }
@@ -133,6 +130,8 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
   const SparseMatrix B = meridian_surface_mass(mesh);
+  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
+  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
   std::vector<Candidate> all;
   MeridianModes out;
   // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
@@ -148,7 +147,7 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   };
   for (int m = 0; m <= options.max_m; ++m) {
     const int wanted = m == 0 ? options.count : (options.count + 1) / 2;
-    const AzimuthalSolve s = solve_azimuthal(mesh, B, m, wanted, options);
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, true);
     out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
     out.operator_applications += s.applications;
     const double limit = threshold();
@@ -176,35 +175,34 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   return out;
 }
 
+MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like) {
+  if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
+    throw NumericalError("meridian modes: the section has no free surface");
+  const SparseMatrix B = meridian_surface_mass(mesh);
+  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
+  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  const int max_m = like.m.size() ? like.m.maxCoeff() : -1;
+  std::vector<int> wanted(std::size_t(max_m + 1), 0);
+  for (Eigen::Index k = 0; k < like.m.size(); ++k)
+    wanted[std::size_t(like.m[k])] = std::max(wanted[std::size_t(like.m[k])], like.radial_index[k] + 1);
+  MeridianModes out;
+  out.lambda = Eigen::VectorXd::Constant(like.m.size(), std::numeric_limits<double>::quiet_NaN());
+  out.m = like.m;
+  out.radial_index = like.radial_index;
+  for (int m = 0; m <= max_m; ++m) {
+    if (wanted[std::size_t(m)] == 0) continue;
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], false);
+    out.operator_applications += s.applications;
+    for (Eigen::Index k = 0; k < like.m.size(); ++k)
+      if (like.m[k] == m && like.radial_index[k] < s.lambda.size()) out.lambda[k] = s.lambda[like.radial_index[k]];
+  }
+  return out;
+}
+
 int three_d_mode_count(const MeridianModes& modes) {
   int n = 0;
   for (Eigen::Index k = 0; k < modes.m.size(); ++k) n += modes.m[k] == 0 ? 1 : 2;
   return n;
-}
-
-Eigen::VectorXd meridian_error_estimate(const MeridianModes& fine, const MeridianModes& coarse,
-                                        const MeridianModes* coarsest) {
-  auto find = [](const MeridianModes& modes, int m, int radial) -> double {
-    for (Eigen::Index k = 0; k < modes.m.size(); ++k)
-      if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  Eigen::VectorXd estimate(fine.lambda.size());
-  for (Eigen::Index k = 0; k < fine.lambda.size(); ++k) {
-    const double l1 = fine.lambda[k], l2 = find(coarse, fine.m[k], fine.radial_index[k]);
-    double p = 4.0;
-    if (coarsest) {
-      const double l4 = find(*coarsest, fine.m[k], fine.radial_index[k]);
-      const double ratio = std::abs(l4 - l2) / std::abs(l2 - l1);
-      // [3, 4], not [2, 4]: the coarsest mesh may not be asymptotic yet for a higher mode, and an
-      // order observed at 2 there made the estimate 3.2 times the true error (m = 4 on the bundled
-      // cylinder). With 3 as the floor the estimate stays within 15/7 above and 7/3 below the
-      // error for any true order between 2 and 4.
-      if (std::isfinite(ratio) && ratio > 0) p = std::clamp(std::log2(ratio), 3.0, 4.0);
-    }
-    estimate[k] = std::abs(l1 - l2) / ((std::pow(2.0, p) - 1.0) * l1);
-  }
-  return estimate;
 }
 
 MeridianModeExpansion expand_meridian_modes(const MeridianModes& modes, const MeridianMesh& mesh, double rho, double g) {

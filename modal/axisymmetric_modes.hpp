@@ -14,8 +14,6 @@ namespace sloshfem {
 // Options (defaults in brackets).
 struct MeridianModeOptions {
   int count = 10;            // 3-D modes wanted besides the constant, a cos/sin pair counting 2 [10]
-  double tolerance = 1e-12;  // Lanczos relative residual [1e-12]
-  int max_restarts = 1000;   // [1000]
   int max_m = 200;           // largest azimuthal number tried [200]
 };
 
@@ -26,22 +24,20 @@ struct MeridianModes {
   Eigen::VectorXi radial_index;  // K: 0 for the lowest mode of its m, 1 for the next, ...
   Eigen::MatrixXd u;             // #N x K meridian potentials, int_Gamma0 u^2 r dr = 1, 0 on the axis for m >= 1
   double max_relative_residual = 0.0;  // max |A u - lambda B u| / (lambda |B u|) over the modes
-  int operator_applications = 0;
+  int operator_applications = 0;     // factorisations, one per azimuthal number
 };
 
 // Lowest modes of every m needed for options.count 3-D modes (the last pair completed).
-// Throws NumericalError when a Lanczos solve fails or m = 0 has no exact constant mode.
+// Throws NumericalError when a surface eigenproblem fails or m = 0 has no exact constant mode.
 MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeOptions& options);
+
+// The eigenvalues of `mesh` for the (m, radial index) families of `like`, column for column (NaN
+// where the mesh holds fewer modes of that m); u is left empty. The partner solve of the error
+// estimate (modal/meridian_estimate.hpp).
+MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like);
 
 // Number of 3-D modes of the meridian modes: 1 per m = 0 mode, 2 per m >= 1 mode.
 int three_d_mode_count(const MeridianModes& modes);
-
-// Relative eigenvalue error estimate of each mode of `fine` by Richardson extrapolation against
-// the same (m, radial index) modes of `coarse` (size ratio 2) and, when given, `coarsest` (ratio 4)
-// for the observed order p = log2(|l_4h - l_2h| / |l_2h - l_h|), clamped to [3, 4] (4: P2
-// eigenvalues); est = |l_h - l_2h| / ((2^p - 1) l_h). A mode missing from `coarse` gets NaN.
-Eigen::VectorXd meridian_error_estimate(const MeridianModes& fine, const MeridianModes& coarse,
-                                        const MeridianModes* coarsest);
 
 // The 3-D modes of the meridian modes, in the order of SloshModes (a pair: cos then sin), with
 // their modal quantities in body axes: c_alpha = rho int_Gamma0 zeta alpha, alpha = x - x0

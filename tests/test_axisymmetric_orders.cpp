@@ -1,0 +1,185 @@
+// Higher-order meridian elements, corner grading and the order-raised error estimate (issue 26):
+// the Lagrange tables reproduce polynomials; P3 and P4 converge at their order on the cylinder;
+// the contact corner of a sphere filled above its equator and the shoulder of a cone are found
+// with their angles; on that sphere the estimates are within a factor 3 of the true errors and
+// the request is met (the Richardson estimate of three nested P2 meshes gave 0.29 to 0.70 of the
+// true error there, and 1.5e-5 for a request of 1e-6); orders on the command line and in tank
+// files.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <string>
+
+#include "fem/errors.hpp"
+#include "fem/reference_tables.hpp"
+#include "io/pipeline.hpp"
+#include "io/pipeline_axisymmetric.hpp"
+#include "io/tank_file.hpp"
+#include "modal/analytic_modes.hpp"
+#include "cli_harness.hpp"
+#include "temp_dir.hpp"
+
+namespace sloshfem {
+namespace {
+
+TankAnalysis modes_of(TankProblem p) {
+  TankAnalysis a;
+  p.method = AnalysisMethod::axisymmetric;
+  p.source_file = "test";
+  a.problem = p;
+  a.picture_mesh = false;
+  run_mesh_stage(a, {});
+  run_fe_stage(a, {});
+  run_modes_stage(a, {});
+  return a;
+}
+
+TankProblem sphere(double fill, int order, double accuracy, int modes) {
+  TankProblem p;
+  p.shape.kind = ShapeKind::sphere;
+  p.shape.radius = 1.0;
+  p.fill = {false, fill};
+  p.mesh = MeshOptions{0.0, order, true, true, 0.0, accuracy};
+  p.modes = modes;
+  return p;
+}
+
+double family(const MeridianModes& modes, int m, int radial) {
+  for (Eigen::Index k = 0; k < modes.m.size(); ++k)
+    if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
+  return std::nan("");
+}
+
+// Every basis of order 1..6 sums to one, interpolates u^a v^b of degree <= p exactly (values,
+// gradients and Hessians) at a point inside the triangle, and is nodal.
+TEST(MeridianOrders, LagrangeTablesReproducePolynomials) {
+  const Eigen::Vector2d x(0.23, 0.41);
+  for (int p = 1; p <= kMaxTriangleOrder; ++p) {
+    const Eigen::MatrixX2d nodes = lagrange_triangle_points(p);
+    ASSERT_EQ(nodes.rows(), triangle_node_count(p));
+    Eigen::VectorXd N;
+    Eigen::MatrixXd dN, d2N;
+    lagrange_triangle_basis(p, x, N, dN, &d2N);
+    EXPECT_NEAR(N.sum(), 1.0, 1e-12) << "p = " << p;
+    for (int a = 0; a <= p; ++a)
+      for (int b = 0; a + b <= p; ++b) {
+        Eigen::VectorXd f(nodes.rows());
+        for (Eigen::Index i = 0; i < nodes.rows(); ++i) f[i] = std::pow(nodes(i, 0), a) * std::pow(nodes(i, 1), b);
+        const double u = x.x(), v = x.y();
+        EXPECT_NEAR(N.dot(f), std::pow(u, a) * std::pow(v, b), 1e-11) << "p = " << p << ", u^" << a << " v^" << b;
+        EXPECT_NEAR(dN.col(0).dot(f), a ? a * std::pow(u, a - 1) * std::pow(v, b) : 0.0, 1e-9);
+        EXPECT_NEAR(d2N.col(1).dot(f), a && b ? a * b * std::pow(u, a - 1) * std::pow(v, b - 1) : 0.0, 1e-8);
+      }
+    Eigen::VectorXd Ni;
+    lagrange_triangle_basis(p, nodes.row(nodes.rows() - 1).transpose(), Ni, dN);
+    EXPECT_NEAR(Ni[nodes.rows() - 1], 1.0, 1e-12) << "p = " << p;
+    EXPECT_NEAR(Ni.cwiseAbs().sum(), 1.0, 1e-11) << "p = " << p;
+  }
+}
+
+// The upright cylinder R = 1, depth 1, on two uniform sections (edges h and h / 2 below the
+// default bulk size, so the explicit sizes set the mesh: 0.1 for P3, 0.16 for P4): the first
+// m = 0, 1, 2 eigenvalues converge like h^(2p) against k tanh(k h) (observed order at least
+// 2p - 1 between the two sections, which are not nested; measured 5.7 to 6.1 for P3, about 8 for
+// P4), wherever the coarser error is above 1e-10 (P4's m = 1 error is at round-off already).
+TEST(MeridianOrders, P3AndP4ConvergeAtTheirOrder) {
+  for (int order : {3, 4}) {
+    double error[2][3];
+    for (int level = 0; level < 2; ++level) {
+      TankProblem p;
+      p.shape.kind = ShapeKind::cylinder;
+      p.shape.radius = 1.0;
+      p.shape.length = 3.0;
+      p.fill = {false, 1.0};
+      const double h = (order == 3 ? 0.1 : 0.16) / (1 << level);
+      p.mesh = MeshOptions{h, order, true, true, h, 0.1};
+      p.modes = 6;
+      const TankAnalysis a = modes_of(p);
+      ASSERT_EQ(a.meridian->mesh.order, order);
+      for (int m = 0; m < 3; ++m)
+        error[level][m] = std::abs(family(a.meridian->modes, m, 0) / cylinder_lambda(m, 1, 1.0, 1.0) - 1.0);
+    }
+    for (int m = 0; m < 3; ++m) {
+      if (error[0][m] < 1e-10) continue;
+      const double observed = std::log2(error[0][m] / error[1][m]);
+      EXPECT_GT(observed, 2 * order - 1) << "P" << order << ", m = " << m << ": " << error[0][m] << " -> " << error[1][m];
+      EXPECT_LT(error[1][m], 1e-9) << "P" << order << ", m = " << m;
+    }
+  }
+}
+
+// The corners of the section: the contact of Gamma0 with a sphere filled to 1.75 R meets the wall
+// at 90 + asin(0.75) degrees; the shoulder of the bundled conical bulkhead (cone of slope 0.6 to
+// a vertical barrel) at 180 - atan2(1, 0.6) degrees; a half-full sphere and the cylinder have none.
+TEST(MeridianOrders, SingularCornersAreFoundWithTheirAngles) {
+  const TankAnalysis high = modes_of(sphere(1.75, 2, 1e-4, 6));
+  ASSERT_EQ(high.meridian->mesh.corners.size(), 1u);
+  const MeridianCorner& c = high.meridian->mesh.corners[0];
+  EXPECT_EQ(c.kind, "contact");
+  EXPECT_NEAR(c.angle, M_PI / 2 + std::asin(0.75), 1e-6);
+  EXPECT_NEAR(c.exponent, M_PI / c.angle, 1e-12);
+  EXPECT_TRUE(modes_of(sphere(1.0, 2, 1e-4, 6)).meridian->mesh.corners.empty());
+  TankProblem cone = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/conical_bulkhead.yaml");
+  cone.modes = 6;
+  const TankAnalysis shoulder = modes_of(cone);
+  bool found = false;
+  for (const MeridianCorner& k : shoulder.meridian->mesh.corners)
+    if (k.kind == "wall" && std::abs(k.point.y() - shoulder.meridian->mesh.nodes.col(1).minCoeff() - 0.6) < 1e-9) {
+      found = true;
+      EXPECT_NEAR(k.angle, M_PI - std::atan2(1.0, 0.6), 1e-5);
+    }
+  EXPECT_TRUE(found) << "the aft shoulder of data/tanks/conical_bulkhead.yaml";
+}
+
+// Sphere R = 1 filled to 1.75 R (contact corner of 138.6 degrees, potential like rho^1.30), 20
+// modes: at requests 1e-4, 1e-6 and 1e-8 every true error (against P4 at 1e-10) is within the
+// request and every estimate within a factor 3 of it. Before the change: true error 1.5e-5 at a
+// request of 1e-6, estimates 0.29 to 0.70 of the true errors.
+TEST(MeridianOrders, EffectivityOnASphereFilledAboveTheEquator) {
+  const TankAnalysis reference = modes_of(sphere(1.75, 4, 1e-10, 24));
+  for (double request : {1e-4, 1e-6, 1e-8}) {
+    const TankAnalysis a = modes_of(sphere(1.75, 0, request, 20));
+    const MeridianModes& mm = a.meridian->modes;
+    for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
+      const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
+      ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
+      const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
+      ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
+      EXPECT_LE(error, request) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
+      if (error > 1e-11) {
+        EXPECT_GT(estimate, error / 3) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
+        EXPECT_LT(estimate, 3 * error) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
+      }
+    }
+  }
+}
+
+// mesh.order: auto, 2, 3 and 4 run on the meridian path (auto resolved in results.json); order 3
+// on a tank that takes the 3-D path is refused with exit code 2 naming the field.
+TEST(MeridianOrders, OrdersFromTheTankFileAndTheCommandLine) {
+  const test_support::TempDir tmp("sloshfem_orders");
+  const std::string cylinder = "tank: {shape: cylinder, radius: 1.0, length: 2.0}\nfill: {height: 1.0}\n"
+                               "liquid: {density: 1000.0}\ngravity: [0, 0, -9.81]\n";
+  for (const std::string order : {"auto", "2", "3", "4"}) {
+    const std::string tank = tmp.write("c" + order + ".yaml", cylinder + "mesh: {order: " + order + "}\n");
+    ASSERT_EQ(test_support::run_sloshfem({"modes", tank, "--quiet", "--out", tmp.file("o" + order)}, tmp).code, 0)
+        << order;
+    const nlohmann::json r = nlohmann::json::parse(test_support::slurp(tmp.file("o" + order) + "/results.json"));
+    EXPECT_EQ(r.at("meridian").at("order_chosen"), order == "auto" ? "auto" : "mesh.order");
+    if (order != "auto") {
+      EXPECT_EQ(r.at("meridian").at("order"), std::stoi(order));
+    }
+    EXPECT_EQ(r.at("meridian").at("error_estimate").at("order"), r.at("meridian").at("order").get<int>() + 1);
+    for (const auto& mode : r.at("modes")) EXPECT_TRUE(mode.at("error_estimate_trusted").get<bool>());
+  }
+  const std::string box = tmp.write("box.yaml", "tank: {shape: box, size: [1, 1, 1]}\nfill: {height: 0.5}\n"
+                                                "liquid: {density: 1000.0}\nmesh: {order: 3}\n");
+  const test_support::CliOutcome refused = test_support::run_sloshfem({"mesh", box, "--quiet", "--out", tmp.file("b")}, tmp);
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("mesh.order: 3 runs on the meridian path only"), std::string::npos) << refused.err;
+}
+
+}  // namespace
+}  // namespace sloshfem
