@@ -133,14 +133,15 @@ TEST(MeridianOrders, SingularCornersAreFoundWithTheirAngles) {
   EXPECT_TRUE(found) << "the aft shoulder of data/tanks/conical_bulkhead.yaml";
 }
 
-// Sphere R = 1 filled to 1.75 R (contact corner of 138.6 degrees, potential like rho^1.30), 20
-// modes: at requests 1e-4, 1e-6 and 1e-8 every true error (against P4 at 1e-10) is within the
-// request and every estimate within a factor 3 of it. Before the change: true error 1.5e-5 at a
-// request of 1e-6, estimates 0.29 to 0.70 of the true errors.
+// Sphere R = 1 filled to 1.75 R (contact corner of 138.6 degrees, potential like rho^1.30), 12
+// modes: at requests 1e-4, 1e-6 and 1e-7 every true error (against P4 at 1e-9) is within the
+// request and every estimate within a factor 3 of it (1e-8 and 1e-9 with 40 modes:
+// benchmarks/meridian_convergence.cpp). Before the change (P2 and the Richardson estimate of three
+// nested meshes), 20 modes at 1e-6: true errors up to 6.2e-6, estimates 0.29 to 0.55 of them.
 TEST(MeridianOrders, EffectivityOnASphereFilledAboveTheEquator) {
-  const TankAnalysis reference = modes_of(sphere(1.75, 4, 1e-10, 24));
-  for (double request : {1e-4, 1e-6, 1e-8}) {
-    const TankAnalysis a = modes_of(sphere(1.75, 0, request, 20));
+  const TankAnalysis reference = modes_of(sphere(1.75, 4, 1e-9, 16));
+  for (double request : {1e-4, 1e-6, 1e-7}) {
+    const TankAnalysis a = modes_of(sphere(1.75, 0, request, 12));
     const MeridianModes& mm = a.meridian->modes;
     for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
       const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
