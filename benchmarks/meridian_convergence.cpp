@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "io/pipeline.hpp"
-#include "io/pipeline_axisymmetric.hpp"
-#include "io/tank_file.hpp"
+#include "io/pipeline/pipeline.hpp"
+#include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "io/formats/tank_file.hpp"
 #include "modal/analytic_modes.hpp"
 
 using namespace sloshfem;
