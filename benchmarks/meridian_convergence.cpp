@@ -5,7 +5,8 @@
 //  - bare cylinder R = 1, depth 1 (length 3): true errors against k tanh(k h);
 //  - sphere R = 1 at fill heights 0.25, 1.0 and 1.75: true errors against a P4 run at 1e-10,
 //    whose own convergence (P4 at 1e-9 and 1e-10, P4 and P5 on the 1e-10 triangulation) is shown,
-//    and the half-full lambda R against McIver's 1.5602;
+//    and the half-full lambda R against McIver's 1.5602 (effectivities where the true error is
+//    above 3 times the reference's own |P4 - P5|);
 //  - the bundled cylinder and capsule (data/tanks, relative to the working directory).
 //   build/bin/meridian_convergence [cylinder] [sphere] [bundled] [orders]
 // 40 modes per run unless said. Run from the repository root.
@@ -87,8 +88,10 @@ double family(const MeridianModes& modes, int m, int radial) {
 }
 
 // One table row: true errors against `exact` (m, radial) -> lambda, estimates, effectivities.
+// Effectivities count where the true error is above `floor` (3 times the reference's own
+// estimated error; the closed forms: 1e-13).
 void print_row(const char* label, double request, const Run& r,
-               const std::function<double(int m, int radial)>& exact) {
+               const std::function<double(int m, int radial)>& exact, double floor = 1e-13) {
   const MeridianModes& mm = r.a.meridian->modes;
   const MeridianErrorEstimate& e = r.a.meridian->estimate;
   double error = 0, estimate = 0, eff_lo = std::numeric_limits<double>::infinity(), eff_hi = 0;
@@ -99,8 +102,7 @@ void print_row(const char* label, double request, const Run& r,
     error = std::max(error, err);
     if (!e.trusted[std::size_t(k)]) ++untrusted;
     estimate = std::max(estimate, e.relative_error[k]);
-    // Effectivity where the true error is above the reference's own accuracy.
-    if (err > 1e-12) {
+    if (err > floor) {
       eff_lo = std::min(eff_lo, e.relative_error[k] / err);
       eff_hi = std::max(eff_hi, e.relative_error[k] / err);
     }
@@ -159,12 +161,12 @@ void sphere_table() {
     auto exact = [&](int m, int radial) { return family(ref, m, radial); };
     char label[32];
     std::snprintf(label, sizeof label, "sphere %.2f", fill);
-    for (double request : kRequests) print_row(label, request, analyse(sphere(fill, 0, request)), exact);
+    for (double request : kRequests) print_row(label, request, analyse(sphere(fill, 0, request)), exact, 3 * raised);
   }
 }
 
-// The bundled tanks as a user runs them (`modes --accuracy ...`, 40 modes), against a P4 run at
-// 1e-10 (the cylinder also against its closed forms).
+// The bundled tanks as a user runs them (`modes --order auto --accuracy ...`, 40 modes), against
+// a P4 run at 1e-10 (the cylinder is also in the closed-form table).
 void bundled_table() {
   for (const char* name : {"cylinder", "capsule", "sphere"}) {
     TankProblem p = read_tank_file(std::string("data/tanks/") + name + ".yaml");
@@ -174,12 +176,16 @@ void bundled_table() {
     reference_problem.mesh.accuracy = 1e-10;
     const Run reference = analyse(reference_problem);
     const MeridianModes& ref = reference.a.meridian->modes;
-    header((std::string("data/tanks/") + name + ".yaml, 40 modes, against P4 at 1e-10").c_str());
+    header((std::string("data/tanks/") + name + ".yaml --order auto, 40 modes, against P4 at 1e-10").c_str());
     auto exact = [&](int m, int radial) { return family(ref, m, radial); };
+    const double floor = 3 * reference.a.meridian->estimate.relative_error.maxCoeff();
+    std::printf("  reference: %ld dofs, max |P4 - P5| %.2e, %.2f s wall, %.2f s cpu\n",
+                long(reference.a.meridian->mesh.nodes.rows()), floor / 3, reference.wall, reference.cpu);
     for (double request : {1e-4, 1e-6, 1e-8, 1e-10}) {
       TankProblem q = p;
+      q.mesh.order = 0;  // --order auto: the bundled files pin P2 for the 3-D path
       q.mesh.accuracy = request;
-      print_row(name, request, analyse(q), exact);
+      print_row(name, request, analyse(q), exact, floor);
     }
   }
 }
@@ -188,6 +194,7 @@ void bundled_table() {
 
 // Arguments name the tables to print; none: all of them.
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::vector<std::string> wanted(argv + 1, argv + argc);
   auto run = [&](const std::string& name, void (*table)()) {
     if (wanted.empty() || std::find(wanted.begin(), wanted.end(), name) != wanted.end()) table();

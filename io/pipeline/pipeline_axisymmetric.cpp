@@ -34,8 +34,13 @@ constexpr double kMeridianBulkFraction = 0.02;
 // curvature)^(2p).
 constexpr double kReferenceAccuracy = 1e-4;
 constexpr double kWallTurning = 0.15;
-// Corner grading zone: this fraction of the tank size, and half the liquid depth at most.
+// Corner grading zone: this fraction of the tank size, half the liquid depth and kCornerZoneWaves
+// over the wavenumber of the last requested mode at most (the singular part of a mode of
+// wavenumber k lives within a few 1/k of the corner). On the sphere filled to 1.75 R, 40 modes at
+// 1e-8: 3 / k_N gives 10,031 dofs and errors up to 2.3e-9 (effectivities 0.77 to 0.99), the whole
+// 0.1 of the tank size 19,233 dofs and 1.5e-9, 1 / k_N 7,589 dofs but 1.6e-7.
 constexpr double kCornerZoneFraction = 0.1;
+constexpr double kCornerZoneWaves = 3.0;
 // A filled cavity (no eigenvalue to aim at) is meshed as for this fraction of mesh.accuracy: its
 // I_l then comes out within about 1e-3 mesh.accuracy on (a, a, c) ellipsoids of c/a = 0.3 to 2.5
 // (benchmarks/axisymmetric.cpp ellipsoid table), in well under a second.
@@ -92,6 +97,7 @@ MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   m.growth = 0.5 / order;
   const double kh = std::pow(options.accuracy / (2.0 * kMeridianErrorCoefficient[order]), 0.5 / order);
   m.grading.surface_size = std::min(bulk, kh / m.grading.k_max);
+  m.corner_zone = std::min(m.corner_zone, kCornerZoneWaves / m.grading.k_max);
   if (options.surface_size > 0) m.grading.surface_size = std::min(m.grading.surface_size, options.surface_size);
   return m;
 }
