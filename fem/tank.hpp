@@ -80,7 +80,7 @@ struct RigidBody {
 // mesh.size alone means a uniform mesh, as before grading existed (io/formats/tank_file.cpp).
 struct MeshOptions {
   double size = 0.1;          // target edge length, the largest one when graded [m]; 0: automatic
-  int order = 2;              // 1 or 2
+  int order = 2;              // 1 or 2 (3-D path), 2..4 (meridian path); 0: auto, the tank-file default (P2 on the 3-D path)
   bool curved = true;         // P2 isoparametric wall edges
   bool graded = false;        // grade the size from the free surface (fem/mesh_sizing.hpp)
   double surface_size = 0.0;  // graded: edge length on the free surface [m]; 0: automatic

@@ -183,7 +183,7 @@ base "body: {mass: -1, cg: [0, 0, 0], inertia: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 base "analysis: {modes: 0}" m0.yaml; row 2 "analysis.modes 0" -- mesh m0.yaml --quiet "${O[@]}"
 base "analysis: {modes: 1.5}" m15.yaml; row 2 "analysis.modes 1.5" -- mesh m15.yaml --quiet "${O[@]}"
 base "analysis: {modes: 0x10}" mhex.yaml; row 2 "analysis.modes 0x10" -- mesh mhex.yaml --quiet "${O[@]}"
-base "mesh: {order: 3}" o3.yaml; row 2 "mesh.order 3" -- mesh o3.yaml --quiet "${O[@]}"
+base "mesh: {order: 5}" o5.yaml; row 2 "mesh.order 5" -- mesh o5.yaml --quiet "${O[@]}"
 base "mesh: {curved: maybe}" cm.yaml; row 2 "mesh.curved: maybe" -- mesh cm.yaml --quiet "${O[@]}"
 base "mesh: {size: 0.1, surface_size: 0.2}" ss.yaml; row 2 "surface_size > size" -- mesh ss.yaml --quiet "${O[@]}"
 base "mesh: {size: 50}" big_h.yaml; row 2 "mesh.size 50 (larger than the tank)" -- mesh big_h.yaml --quiet "${O[@]}"

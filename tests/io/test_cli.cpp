@@ -313,7 +313,7 @@ std::vector<BadInput> bad_inputs() {
   add("fill_above_top", replace(b, "height: 1.0", "height: 2.5"), {"@", "fill.height"});
   add("fraction_1_5", replace(b, "height: 1.0", "fraction: 1.5"), {"@", "fill.fraction"});
   add("density_negative", replace(b, "density: 1000.0", "density: -1"), {"@", "liquid.density"});
-  add("mesh_order_3", replace(b, "order: 1", "order: 3"), {"@", "mesh.order"});
+  add("mesh_order_5", replace(b, "order: 1", "order: 5"), {"@", "mesh.order"});
   add("mesh_size_zero", replace(b, "size: 0.4", "size: 0"), {"@", "mesh.size"});
   add("yaml_syntax", replace(b, "radius: 1.0", "radius: [1.0"), {"@"});
   add("empty_file", "", {"@"});
@@ -321,7 +321,7 @@ std::vector<BadInput> bad_inputs() {
   add("size_option_not_number", b, {"command line", "--size"}, {"--size", "fine"});
   add("bad_surface_size_option", b, {"command line", "--surface-size"}, {"--surface-size", "0"});
   add("surface_size_above_size", b, {"command line", "--surface-size", "at most mesh.size"}, {"--surface-size", "0.5"});
-  add("bad_order_option", b, {"command line", "--order"}, {"--order", "3"});
+  add("bad_order_option", b, {"command line", "--order"}, {"--order", "5"});
   add("bad_fraction_option", b, {"fill"}, {"--fill-fraction", "1.5"});
   add("fill_height_option_above_top", b, {"fill"}, {"--fill-height", "5"});
   add("unknown_option", b, {"command line", "--colour"}, {"--colour", "red"});

@@ -71,7 +71,7 @@ TEST(OptionTable, ValuesArriveTypedInTheirFields) {
 
 TEST(OptionTable, BadValuesAreRefusedAtParseTimeNamingTheOption) {
   const std::vector<std::vector<std::string>> bad = {
-      {"--size", "abc"}, {"--order", "3"}, {"--modes", "1.5"}, {"--method", "2d"}, {"--fill", "1:0:1"},
+      {"--size", "abc"}, {"--order", "5"}, {"--modes", "1.5"}, {"--method", "2d"}, {"--fill", "1:0:1"},
       {"--by", "depth"}, {"--shard", "4/3"}, {"--fill-fraction", "1.5"}, {"--accuracy", "1"}, {"--gravity-levels", "-1"}};
   for (const auto& words : bad) {
     try {

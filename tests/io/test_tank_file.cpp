@@ -219,7 +219,7 @@ TEST(TankFile, Defaults) {
   EXPECT_EQ(p.mesh.size, 0.0);
   EXPECT_TRUE(p.mesh.graded);
   EXPECT_EQ(p.mesh.surface_size, 0.0);
-  EXPECT_EQ(p.mesh.order, 2);
+  EXPECT_EQ(p.mesh.order, 0) << "mesh.order auto: P2 on the 3-D path, chosen on the meridian path";
   EXPECT_TRUE(p.mesh.curved);
   EXPECT_EQ(p.modes, 10);
   EXPECT_FALSE(p.body.has_value());
@@ -385,7 +385,7 @@ const BadTank kBadTanks[] = {
     {"mesh_surface_size_above_size",
      kMinimal + "mesh: {size: 0.05, surface_size: 0.1}\n",
      {"mesh.surface_size: 0.1 is larger than mesh.size 0.05", "at most mesh.size"}},
-    {"mesh_order_three", kMinimal + "mesh: {order: 3}\n", {"mesh.order: 3 is not 1 or 2"}},
+    {"mesh_order_five", kMinimal + "mesh: {order: 5}\n", {"mesh.order: 5 is not 1, 2, 3 or 4"}},
     {"mesh_order_fraction", kMinimal + "mesh: {order: 1.5}\n", {"mesh.order: 1.5 is not an integer"}},
     {"mesh_curved_word",
      kMinimal + "mesh: {curved: maybe}\n",
