@@ -89,9 +89,9 @@ double family(const MeridianModes& modes, int m, int radial) {
 
 // One table row: true errors against `exact` (m, radial) -> lambda, estimates, effectivities.
 // Effectivities count where the true error is above `floor` (3 times the reference's own
-// estimated error; the closed forms: 1e-13).
+// estimated error; against closed forms 1e-12, the round-off of the dense surface eigen-solves).
 void print_row(const char* label, double request, const Run& r,
-               const std::function<double(int m, int radial)>& exact, double floor = 1e-13) {
+               const std::function<double(int m, int radial)>& exact, double floor = 1e-12) {
   const MeridianModes& mm = r.a.meridian->modes;
   const MeridianErrorEstimate& e = r.a.meridian->estimate;
   double error = 0, estimate = 0, eff_lo = std::numeric_limits<double>::infinity(), eff_hi = 0;
