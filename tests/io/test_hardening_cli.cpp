@@ -159,7 +159,9 @@ TEST_F(Hardening, MeridianModeCountIsNotLimitedByThePictureMesh) {
   // their estimates were written as null). Other blocks may hold nulls (flow_regime's Bond number
   // without a surface tension).
   const json results = json::parse(slurp(fs::path(tmp.file("o")) / "results.json"));
-  ASSERT_EQ(results.at("modes").size(), 600u);
+  // 600, or 601 when the 600th mode is the first of a cos/sin pair (the last pair is completed).
+  ASSERT_GE(results.at("modes").size(), 600u);
+  ASSERT_LE(results.at("modes").size(), 601u);
   for (const json& mode : results.at("modes"))
     EXPECT_TRUE(mode.at("relative_error_estimate").is_number()) << "mode " << mode.at("index");
 }
