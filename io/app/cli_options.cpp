@@ -79,14 +79,15 @@ const std::vector<OptionSpec> kOptions = {
     {"--accuracy", "", "E", "automatic graded mesh for relative eigenvalue errors E [1e-4]", kTankCommands, true,
      [](OptionValues& v, const std::string& t) {
        v.accuracy = parse_number("--accuracy", t);
-       if (!(*v.accuracy >= 1e-8 && *v.accuracy <= 0.1))
-         throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-8, 0.1]");
+       if (!(*v.accuracy >= 1e-12 && *v.accuracy <= 0.1))
+         throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-12, 0.1]");
      }},
     {"--max-memory", "", "M", "refuse runs predicted to need more than M (e.g. 4G) [available memory]",
      "mesh modes analyze simulate", true,
      [](OptionValues& v, const std::string& t) { v.max_memory = parse_memory_size("--max-memory", t); }},
-    {"--order", "", "1|2", "finite-element order", kTankCommands, true,
-     [](OptionValues& v, const std::string& t) { v.order = parse_integer("--order", t, 1, 2); }},
+    {"--order", "", "auto|1..4", "finite-element order (3, 4: meridian path only; auto: 2 on the 3-D path)",
+     kTankCommands, true,
+     [](OptionValues& v, const std::string& t) { v.order = t == "auto" ? 0 : parse_integer("--order", t, 1, 4); }},
     {"--modes", "", "N", "number of sloshing modes", kTankCommands, true,
      [](OptionValues& v, const std::string& t) { v.modes = parse_integer("--modes", t, 1, limits::kMaxModes); }},
     {"--fill-height", "", "H", "liquid depth along gravity [m]", "mesh modes analyze simulate sweep", true,

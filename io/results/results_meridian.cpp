@@ -29,6 +29,37 @@ void describe_picture_mesh(nlohmann::json& mesh, const TankAnalysis& a) {
   mesh["free_surface_dofs"] = surface_vertices.size();
 }
 
+// Every mode says whether its error estimate can be trusted; an untrusted one carries the reason
+// instead of a number (docs/axisymmetric.md).
+void add_estimate_trust(nlohmann::json& results, const TankAnalysis& a) {
+  if (!results.contains("modes") || !a.meridian->expansion.meridian_index.size()) return;
+  const MeridianAnalysis& m = *a.meridian;
+  for (auto& mode : results["modes"]) {
+    const Eigen::Index n = mode["index"].get<Eigen::Index>() - 1;
+    if (n < 0 || n >= m.expansion.meridian_index.size()) continue;
+    const std::size_t k = std::size_t(m.expansion.meridian_index[n]);
+    if (k >= m.estimate.trusted.size()) continue;
+    mode["error_estimate_trusted"] = bool(m.estimate.trusted[k]);
+    if (!m.estimate.trusted[k]) {
+      mode.erase("relative_error_estimate");
+      mode["error_estimate_reason"] = m.estimate.reason[k];
+    }
+  }
+}
+
+// The singular corners of the section and how they were graded.
+nlohmann::json corners_json(const MeridianMesh& mesh, int graded_order) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const MeridianCorner& c : mesh.corners)
+    out.push_back({{"kind", c.kind},
+                   {"r", c.point.x()},
+                   {"z", c.point.y()},
+                   {"interior_angle_deg", c.angle * 180.0 / std::numbers::pi},
+                   {"singular_exponent", c.exponent},
+                   {"graded_for_order", c.exponent < graded_order ? graded_order : 0}});
+  return out;
+}
+
 }  // namespace
 
 void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
@@ -41,9 +72,11 @@ void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
   results["input"]["mesh"]["surface_size"] = m.mesh.surface_size;
   if (results.contains("mesh") && a.picture_mesh) describe_picture_mesh(results["mesh"], a);
   results["meridian"] = {{"role", "computation"},
-                         {"description", "the meridian section every number is computed on: P2 triangles, "
-                                         "isoparametric on the wall, one node per dof of each azimuthal number"},
-                         {"order", 2},
+                         {"description", "the meridian section every number is computed on: Lagrange triangles of "
+                                         "`order`, isoparametric on the wall, graded towards its singular corners, "
+                                         "one node per dof of each azimuthal number"},
+                         {"order", m.mesh.order},
+                         {"order_chosen", m.order_auto ? "auto" : "mesh.order"},
                          {"curved", true},
                          {"dofs", m.mesh.nodes.rows()},
                          {"free_surface_dofs", m.mesh.surface_nodes.size()},
@@ -53,8 +86,12 @@ void add_meridian_blocks(nlohmann::json& results, const TankAnalysis& a) {
                          {"surface_size", m.mesh.surface_size},
                          {"bulk_size", m.mesh.bulk_size},
                          {"min_angle_deg", m.mesh.min_angle_deg},
-                         {"error_estimate_triangles", {m.coarse.triangles.rows(), m.coarsest.triangles.rows()}},
+                         {"error_estimate", {{"method", MeridianErrorEstimate::method},
+                                             {"order", m.estimate.raised.order},
+                                             {"dofs", m.estimate.raised.nodes.rows()}}},
+                         {"corners", corners_json(m.mesh, m.graded_order)},
                          {"picture_sectors", m.sectors}};
+  add_estimate_trust(results, a);
   if (!results.contains("liquid")) return;
   const Eigen::Vector4d mom = meridian_moments(m.mesh);
   const double pi = std::numbers::pi, rho = a.problem.density;
