@@ -52,6 +52,11 @@ MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, doub
   out.b = P.transpose() * solver.solve(P * load_beta);
   out.xi_axis = f.point(0.0, 0.0, z_xi);
   out.energy = out.b.dot(A * out.b);
+  if (mesh.has_free_surface) {
+    const Eigen::VectorXd load_psi = meridian_surface_mass(mesh) * Eigen::VectorXd(mesh.nodes.col(0));
+    const Eigen::VectorXd p = P.transpose() * solver.solve(P * load_psi);
+    out.surface_psi_energy = p.dot(A * p);
+  }
   StokesZhukovsky& sz = out.sz;
   sz.xi = xi;
   sz.up = f.up;
@@ -130,6 +135,18 @@ LiquidCoupling meridian_liquid_coupling(const MeridianStokesZhukovsky& msz, cons
       const Eigen::Vector3d axis_part = e.sine[n] ? Eigen::Vector3d(ub * mesh.frame.e1) : Eigen::Vector3d(-ub * mesh.frame.e2);
       c.c_beta.row(n) = (axis_part + D * ca).transpose();
     }
+  }
+  if (mesh.has_free_surface) {
+    const double pi = std::numbers::pi, rho = sz.density;
+    const Eigen::Matrix3d lateral = Eigen::Matrix3d::Identity() - sz.up * sz.up.transpose();
+    const double I_Gamma = pi * meridian_surface_moment(mesh, Eigen::VectorXd::Ones(mesh.nodes.rows()), 3);
+    FreeSurfaceMoments m;
+    m.tilt = rho * I_Gamma * lateral;
+    m.translation = -rho * I_Gamma * skew(sz.up);
+    const Eigen::Matrix3d Q =
+        rho * pi * meridian_surface_moment(mesh, msz.b, 2) * lateral + m.translation * skew(msz.xi_axis - sz.xi).transpose();
+    m.rotation = Q + Q.transpose() - rho * pi * msz.surface_psi_energy * lateral;
+    c.surface_moments = m;
   }
   if (body) {
     if ((body->cg - sz.xi).norm() > 1e-12 * std::max(1.0, sz.size_scale))

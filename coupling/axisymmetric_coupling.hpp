@@ -22,6 +22,9 @@ struct MeridianStokesZhukovsky {
   Eigen::VectorXd b;   // #N meridian nodes: the m = 1 rotation potential about xi_axis
   Eigen::Vector3d xi_axis = Eigen::Vector3d::Zero();  // projection of xi on the axis
   double energy = 0.0;  // a_1(b, b)
+  // a_1(p, p) of the m = 1 potential p with Neumann data r on Gamma0 and 0 on the wall: psi[alpha~_1]
+  // = p sin(theta), psi[alpha~_2] = -p cos(theta) (exact free-surface rotation moment, FreeSurfaceMoments).
+  double surface_psi_energy = 0.0;
 };
 
 // Solves the m = 1 Neumann problems for alpha (check: alpha_h = r, residual alpha_deviation) and
@@ -32,7 +35,10 @@ MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, doub
 
 // LiquidCoupling (docs/theory.md, section 2) of the expanded meridian modes: c_alpha from the modal
 // quantities, c_beta = rho int zeta beta_j (m = 1 modes: the axis part plus (xi_a - xi) x c_alpha),
-// c_tilde = c_alpha x up / rho. body as for make_liquid_coupling (cg = xi).
+// c_tilde = c_alpha x up / rho. body as for make_liquid_coupling (cg = xi). With a free surface the
+// exact moments of the level disc (FreeSurfaceMoments): I_Gamma = pi int r^3 dr,
+//   S = rho I_Gamma (I - up up^T),  P = -rho I_Gamma [up x],  T = Q + Q^T - rho pi a_1(p, p) (I - up up^T),
+//   Q = rho pi int b r^2 dr (I - up up^T) + P [(xi_a - xi) x]^T.
 LiquidCoupling meridian_liquid_coupling(const MeridianStokesZhukovsky& msz, const MeridianModes& modes,
                                         const MeridianModeExpansion& expansion, const MeridianMesh& mesh, double g,
                                         const std::optional<RigidBody>& body);

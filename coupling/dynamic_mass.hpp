@@ -8,6 +8,12 @@
 //   D_inf    = M_LL - sum_n b_n b_n^T / mu_n,     M_LL = [[m_L I, -m_L [ell0 x]], [m_L [ell0 x], I_l]]
 //   K_s      = [[0, 0], [0, K_tt - rho g C_tilde^T C_tilde]]   (K_tt of the model: 0 without
 //              gravity stiffness, leaving only the destabilising free-surface effect)
+// M_LL and K_tt here are the reduced model's, which carry the static residual of the omitted modes
+// when the coupling has exact surface moments (ReducedModel::static_residual_mass): then
+//   K_s(theta, theta) = K_tt - g S = K_tt - rho g int_Gamma0 alpha~ alpha~^T  (-rho g I_Gamma per
+//   horizontal axis of a level surface, not the truncated modal sum), and D(0) is exact for every N:
+//   translation m_L I, D(0)(theta, xi) = m_L [ell0 x] - P (rho I_Gamma per horizontal axis about
+//   the surface centroid level), D(0)(theta, theta) = I_l - T (FreeSurfaceMoments).
 //   b_n = (c_alpha_n, c_beta_n),  w_n = (c_alpha_n, c_beta_n - mu_n c_tilde_n).
 //
 // D is the inertial part (kg, kg m, kg m^2 blocks): the gravity terms of the rotation entries,

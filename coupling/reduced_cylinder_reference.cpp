@@ -59,6 +59,13 @@ LiquidCoupling upright_cylinder_coupling(const CylinderReferenceSpec& spec) {
       c.c_tilde.row(row) = (alpha / rho).cross(c.up).transpose();
     }
   }
+  if (spec.surface_moments) {
+    const double I_Gamma = pi * std::pow(R, 4) / 4.0;
+    FreeSurfaceMoments m;
+    m.tilt = rho * I_Gamma * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal();
+    m.translation << 0.0, rho * I_Gamma, 0.0, -rho * I_Gamma, 0.0, 0.0, 0.0, 0.0, 0.0;  // -rho I_Gamma [e_z x]
+    c.surface_moments = m;
+  }
   return c;
 }
 

@@ -20,6 +20,10 @@ struct CylinderReferenceSpec {
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();  // xi [m]
   double body_mass = 0.0;
   Eigen::Matrix3d body_inertia = Eigen::Matrix3d::Zero();  // about xi
+  // Also the exact free-surface moments of the level disc (FreeSurfaceMoments tilt and translation,
+  // I_Gamma = pi R^4 / 4): S = rho I_Gamma (I - e_z e_z^T), P = -rho I_Gamma [e_z x]; the rotation
+  // moment has no elementary closed form and stays unset [false].
+  bool surface_moments = false;
 };
 
 // The coupling of the azimuthal-order-1 modes only: modes of order m != 1 have c_alpha = c_beta =

@@ -68,7 +68,32 @@ Eigen::Matrix3d gravity_rotation_stiffness(double liquid_mass, const Eigen::Vect
                         0.5 * (g0 * ell0.transpose() + ell0 * g0.transpose()));
 }
 
-ReducedModel build_reduced_model(const LiquidCoupling& coupling, int num_modes, bool gravity_stiffness) {
+namespace {
+
+// The static residual of the modes beyond the model's N (ReducedModel::static_residual_mass).
+void add_static_residual(ReducedModel& r, const FreeSurfaceMoments& exact) {
+  const Eigen::MatrixXd& Ct = r.c_tilde;
+  const Eigen::Matrix3d truncated_translation = Ct.transpose() * r.c_alpha;
+  r.static_residual_mass.block<3, 3>(3, 0) = truncated_translation - exact.translation;
+  r.static_residual_mass.block<3, 3>(0, 3) = r.static_residual_mass.block<3, 3>(3, 0).transpose();
+  if (exact.rotation) {
+    const Eigen::Matrix3d cross = Ct.transpose() * r.c_beta;
+    const Eigen::Matrix3d truncated_rotation =
+        cross + cross.transpose() - Ct.transpose() * r.modal_mass.asDiagonal() * Ct;
+    const Eigen::Matrix3d d = truncated_rotation - *exact.rotation;
+    r.static_residual_mass.block<3, 3>(3, 3) = 0.5 * (d + d.transpose());
+  }
+  const Eigen::Matrix3d dK = r.modal_stiffness * Ct.transpose() * Ct - r.g * exact.tilt;
+  r.static_residual_stiffness = 0.5 * (dK + dK.transpose());
+  r.liquid_rigid_mass += r.static_residual_mass;
+  r.rotation_stiffness += r.static_residual_stiffness;
+  r.static_correction = true;
+}
+
+}  // namespace
+
+ReducedModel build_reduced_model(const LiquidCoupling& coupling, int num_modes, bool gravity_stiffness,
+                                 bool static_correction) {
   validate(coupling);
   const int available = static_cast<int>(coupling.lambda.size());
   if (num_modes < 0 || num_modes > available)
@@ -103,6 +128,7 @@ ReducedModel build_reduced_model(const LiquidCoupling& coupling, int num_modes, 
   r.body_mass.topLeftCorner<3, 3>() = coupling.body_mass * Eigen::Matrix3d::Identity();
   r.body_mass.bottomRightCorner<3, 3>() = Is;
   if (gravity_stiffness) r.rotation_stiffness = gravity_rotation_stiffness(mL, -g * coupling.up, coupling.ell0);
+  if (static_correction && coupling.surface_moments) add_static_residual(r, *coupling.surface_moments);
 
   // `matrice-M` projected on (zeta_1..zeta_N, rigid dofs); both triangles are written from the
   // same numbers so that M_r and K_r are symmetric to the last bit.

@@ -37,9 +37,19 @@ struct ReducedModel {
   Eigen::MatrixXd c_alpha;                // N x 3 [kg/m], rho_L zeta_n^T M_G alpha_j
   Eigen::MatrixXd c_beta;                 // N x 3 [kg], rho_L zeta_n^T M_G beta_j
   Eigen::MatrixXd c_tilde;                // N x 3 [m^2], zeta_n^T M_G alpha~_j
-  Matrix6d liquid_rigid_mass = Matrix6d::Zero();  // [[m_L I, -m_L [ell0 x]], [m_L [ell0 x], I_l]]
+  Matrix6d liquid_rigid_mass = Matrix6d::Zero();  // [[m_L I, -m_L [ell0 x]], [m_L [ell0 x], I_l]] + static_residual_mass
   Matrix6d body_mass = Matrix6d::Zero();          // diag(m_S I, I_S)
-  Eigen::Matrix3d rotation_stiffness = Eigen::Matrix3d::Zero();  // K_tt actually used [N m/rad]
+  Eigen::Matrix3d rotation_stiffness = Eigen::Matrix3d::Zero();  // K_tt + static_residual_stiffness [N m/rad]
+  // Static correction of the modes beyond N (zero without exact surface moments or when switched
+  // off): what the omitted modes add to D(0) and to the free-surface stiffness, from the exact
+  // moments of LiquidCoupling::surface_moments minus the truncated modal sums:
+  //   dM_theta,xi = C_tilde^T C_alpha - P,   dM_theta,theta = T_N - T,   dK = rho g C_tilde^T C_tilde - g S,
+  //   T_N = C_tilde^T C_beta + C_beta^T C_tilde - C_tilde^T diag(mu) C_tilde,
+  // so that D(0) and K_s of coupling/dynamic_mass.hpp are exact for every N (mode-acceleration
+  // method: the omitted modes, all far above the band, follow the tank quasi-statically).
+  Matrix6d static_residual_mass = Matrix6d::Zero();
+  Eigen::Matrix3d static_residual_stiffness = Eigen::Matrix3d::Zero();
+  bool static_correction = false;  // the residual above was applied
 
   double density = 0.0, g = 0.0, liquid_mass = 0.0;
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
@@ -66,7 +76,9 @@ Eigen::Matrix3d gravity_rotation_stiffness(double liquid_mass, const Eigen::Vect
                                            const Eigen::Vector3d& ell0);
 
 // Eigen-truncation of `matrice-M` / `matrice-K` to the first `num_modes` modes of `coupling` (in
-// the order delivered; the fem/modal side sorts them ascending):
+// the order delivered; the fem/modal side sorts them ascending), plus, with static_correction and
+// coupling.surface_moments, the static residual of the omitted modes (ReducedModel fields above)
+// added to the rigid mass block and to K_tt:
 //   M_r = [ diag(mu)   C_alpha         C_beta        ]   K_r = [ rho g I  0  rho g C_tilde ]
 //         [ C_alpha^T  (m_S+m_L) I     -m_L [ell0 x] ]         [ 0        0  0             ]
 //         [ C_beta^T   m_L [ell0 x]    I_S + I_l     ]         [ sym.     0  K_tt          ]
@@ -76,7 +88,8 @@ Eigen::Matrix3d gravity_rotation_stiffness(double liquid_mass, const Eigen::Vect
 // cavity, whose I_l vanishes about its axis); consumers that invert M_r check it.
 // Throws std::invalid_argument if num_modes is outside [0, number of modes], NumericalError if the coupling
 // is inconsistent (sizes, non-finite entries, lambda <= 0, asymmetric inertia, ell0 != x_F - xi).
-ReducedModel build_reduced_model(const LiquidCoupling& coupling, int num_modes, bool gravity_stiffness);
+ReducedModel build_reduced_model(const LiquidCoupling& coupling, int num_modes, bool gravity_stiffness,
+                                 bool static_correction = true);
 
 // F_r of `global-F` without the balanced gravity terms, for a force R [N] applied at the body
 // point x_A: (0 for the modes, R, (x_A - xi) x R). F_r . q' = R . u_A, u_A = xi' + theta' x (x_A - xi).

@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <complex>
+#include <stdexcept>
 
 #include "fem/number_format.hpp"
 #include "fem/errors.hpp"
@@ -22,7 +23,36 @@ nlohmann::json rows_of(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-StateSpaceModel build_state_space(const DynamicMassModel& model) {
+DynamicMassModel select_poles(const DynamicMassModel& model, const std::vector<bool>& keep, std::vector<int>* kept) {
+  const Eigen::Index N = model.pole_omega.size();
+  if (Eigen::Index(keep.size()) != N)
+    throw std::invalid_argument("select_poles: " + std::to_string(keep.size()) + " flags for " + std::to_string(N) +
+                                " poles");
+  std::vector<Eigen::Index> on;
+  DynamicMassModel out = model;
+  for (Eigen::Index n = 0; n < N; ++n) {
+    if (keep[std::size_t(n)]) {
+      on.push_back(n);
+      continue;
+    }
+    const auto w = model.pole_vectors.col(n);
+    out.high_frequency_mass += w * w.transpose() / model.modal_mass(n);
+  }
+  const Eigen::Index K = Eigen::Index(on.size());
+  out.pole_omega.resize(K);
+  out.modal_mass.resize(K);
+  out.pole_vectors.resize(6, K);
+  if (kept) kept->clear();
+  for (Eigen::Index k = 0; k < K; ++k) {
+    out.pole_omega(k) = model.pole_omega(on[std::size_t(k)]);
+    out.modal_mass(k) = model.modal_mass(on[std::size_t(k)]);
+    out.pole_vectors.col(k) = model.pole_vectors.col(on[std::size_t(k)]);
+    if (kept) kept->push_back(int(on[std::size_t(k)]) + 1);
+  }
+  return out;
+}
+
+StateSpaceModel build_state_space(const DynamicMassModel& model, const std::vector<int>& mode_numbers) {
   const Eigen::Index N = model.pole_omega.size();
   const Eigen::VectorXd w2 = model.pole_omega.cwiseAbs2();
   StateSpaceModel ss;
@@ -36,12 +66,15 @@ StateSpaceModel build_state_space(const DynamicMassModel& model) {
   ss.D = model.high_frequency_mass;
   ss.static_stiffness = model.static_stiffness;
   ss.reference_point = model.reference_point;
+  if (!mode_numbers.empty() && Eigen::Index(mode_numbers.size()) != N)
+    throw std::invalid_argument("build_state_space: one mode number per pole");
+  auto number = [&](Eigen::Index n) { return std::to_string(mode_numbers.empty() ? int(n) + 1 : mode_numbers[std::size_t(n)]); };
   for (Eigen::Index n = 0; n < N; ++n) {
-    ss.state_names.push_back("a" + std::to_string(n + 1) + "_rel");
+    ss.state_names.push_back("a" + number(n) + "_rel");
     ss.state_units.push_back("m^2");
   }
   for (Eigen::Index n = 0; n < N; ++n) {
-    ss.state_names.push_back("a" + std::to_string(n + 1) + "_rel_dot");
+    ss.state_names.push_back("a" + number(n) + "_rel_dot");
     ss.state_units.push_back("m^2/s");
   }
   ss.input_names = {"xi_x_ddot", "xi_y_ddot", "xi_z_ddot", "theta_x_ddot", "theta_y_ddot", "theta_z_ddot"};

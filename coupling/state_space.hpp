@@ -33,7 +33,17 @@ struct StateSpaceModel {
   std::vector<std::string> output_names, output_units;
 };
 
-StateSpaceModel build_state_space(const DynamicMassModel& model);
+// State names a<n>_rel, a<n>_rel_dot with n the 1-based mode number (mode_numbers[k] for pole k
+// when given, else k + 1).
+StateSpaceModel build_state_space(const DynamicMassModel& model, const std::vector<int>& mode_numbers = {});
+
+// The minimal model: only the poles with keep[n] (TruncationStudySummary::coupling, the modes that
+// couple); the residue w_n w_n^T / mu_n of each dropped pole moves to D_inf, so that D(0) is
+// unchanged and D(omega) changes by w_n w_n^T omega^2 / (mu_n (omega_n^2 - omega^2)) per dropped
+// mode, below the coupling fraction for an uncoupled one. kept (optional): the 1-based mode numbers
+// kept. Throws std::invalid_argument when keep has not one entry per pole.
+DynamicMassModel select_poles(const DynamicMassModel& model, const std::vector<bool>& keep,
+                              std::vector<int>* kept = nullptr);
 
 // C (i omega I - A)^{-1} B + D (6 x 6). Throws NumericalError at a pole.
 Eigen::MatrixXcd frequency_response(const StateSpaceModel& ss, double omega);

@@ -154,9 +154,35 @@ LiquidCoupling rigid_liquid_coupling(const StokesZhukovsky& sz, double g) {
   return c;
 }
 
+FreeSurfaceMoments free_surface_moments(const StokesZhukovsky& sz, const FeSpace& space,
+                                        const Eigen::SparseMatrix<double>& MG, const NeumannSolver* solver) {
+  const Eigen::Index nG = space.surface_nodes.size();
+  const Eigen::MatrixXd at = sz.alpha_tilde_surface;
+  Eigen::MatrixXd offset(nG, 3);  // x - x0 on Gamma0
+  for (Eigen::Index k = 0; k < nG; ++k)
+    offset.row(k) = space.nodes.row(space.surface_nodes(k)) - sz.surface_centroid.transpose();
+  const Eigen::MatrixXd M_at = MG * at;  // M_G alpha~ (M_G symmetric)
+  const double rho = sz.density;
+  FreeSurfaceMoments m;
+  m.tilt = rho * (M_at.transpose() * at);
+  m.tilt = (0.5 * (m.tilt + m.tilt.transpose())).eval();
+  m.translation = rho * (M_at.transpose() * offset);
+  if (solver != nullptr && solver->has_free_surface()) {
+    const Eigen::MatrixXd beta_G = sz.beta(space.surface_nodes, Eigen::all);
+    const Eigen::Matrix3d Q = rho * (M_at.transpose() * beta_G);   // rho int alpha~ beta^T
+    const Eigen::MatrixXd psi = solver->solve_psi(at);                // psi[alpha~_j], #N x 3
+    const Eigen::MatrixXd psi_G = psi(space.surface_nodes, Eigen::all);
+    Eigen::Matrix3d E = rho * (M_at.transpose() * psi_G);              // rho a(psi[alpha~], psi[alpha~])
+    E = (0.5 * (E + E.transpose())).eval();
+    m.rotation = Q + Q.transpose() - E;
+  }
+  return m;
+}
+
 LiquidCoupling make_liquid_coupling(const StokesZhukovsky& sz, const SloshModes& modes, const FeSpace& space,
                                     const Eigen::SparseMatrix<double>& M_G, double rho, double g,
-                                    const Eigen::Vector3d& up, const std::optional<RigidBody>& body) {
+                                    const Eigen::Vector3d& up, const std::optional<RigidBody>& body,
+                                    const NeumannSolver* solver) {
   const Eigen::Index nG = space.surface_nodes.size();
   if (sz.alpha.rows() != space.nodes.rows() || sz.beta.rows() != space.nodes.rows() ||
       sz.alpha_tilde_surface.rows() != nG)
@@ -186,6 +212,7 @@ LiquidCoupling make_liquid_coupling(const StokesZhukovsky& sz, const SloshModes&
     c.c_beta = sz.density * MZ.transpose() * beta_G;    // rho zeta^T M_G beta_j
     c.c_tilde = MZ.transpose() * Eigen::MatrixXd(sz.alpha_tilde_surface);  // zeta^T M_G alpha~_j
   }
+  if (nG > 0) c.surface_moments = free_surface_moments(sz, space, surface_mass_block(M_G, space), solver);
   if (body) {
     if ((body->cg - sz.xi).norm() > 1e-12 * std::max(1.0, sz.size_scale))
       throw std::invalid_argument(

@@ -95,8 +95,18 @@ LiquidCoupling rigid_liquid_coupling(const StokesZhukovsky& sz, double g);
 // be those given to compute_stokes_zhukovsky (std::invalid_argument otherwise); g = |gravity| > 0.
 // body: mass and inertia about its cg; its cg must be sz.xi (to 1e-12 L, std::invalid_argument
 // otherwise: the reduced model takes moments about the body cg). No body: zero mass and inertia.
+// With a free surface, also surface_moments (LiquidCoupling: S, P and, when `solver` is given, the
+// rotation moment T, which needs psi[alpha~], three Neumann solves on its factorisation).
 LiquidCoupling make_liquid_coupling(const StokesZhukovsky& sz, const SloshModes& modes, const FeSpace& space,
                                     const Eigen::SparseMatrix<double>& M_G, double rho, double g,
-                                    const Eigen::Vector3d& up, const std::optional<RigidBody>& body);
+                                    const Eigen::Vector3d& up, const std::optional<RigidBody>& body,
+                                    const NeumannSolver* solver = nullptr);
+
+// The exact free-surface moments S, P, T of FreeSurfaceMoments (coupling/liquid_coupling.hpp) on
+// the discrete Gamma0: S = rho alpha~^T M_G alpha~, P = rho alpha~^T M_G (x - x0), T = Q + Q^T - E
+// with Q = rho alpha~^T M_G beta|G and E = rho alpha~^T M_G psi[alpha~]|G (= rho a(psi, psi) by the
+// definition of psi, `pb-psi`); T only when `solver` (of this space) is given. MG: n_G x n_G.
+FreeSurfaceMoments free_surface_moments(const StokesZhukovsky& sz, const FeSpace& space,
+                                        const Eigen::SparseMatrix<double>& MG, const NeumannSolver* solver);
 
 }  // namespace sloshfem

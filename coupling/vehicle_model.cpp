@@ -20,6 +20,26 @@ Eigen::Matrix3d shift_inertia(const Eigen::Matrix3d& I, double m, const Eigen::V
   return I + m * (L * L - Ln * Ln);
 }
 
+// Sums the exact surface moments of the stacked tanks (rho-weighted, so densities may differ); the
+// vehicle has them only when every tank has them.
+void add_surface_moments(LiquidCoupling& v, const LiquidCoupling& tank, bool first) {
+  if (first) {
+    v.surface_moments = tank.surface_moments;
+    return;
+  }
+  if (!v.surface_moments || !tank.surface_moments) {
+    v.surface_moments.reset();
+    return;
+  }
+  FreeSurfaceMoments& m = *v.surface_moments;
+  m.tilt += tank.surface_moments->tilt;
+  m.translation += tank.surface_moments->translation;
+  if (m.rotation && tank.surface_moments->rotation)
+    *m.rotation += *tank.surface_moments->rotation;
+  else
+    m.rotation.reset();
+}
+
 void append_rows(Eigen::MatrixXd& to, const Eigen::MatrixXd& rows) {
   const Eigen::Index old = to.rows();
   to.conservativeResize(old + rows.rows(), 3);
@@ -47,6 +67,12 @@ LiquidCoupling place_coupling(const LiquidCoupling& tank, const TankPlacement& p
   c.c_alpha = tank.c_alpha * R.transpose();
   c.c_beta = tank.c_beta * R.transpose();
   c.c_tilde = tank.c_tilde * R.transpose();
+  if (tank.surface_moments) {
+    FreeSurfaceMoments& m = *c.surface_moments;
+    m.tilt = rotate_tensor(R, m.tilt);
+    m.translation = rotate_tensor(R, m.translation);
+    if (m.rotation) m.rotation = rotate_tensor(R, *m.rotation);
+  }
   return c;
 }
 
@@ -61,6 +87,11 @@ LiquidCoupling move_reference_point(const LiquidCoupling& coupling, const Eigen:
   c.c_beta = coupling.c_beta + coupling.c_alpha * cross_matrix(d).transpose();
   c.liquid_inertia = shift_inertia(coupling.liquid_inertia, coupling.liquid_mass, coupling.ell0, c.ell0);
   c.frozen_inertia = shift_inertia(coupling.frozen_inertia, coupling.liquid_mass, coupling.ell0, c.ell0);
+  // S and P do not involve xi; T = Q + Q^T - E with Q = rho int alpha~ beta^T and beta' = beta + [d x] alpha.
+  if (c.surface_moments && c.surface_moments->rotation) {
+    const Eigen::Matrix3d dQ = c.surface_moments->translation * cross_matrix(d).transpose();
+    *c.surface_moments->rotation += dQ + dQ.transpose();
+  }
   return c;
 }
 
@@ -96,6 +127,7 @@ LiquidCoupling stack_vehicle_coupling(const std::vector<LiquidCoupling>& tanks, 
     append_rows(v.c_alpha, s * c.c_alpha);
     append_rows(v.c_beta, s * c.c_beta);
     append_rows(v.c_tilde, c.c_tilde / s);
+    add_surface_moments(v, c, t == 0);
     v.liquid_mass += c.liquid_mass;
     moment += c.liquid_mass * c.frozen_cg;
     v.liquid_inertia += c.liquid_inertia;
@@ -119,6 +151,7 @@ EquivalentModel place_equivalent_model(const EquivalentModel& model, const TankP
   m.fixed_position = point(model.fixed_position);
   m.fixed_inertia = rotate_tensor(R, model.fixed_inertia);
   m.fixed_inertia_about_cg = rotate_tensor(R, model.fixed_inertia_about_cg);
+  for (PlanarFixedPart& plane : m.planar_fixed) plane.axis = R * plane.axis;
   for (EquivalentOscillator& o : m.oscillators) {
     o.axis = R * o.axis;
     o.mass_position = point(o.mass_position);

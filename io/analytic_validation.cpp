@@ -3,9 +3,12 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
+#include "coupling/dynamic_mass.hpp"
 #include "fem/geometry.hpp"
+#include "fem/lateral_axis.hpp"
 #include "modal/analytic_modes.hpp"
 
 namespace sloshfem {
@@ -111,6 +114,28 @@ void box_mode_rows(const TankAnalysis& a, const std::string& name, double depth,
   }
 }
 
+void cylinder_static_rows(const TankAnalysis& a, const std::string& name, double depth, double tolerance,
+                          std::vector<ValidationRow>& rows) {
+  if (!a.dynamic_mass) return;
+  const double pi = std::numbers::pi, R = a.problem.shape.radius, rho = a.problem.density;
+  const double g = a.problem.gravity.norm(), I_Gamma = pi * std::pow(R, 4) / 4.0, mL = rho * pi * R * R * depth;
+  const Eigen::Vector3d up = a.plane.up, e = lateral_axis(up), p = up.cross(e);
+  const Eigen::Vector3d bottom = a.coupling.frozen_cg - (up.dot(a.coupling.frozen_cg) - a.geometry->support_min(up)) * up;
+  const Eigen::Vector3d ell0 = bottom + 0.5 * depth * up - a.coupling.xi;  // closed-form x_F - xi
+  const Eigen::Matrix3d K_tt = gravity_rotation_stiffness(mL, -g * up, ell0);
+  const Matrix6d D0 = low_frequency_mass(*a.dynamic_mass);
+  const Matrix6d& Ks = a.dynamic_mass->static_stiffness;
+  auto rotation = [&](const Matrix6d& M, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    return u.dot(M.bottomRightCorner<3, 3>() * v);
+  };
+  const double ks_exact = e.dot(K_tt * e) - rho * g * I_Gamma;
+  rows.push_back(make_row(name, "K_s roll (lateral_x) [N m/rad]", ks_exact, rotation(Ks, e, e), rho * g * I_Gamma, tolerance));
+  rows.push_back(make_row(name, "D(0) lateral [kg] (DC gain m_L)", mL, e.dot(D0.topLeftCorner<3, 3>() * e), 0.0, tolerance));
+  const double coupling_exact = mL * p.dot(ell0.cross(e)) + rho * I_Gamma;
+  rows.push_back(make_row(name, "D(0) pitch|lateral [kg m] (rho I_Gamma)", coupling_exact,
+                          p.dot(D0.bottomLeftCorner<3, 3>() * e), rho * I_Gamma, tolerance));
+}
+
 std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& a) {
   std::vector<ValidationRow> rows;
   const TankShape& shape = a.problem.shape;
@@ -127,6 +152,7 @@ std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& a) {
     std::snprintf(name, sizeof name, "cylinder h/R=%.4g", depth / shape.radius);
     cylinder_mode_rows(a, name, depth, a.stokes_zhukovsky.liquid_mass, tol, false, rows);
     equivalent_rows(a, name, depth, tank_frame_xy(a, 0.0, 0.0), tol.equivalent, rows);
+    cylinder_static_rows(a, name, depth, tol.equivalent, rows);
   }
   if (box) {
     std::snprintf(name, sizeof name, "box %.4gx%.4g h=%.4g", shape.size.x(), shape.size.y(), depth);

@@ -31,6 +31,12 @@ void cylinder_mode_rows(const TankAnalysis& a, const std::string& case_name, dou
 void box_mode_rows(const TankAnalysis& a, const std::string& case_name, double depth, const AnalyticTolerances& tol,
                    bool list_unmatched, std::vector<ValidationRow>& rows);
 
+// Static limits of an upright cylinder's reduced model (analysis `a` with its coupling stage run)
+// against closed forms (coupling/dynamic_mass.hpp): K_s about lateral_x = K_tt - rho g pi R^4 / 4,
+// the DC gain D(0) lateral = m_L = rho pi R^2 h and D(0)(pitch, lateral) = m_L p.(ell0 x e) + rho I_Gamma.
+void cylinder_static_rows(const TankAnalysis& a, const std::string& case_name, double depth, double tolerance,
+                          std::vector<ValidationRow>& rows);
+
 // The `validation` block: [{case, quantity, exact, computed, relative_error, tolerance, passed}].
 nlohmann::json validation_json(const std::vector<ValidationRow>& rows);
 

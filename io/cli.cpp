@@ -61,6 +61,8 @@ constexpr const char* kUsage =
     "  --fill-height H     liquid depth along gravity [m]\n"
     "  --fill-fraction F   liquid volume fraction in (0, 1]\n"
     "  --method M          auto | 3d | axisymmetric (meridian path for tanks of revolution along gravity)\n"
+    "  --state-space S     retained | coupled: export all N retained modes [retained] or only the\n"
+    "                      coupling ones (slosh mass or moment >= 1e-4 of the liquid's)\n"
     "  --quiet             no progress on stderr\n"
     "  --help              this text\n"
     "  --version           version and the BLAS library in use\n"
@@ -130,6 +132,11 @@ TankAnalysis load_tank(const CommandLine& cl) {
   if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
     a.memory_limit = parse_memory_size("--max-memory", it->second);
+  if (auto it = cl.options.find("--state-space"); it != cl.options.end()) {
+    if (it->second != "retained" && it->second != "coupled")
+      throw InputError("command line: --state-space: '" + it->second + "' (expected retained or coupled)");
+    a.coupled_only_state_space = it->second == "coupled";
+  }
   return a;
 }
 

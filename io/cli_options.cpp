@@ -51,7 +51,7 @@ std::string file_bytes(const std::string& path) {
 CommandLine parse_command_line(int argc, char** argv) {
   static const std::vector<std::string> valued = {"--out", "--size", "--surface-size", "--order", "--modes", "--fill-height",
                                                   "--fill-fraction", "--fill", "--by", "--gravity-levels", "--shard",
-                                                  "--accuracy", "--max-memory", "--method"};
+                                                  "--accuracy", "--max-memory", "--method", "--state-space"};
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <future>
 
+#include "coupling/vehicle_model.hpp"
 #include "fem/assembly.hpp"
 #include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
@@ -294,6 +295,33 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
 }
 
 
+namespace {
+
+// The exported state space: all N retained modes, or with coupled_only_state_space only those
+// that couple (TruncationStudyOptions::coupling_fraction), the others' residues moved to D_inf.
+void export_state_space(TankAnalysis& a) {
+  const int N = a.reduced.num_modes;
+  std::vector<bool> keep(std::size_t(N), true);
+  if (a.coupled_only_state_space) {
+    const TruncationStudyOptions defaults;
+    LiquidCoupling liquid = truncate_coupling(a.coupling, N);
+    liquid.body_mass = 0.0;
+    liquid.body_inertia.setZero();
+    keep = coupling_modes(move_reference_point(liquid, liquid.frozen_cg), defaults.coupling_fraction);
+  }
+  const DynamicMassModel model = select_poles(*a.dynamic_mass, keep, &a.state_space_modes);
+  a.state_space = build_state_space(model, a.state_space_modes);
+  if (a.damping) {
+    const Eigen::VectorXd zeta = a.damping->zeta().head(N);
+    Eigen::VectorXd kept(Eigen::Index(a.state_space_modes.size()));
+    for (std::size_t k = 0; k < a.state_space_modes.size(); ++k) kept(Eigen::Index(k)) = zeta(a.state_space_modes[k] - 1);
+    a.damped_state_space = build_damped_state_space(model, kept);
+    a.damped_state_space->state_names = a.state_space->state_names;
+  }
+}
+
+}  // namespace
+
 void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   if (a.meridian) {
     run_meridian_coupling_stage(a, progress);
@@ -313,7 +341,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
     none.zeta.resize(a.space.surface_nodes.size(), 0);
     const SloshModes& modes = a.has_free_surface ? a.modes : none;
     a.coupling = make_liquid_coupling(a.stokes_zhukovsky, modes, a.space, a.M_G, a.problem.density, g, a.plane.up,
-                                      a.problem.body);
+                                      a.problem.body, &solver);
     a.timings["stokes_zhukovsky"] = seconds_since(start);
   }
 
@@ -321,17 +349,22 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   const int available = int(a.coupling.lambda.size());
   int N = available;
   if (retained_modes > 0) {
-    N = std::min(retained_modes, available);
-    a.truncation_note = "N set on the command line / simulation block";
-  } else if (available > 0 && a.problem.body) {
-    report(progress, "reduced model: truncation study", 0.5);
+    N = whole_group_count(a.coupling, std::min(retained_modes, available));
+    a.truncation_note = N == std::min(retained_modes, available)
+                            ? "N set on the command line / simulation block"
+                            : "N set on the command line / simulation block, raised to " + std::to_string(N) +
+                                  " to keep a degenerate pair whole";
+  } else if (available > 0) {
+    // One rule for analyze, sweep and the tanks of a vehicle (coupling/reduced_truncation.hpp).
+    report(progress, "reduced model: mode selection", 0.5);
     N = choose_num_modes(a.coupling, {}, &a.truncation);
     a.truncation_note = a.truncation.converged
-                            ? "smallest N whose first coupled frequencies change by < 1e-6 when N doubles"
-                            : "truncation study not converged with the computed modes: all modes kept";
+                            ? "smallest N (degenerate groups whole) keeping every coupling mode (slosh mass or moment "
+                              ">= 1e-4 of the liquid's) with D(omega) within 1e-6 of all computed modes"
+                            : "mode selection not converged with the computed modes (a coupling mode or a D(omega) "
+                              "change remains at the last one): all modes kept";
   } else {
-    a.truncation_note = available == 0 ? "no free surface: no sloshing modes"
-                                       : "no body: the coupled problem is not posed, all computed modes kept";
+    a.truncation_note = "no free surface: no sloshing modes";
   }
   report(progress, "reduced model and coupled modes", 0.6);
   a.reduced = build_reduced_model(a.coupling, N, true);
@@ -342,8 +375,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   }
   if (N > 0) {
     a.dynamic_mass = dynamic_mass_model(a.reduced);
-    a.state_space = build_state_space(*a.dynamic_mass);
-    if (a.damping) a.damped_state_space = build_damped_state_space(*a.dynamic_mass, a.damping->zeta().head(N));
+    export_state_space(a);
     report(progress, "equivalent-model fits (Ceres)", 0.75);
     EquivalentModelOptions options;
     // Heights above the bottom are measured from the lowest wetted point below the liquid cg.

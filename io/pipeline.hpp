@@ -106,6 +106,10 @@ struct TankAnalysis {
   std::optional<DynamicMassModel> dynamic_mass;
   std::optional<StateSpaceModel> state_space;
   std::optional<StateSpaceModel> damped_state_space;  // with damping: 2 zeta_n omega_n per mode
+  // The exported state space (and its damped twin) holds only the coupling modes of the selection
+  // (select_poles; `--state-space coupled`) instead of all N retained ones.
+  bool coupled_only_state_space = false;
+  std::vector<int> state_space_modes;  // 1-based mode numbers of the exported states' modes
   std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
   std::map<std::string, double> timings;  // stage -> seconds
   // Memory a run may use [bytes]; 0: what the machine has available (io/memory_guard.hpp).

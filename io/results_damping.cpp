@@ -137,8 +137,15 @@ void add_damped_model_blocks(nlohmann::json& results, const TankAnalysis& a) {
   if (!a.damping || !a.dynamic_mass) return;
   const Eigen::VectorXd zeta = a.damping->zeta().head(a.dynamic_mass->pole_omega.size());
   add_damped_dynamic_mass(results["dynamic_mass"], *a.dynamic_mass, zeta);
-  if (a.damped_state_space)
-    results["state_space_damped"] = damped_state_space_json(*a.damped_state_space, *a.dynamic_mass, zeta);
+  if (a.damped_state_space) {
+    // The exported states' modes only (all N, or the coupling ones with --state-space coupled).
+    std::vector<bool> keep(std::size_t(zeta.size()), false);
+    for (int n : a.state_space_modes) keep[std::size_t(n - 1)] = true;
+    Eigen::VectorXd kept_zeta(Eigen::Index(a.state_space_modes.size()));
+    for (std::size_t k = 0; k < a.state_space_modes.size(); ++k) kept_zeta(Eigen::Index(k)) = zeta(a.state_space_modes[k] - 1);
+    results["state_space_damped"] =
+        damped_state_space_json(*a.damped_state_space, select_poles(*a.dynamic_mass, keep), kept_zeta);
+  }
   for (const auto& [key, fit] : {std::pair{"spring_mass", &a.spring_mass}, std::pair{"pendulum", &a.pendulum}}) {
     if (!*fit || !results.contains("equivalent_model") || !results["equivalent_model"].contains(key)) continue;
     nlohmann::json list = nlohmann::json::array();

@@ -211,7 +211,17 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
                               {"dof_units", m.dof_units},
                               {"M", to_json(m.M)},
                               {"K", to_json(m.K)},
-                              {"K_tt", to_json(m.rotation_stiffness)}};
+                              {"K_tt", to_json(m.rotation_stiffness)},
+                              {"static_correction", m.static_correction},
+                              {"static_residual_mass", to_json(Eigen::MatrixXd(m.static_residual_mass))},
+                              {"static_residual_stiffness", to_json(m.static_residual_stiffness)}};
+  if (!a.truncation.coupling.empty()) {
+    nlohmann::json coupling = nlohmann::json::array();
+    for (std::size_t n = 0; n < a.truncation.coupling.size(); ++n)
+      if (a.truncation.coupling[n]) coupling.push_back(n + 1);
+    results["reduced_model"]["coupling_modes"] = coupling;
+    results["reduced_model"]["coupling_fraction"] = a.truncation.coupling_fraction;
+  }
   if (a.coupled_modes) {
     nlohmann::json list = nlohmann::json::array();
     const CoupledModes& c = *a.coupled_modes;
@@ -239,7 +249,11 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
                                {"pole_omega", to_json(d.pole_omega)},
                                {"csv", "dynamic_mass.csv"}};
   }
-  if (a.state_space) results["state_space"] = state_space_json(*a.state_space);
+  if (a.state_space) {
+    results["state_space"] = state_space_json(*a.state_space);
+    results["state_space"]["mode_set"] = a.coupled_only_state_space ? "coupling" : "retained";
+    results["state_space"]["mode_numbers"] = a.state_space_modes;
+  }
   if (a.spring_mass && a.pendulum) {
     results["equivalent_model"] = equivalent_models_json(*a.spring_mass, *a.pendulum);
   } else {

@@ -57,9 +57,11 @@ void cylinder_case(double depth, const Settings& run, bool show_progress, std::v
   p.mesh = {run.mesh_size * R, 2, true};
   p.modes = 14;
   if (show_progress) std::fprintf(stderr, "%s\n", name);
-  const TankAnalysis a = analyse(p, show_progress);
+  TankAnalysis a = analyse(p, show_progress);
   const double liquid_mass = p.density * volume_moments(a.space).volume;
   cylinder_mode_rows(a, name, depth, liquid_mass, run.tol, true, rows);
+  run_coupling_stage(a, {});
+  cylinder_static_rows(a, name, depth, run.tol.equivalent, rows);
 }
 
 void box_case(const Settings& run, bool show_progress, std::vector<ValidationRow>& rows) {
@@ -107,6 +109,8 @@ LiquidCoupling fe_cylinder_coupling(const CylinderReferenceSpec& spec, const Set
     throw NumericalError(p.source_file + ": found " + std::to_string(keep.size()) + " lateral modes, expected " +
                          std::to_string(2 * spec.radial_modes));
   LiquidCoupling lateral = all;
+  // Dodge's K-oscillator closed forms are the plain truncation: no static residual of the others.
+  lateral.surface_moments.reset();
   lateral.lambda.resize(Eigen::Index(keep.size()));
   lateral.c_alpha.resize(Eigen::Index(keep.size()), 3);
   lateral.c_beta.resize(Eigen::Index(keep.size()), 3);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "coupling/equivalent_export.hpp"
+#include "coupling/reduced_truncation.hpp"
 #include "fem/number_format.hpp"
 #include "fem/errors.hpp"
 #include "io/matlab_export.hpp"
@@ -40,13 +41,29 @@ void analyse_tank(VehicleTankAnalysis& t, const VehicleTank& tank, const FillSpe
     run_mesh_stage(a, {}, mesh_lock);
     run_fe_stage(a, {});
     if (a.has_free_surface) run_modes_stage(a, {});
-    run_coupling_stage(a, {}, a.problem.modes);
+    run_coupling_stage(a, {});  // analyze's mode selection
   } catch (const InputError& e) {
     throw InputError("tank " + tank.name + ": " + e.what());
   }
-  t.placed = place_coupling(a.coupling, tank.placement);
+  // The tank's own mode selection (analyze's rule), so that its modes, masses and fixed part are
+  // those of `analyze` on the same tank.
+  t.placed = place_coupling(truncate_coupling(a.coupling, a.reduced.num_modes), tank.placement);
   if (a.spring_mass) t.spring_mass = placed_fit(*a.spring_mass, tank.placement);
   if (a.pendulum) t.pendulum = placed_fit(*a.pendulum, tank.placement);
+}
+
+// State names "<tank>.a<k>_rel" (k counted within the tank) instead of the stacked "a<n>_rel", so a
+// GNC model says which tank a state belongs to.
+void prefix_state_names(StateSpaceModel& ss, const VehicleSpec& spec, const std::vector<VehicleTankAnalysis>& tanks) {
+  const std::size_t N = ss.state_names.size() / 2;
+  for (std::size_t t = 0; t < tanks.size(); ++t)
+    for (int k = 0; k < tanks[t].block.count; ++k) {
+      const std::size_t n = std::size_t(tanks[t].block.first + k);
+      if (n >= N) continue;
+      const std::string local = spec.tanks[t].name + ".a" + std::to_string(k + 1) + "_rel";
+      ss.state_names[n] = local;
+      ss.state_names[N + n] = local + "_dot";
+    }
 }
 
 nlohmann::json coupled_modes_json(const CoupledModes& modes) {
@@ -146,6 +163,7 @@ VehicleAnalysis analyse_vehicle(const VehicleSpec& spec, const std::vector<FillS
   if (v.reduced.num_modes > 0) {
     v.dynamic_mass = dynamic_mass_model(v.reduced);
     v.state_space = build_state_space(*v.dynamic_mass);
+    prefix_state_names(*v.state_space, spec, v.tanks);
     Eigen::VectorXd zeta = Eigen::VectorXd::Zero(v.reduced.num_modes);
     bool damped = false;
     for (const VehicleTankAnalysis& t : v.tanks) {
@@ -158,6 +176,7 @@ VehicleAnalysis analyse_vehicle(const VehicleSpec& spec, const std::vector<FillS
     if (damped) {
       v.zeta = zeta;
       v.damped_state_space = build_damped_state_space(*v.dynamic_mass, zeta);
+      prefix_state_names(*v.damped_state_space, spec, v.tanks);
     }
   }
   v.timings["vehicle"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -13,6 +13,7 @@
 
 #include "fem/cholmod_factor.hpp"
 #include "fem/errors.hpp"
+#include "fem/lateral_axis.hpp"
 #include "modal/surface_eigensolvers.hpp"
 
 namespace sloshfem {
@@ -134,9 +135,7 @@ AxisFrame axis_frame(const RevolutionAxis& axis) {
   if (!(axis.direction.norm() > 0.0)) throw std::invalid_argument("classify_azimuthal: zero axis direction");
   AxisFrame frame;
   frame.d = axis.direction.normalized();
-  frame.e1 = Eigen::Vector3d::UnitX() - frame.d.x() * frame.d;
-  if (frame.e1.norm() < 0.5) frame.e1 = Eigen::Vector3d::UnitY() - frame.d.y() * frame.d;
-  frame.e1.normalize();
+  frame.e1 = lateral_axis(frame.d);
   frame.e2 = frame.d.cross(frame.e1);
   return frame;
 }

@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <random>
 
 #include "coupling/coupled_operators.hpp"
+#include "coupling/dynamic_mass.hpp"
 #include "coupling/reduced_model.hpp"
 #include "coupling/stokes_zhukovsky.hpp"
 #include "fem/assembly.hpp"
@@ -222,7 +224,7 @@ TEST(CoupledOperators, ModalRestrictionIsReducedModel) {
   ASSERT_GE(N, 8);
   for (bool gravity : {false, true}) {
     const CoupledOperators op = operators(gravity);
-    const ReducedModel r = build_reduced_model(coupling, N, gravity);
+    const ReducedModel r = build_reduced_model(coupling, N, gravity, false);
     const MatrixXd Mr = restrict_to_eta_basis(op.mass(), s.modes.zeta);
     const MatrixXd Kr = restrict_to_eta_basis(op.stiffness(), s.modes.zeta);
     const double dM = max_abs(Mr - r.M) / max_abs(r.M), dK = max_abs(Kr - r.K) / max_abs(r.K);
@@ -235,12 +237,54 @@ TEST(CoupledOperators, ModalRestrictionIsReducedModel) {
                 gravity ? "gravity" : "0", dM, dK);
   }
   // F restricted likewise is reduced_force.
-  const ReducedModel r = build_reduced_model(coupling, N, false);
+  const ReducedModel r = build_reduced_model(coupling, N, false, false);
   const CoupledOperators op = operators();
   const Vector3d R(1.0, 2.0, 3.0), xA(0.5, 0.0, 1.2);
   VectorXd Fr(N + 6);
   Fr << s.modes.zeta.transpose() * op.force(R, xA).head(op.surface_dofs), op.force(R, xA).tail(6);
   EXPECT_LT((Fr - reduced_force(r, R, xA)).norm(), 1e-14 * R.norm());
+}
+
+// Issue 28 deliver 3: the exact free-surface moments (FreeSurfaceMoments) are the all-modes limits
+// of the truncated sums, so with them a model of 2 modes has the D(0) and K_s of the model with
+// every mode of the discrete surface; S is rho I_Gamma = rho pi R^4 / 4 to discretisation error.
+TEST(CoupledOperators, StaticCorrectionGivesTheAllModesStaticLimits) {
+  const CylinderCase& s = cylinder_setup();
+  const Eigen::Index nG = s.space.surface_nodes.size();
+  SloshModeOptions modal;
+  modal.count = int(nG) - 2;
+  modal.method = SloshModeOptions::Method::dense_schur;
+  const SloshModes all =
+      solve_sloshing_modes(s.A, free_surface_mass(s.space), s.space.surface_nodes, s.space.nodes, modal);
+  const LiquidCoupling full =
+      make_liquid_coupling(s.sz, all, s.space, s.solver->surface_mass(), kRho, kG, s.plane.up, s.body, s.solver.get());
+  ASSERT_TRUE(full.surface_moments && full.surface_moments->rotation);
+  const int N_all = int(full.lambda.size());
+  std::printf("surface dofs %ld, modes %d\n", long(nG), N_all);
+  ASSERT_EQ(N_all, nG - 2);  // every mode but the constant and one (the solver keeps n_G - 2 at most)
+  const double I_Gamma = std::numbers::pi / 4.0;
+  EXPECT_NEAR(full.surface_moments->tilt(0, 0), kRho * I_Gamma, 2e-3 * kRho * I_Gamma);
+  EXPECT_NEAR(full.surface_moments->tilt(1, 1), kRho * I_Gamma, 2e-3 * kRho * I_Gamma);
+  EXPECT_NEAR(full.surface_moments->translation(1, 0), -kRho * I_Gamma, 2e-3 * kRho * I_Gamma);
+
+  // The modal sums with all modes but one equal the exact moments up to that one mode's share.
+  const ReducedModel truncated_all = build_reduced_model(full, N_all, true, false);
+  const DynamicMassModel dm_all = dynamic_mass_model(truncated_all);
+  for (int N : {2, 8}) {
+    const ReducedModel r = build_reduced_model(full, N, true);
+    const DynamicMassModel dm = dynamic_mass_model(r);
+    const Matrix6d D0 = low_frequency_mass(dm), D0_all = low_frequency_mass(dm_all);
+    const double dK = (dm.static_stiffness - dm_all.static_stiffness).norm() / dm_all.static_stiffness.norm();
+    const double dD = (D0 - D0_all).norm() / D0_all.norm();
+    std::printf("N = %d: |K_s - K_s(all)| %.2e, |D(0) - D(0, all)| %.2e\n", N, dK, dD);
+    EXPECT_LT(dK, 1e-6);
+    EXPECT_LT(dD, 1e-6);
+    // Without the correction the 2-mode model misses the higher modes' share.
+    if (N == 2) {
+      const DynamicMassModel plain = dynamic_mass_model(build_reduced_model(full, N, true, false));
+      EXPECT_GT((plain.static_stiffness - dm_all.static_stiffness).norm() / dm_all.static_stiffness.norm(), 1e-4);
+    }
+  }
 }
 
 TEST(CoupledOperators, FilledCavityHasOnlyRigidRows) {

@@ -18,6 +18,7 @@
 #include "coupling/dynamic_mass.hpp"
 #include "coupling/reduced_cylinder_reference.hpp"
 #include "coupling/reduced_model.hpp"
+#include "coupling/reduced_truncation.hpp"
 #include "coupling/state_space.hpp"
 #include "fem/errors.hpp"
 
@@ -172,6 +173,31 @@ TEST(StateSpace, ReproducesDynamicMassAtFiftyFrequencies) {
   EXPECT_LE(worst, 1e-10);
   EXPECT_LE(worst_imag, 1e-10);
   EXPECT_THROW(frequency_response(ss, r.omega(0)), NumericalError);
+}
+
+// Issue 28 deliver 1: the minimal coupled-only state space keeps D(0) and drops the uncoupled poles.
+TEST(StateSpace, CoupledOnlyModelKeepsDcAndNamesTheKeptModes) {
+  LiquidCoupling c = standard(3);
+  c.c_alpha.row(2).setZero();  // make the second pair uncoupled
+  c.c_beta.row(2).setZero();
+  c.c_tilde.row(2).setZero();
+  c.c_alpha.row(3).setZero();
+  c.c_beta.row(3).setZero();
+  c.c_tilde.row(3).setZero();
+  const DynamicMassModel d = dynamic_mass_model(build_reduced_model(c, 6, true));
+  const std::vector<bool> keep = coupling_modes(c, 1e-4);
+  ASSERT_EQ(keep, (std::vector<bool>{true, true, false, false, true, true}));
+  std::vector<int> kept;
+  const DynamicMassModel minimal = select_poles(d, keep, &kept);
+  EXPECT_EQ(kept, (std::vector<int>{1, 2, 5, 6}));
+  EXPECT_LT((low_frequency_mass(minimal) - low_frequency_mass(d)).norm(), 1e-12 * low_frequency_mass(d).norm());
+  for (double w : {0.3, 2.0, 5.0})
+    EXPECT_LT((dynamic_mass(minimal, w) - dynamic_mass(d, w)).norm(), 1e-12 * dynamic_mass(d, w).norm()) << w;
+  const StateSpaceModel ss = build_state_space(minimal, kept);
+  ASSERT_EQ(ss.A.rows(), 8);
+  EXPECT_EQ(ss.state_names[2], "a5_rel");
+  EXPECT_EQ(ss.state_names[7], "a6_rel_dot");
+  EXPECT_THROW(select_poles(d, {true}), std::invalid_argument);
 }
 
 TEST(StateSpace, ExportsAndNames) {

@@ -17,7 +17,9 @@
 
 #include "coupling/coupled_modes.hpp"
 #include "coupling/dynamic_mass.hpp"
+#include "coupling/equivalent_model.hpp"
 #include "coupling/reduced_model.hpp"
+#include "coupling/reduced_truncation.hpp"
 #include "coupling/vehicle_model.hpp"
 #include "io/pipeline.hpp"
 
@@ -171,6 +173,10 @@ TEST(VehicleModel, DensityScalingIsACongruence) {
   heavy.c_beta *= k;
   heavy.liquid_inertia *= k;
   heavy.frozen_inertia *= k;
+  ASSERT_TRUE(heavy.surface_moments && heavy.surface_moments->rotation);
+  heavy.surface_moments->tilt *= k;  // rho-weighted moments
+  heavy.surface_moments->translation *= k;
+  *heavy.surface_moments->rotation *= k;
   TankPlacement a, b;
   a.position = Eigen::Vector3d(0, 1.0, 0);
   b.position = Eigen::Vector3d(0, -1.0, 0.2);
@@ -184,6 +190,45 @@ TEST(VehicleModel, DensityScalingIsACongruence) {
     const Matrix6d expected = Ta.transpose() * dynamic_mass(d1, omega) * Ta + Tb.transpose() * dynamic_mass(d2, omega) * Tb;
     EXPECT_LT(relative(dynamic_mass(dv, omega), expected), 1e-10) << omega;
   }
+}
+
+// The equivalent model of the shared cylinder with analyze's mode selection (no body).
+EquivalentModelFit selected_fit() {
+  const SharedAnalysis& s = shared();
+  EquivalentModelOptions options;
+  options.num_modes = choose_num_modes(s.free_coupling);
+  return fit_equivalent_model(s.free_coupling, options);
+}
+
+// Issue 28 found 3: place_equivalent_model left the planar fixed parts' axes in the tank frame.
+TEST(VehicleModel, PlacedFixedPartAxesAreInTheBodyFrame) {
+  const EquivalentModelFit fit = selected_fit();
+  TankPlacement p;
+  p.rotation << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // tank z (up) -> body x
+  const EquivalentModel placed = place_equivalent_model(fit.model, p);
+  EXPECT_LT((placed.planar_fixed[0].axis - placed.lateral_x).norm(), 1e-15);
+  EXPECT_LT((placed.planar_fixed[1].axis - placed.lateral_y).norm(), 1e-15);
+  EXPECT_LT((placed.planar_fixed[0].axis - p.rotation * fit.model.planar_fixed[0].axis).norm(), 1e-15);
+  EXPECT_LT((placed.lateral_x - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+}
+
+// Issue 28 found 2: pitch and yaw fixed parts of an axisymmetric tank differed by 1 % (a split pair).
+TEST(VehicleModel, PitchAndYawOfAnAxisymmetricTankAgree) {
+  const EquivalentModelFit fit = selected_fit();
+  const PlanarFixedPart& x = fit.model.planar_fixed[0];
+  const PlanarFixedPart& y = fit.model.planar_fixed[1];
+  const double mL = fit.model.liquid_mass, l = 1.2;
+  EXPECT_NEAR(x.mass, y.mass, 1e-4 * mL);
+  EXPECT_NEAR(x.height, y.height, 1e-4 * l);
+  EXPECT_NEAR(x.pitch_inertia, y.pitch_inertia, 1e-4 * mL * l * l);
+  int along_x = 0, along_y = 0;
+  for (const EquivalentOscillator& o : fit.model.oscillators) {
+    if (o.mass < 1e-4 * mL) continue;
+    along_x += o.direction == "x" || o.direction == "xy";
+    along_y += o.direction == "y" || o.direction == "xy";
+  }
+  EXPECT_EQ(along_x, along_y);
+  EXPECT_GT(along_x, 0);
 }
 
 }  // namespace

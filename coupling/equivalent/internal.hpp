@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coupling/equivalent_model.hpp"
+#include "fem/lateral_axis.hpp"
 
 namespace ceres {
 class CostFunction;
@@ -193,12 +194,6 @@ struct Setup {
   double max_height_consistency = 0.0;
   std::vector<std::string> notes;
 };
-
-inline Eigen::Vector3d lateral_axis(const Eigen::Vector3d& up) {
-  Eigen::Vector3d ex = Eigen::Vector3d::UnitX() - up.x() * up;
-  if (ex.norm() < 0.5) ex = Eigen::Vector3d::UnitY() - up.y() * up;
-  return ex.normalized();
-}
 
 inline Matrix6d about_cg(const Setup& s, const DynamicMassModel& dm, double omega) {
   return s.A.transpose() * dynamic_mass(dm, omega) * s.A;

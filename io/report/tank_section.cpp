@@ -3,6 +3,7 @@
 #include <numbers>
 #include <vector>
 
+#include "fem/lateral_axis.hpp"
 #include "io/report/report_html.hpp"
 
 namespace sloshfem {
@@ -11,10 +12,9 @@ ReportGeometry make_report_geometry(const TankGeometry& geometry, const LiquidMe
                                     const Eigen::VectorXi& surface_nodes, const Eigen::MatrixXd& zeta, int max_modes) {
   ReportGeometry g;
   const Eigen::Vector3d up = mesh.plane.up.normalized();
-  Eigen::Vector3d lateral_x = Eigen::Vector3d::UnitX() - up.x() * up;
-  if (lateral_x.norm() < 1e-6) lateral_x = Eigen::Vector3d::UnitY() - up.y() * up;
-  lateral_x.normalize();
-  const Eigen::Vector3d lateral_y = up.cross(lateral_x);
+  // The equivalent models' axes (fem/lateral_axis.hpp), so the plots and lateral_x agree.
+  const Eigen::Vector3d lateral_x = lateral_axis(up);
+  const Eigen::Vector3d lateral_y = lateral_axis_y(up);
   g.surface_axes.col(0) = lateral_x;
   g.surface_axes.col(1) = lateral_y;
 
