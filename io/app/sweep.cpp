@@ -120,8 +120,12 @@ SweepLevel sweep_level_of(const TankAnalysis& a, double fill) {
   } else {
     level.tail.assign(4, kNaN);
   }
-  const auto& I = a.stokes_zhukovsky.liquid_inertia;
-  level.tail.insert(level.tail.end(), {I(0, 0), I(1, 1), I(2, 2), a.stokes_zhukovsky.frozen_inertia(0, 0)});
+  // About the liquid cg whatever the reference point (the body cg when the tank file has a body), so
+  // that a sweep and a vehicle schedule of the same tank agree: I(x_F) = I(xi) + m_L [ell0 x]^2.
+  const StokesZhukovsky& sz = a.stokes_zhukovsky;
+  const Eigen::Matrix3d steiner = sz.liquid_mass * cross_matrix(sz.ell0) * cross_matrix(sz.ell0);
+  const Eigen::Matrix3d I = sz.liquid_inertia + steiner;
+  level.tail.insert(level.tail.end(), {I(0, 0), I(1, 1), I(2, 2), (sz.frozen_inertia + steiner)(0, 0)});
   level.tail.push_back(a.lambda_error_estimate.size() ? a.lambda_error_estimate.maxCoeff() : kNaN);
   return level;
 }
@@ -158,14 +162,14 @@ void report_levels(const SweepOptions& options, std::size_t done) {
 
 std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::vector<std::string>>& shapes,
                                                          int columns) {
+  // Shapes in the order they first appear, level after level: a family that the lowest levels do
+  // not reach (the (1,2) pair of a nearly empty dome) still gets a column where it exists.
   std::vector<std::string> column_shapes;
-  for (const auto& level : shapes) {
+  for (const auto& level : shapes)
     for (const std::string& shape : level)
       if (!shape.empty() && int(column_shapes.size()) < columns &&
           std::find(column_shapes.begin(), column_shapes.end(), shape) == column_shapes.end())
         column_shapes.push_back(shape);
-    if (!column_shapes.empty()) break;
-  }
   std::vector<std::vector<int>> matched;
   for (const auto& level : shapes) {
     matched.emplace_back(columns, -1);

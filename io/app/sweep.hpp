@@ -21,7 +21,7 @@ std::vector<double> parse_fill_range(const std::string& text);
 
 // Mode matching across fill levels: shapes[i] are the shape keys of level i's oscillators (levels in
 // ascending fill, oscillators in ascending frequency; an empty key never takes a column). Columns are
-// the first `columns` distinct shapes of the lowest level that has any; returns, per level and column, the index of the level's first
+// the first `columns` distinct shapes in order of appearance, lowest level first; returns, per level and column, the index of the level's first
 // oscillator of that shape, -1 when it has none.
 std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::vector<std::string>>& shapes,
                                                          int columns);

@@ -280,7 +280,10 @@ nlohmann::json schedule_context(const VehicleSpec& spec) {
     tanks.push_back({{"name", spec.tanks[i].name}, {"by_fraction", spec.schedule.front().fills[i].by_fraction}});
   nlohmann::json times = nlohmann::json::array();
   for (const SchedulePoint& p : spec.schedule) times.push_back(p.time);
-  return {{"vehicle_file", spec.source_file}, {"name", spec.name}, {"tanks", tanks}, {"times", times}};
+  const nlohmann::json body = {{"mass", spec.body.mass},
+                               {"cg", vec(spec.body.cg)},
+                               {"inertia", to_json(spec.body.inertia)}};
+  return {{"vehicle_file", spec.source_file}, {"name", spec.name}, {"tanks", tanks}, {"times", times}, {"body", body}};
 }
 
 }  // namespace sloshfem

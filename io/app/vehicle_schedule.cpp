@@ -28,10 +28,20 @@ struct ScheduleTable {
 ScheduleTable tabulate_schedule(const std::vector<nlohmann::json>& points, const nlohmann::json& context) {
   const nlohmann::json& tanks = context.at("tanks");
   ScheduleTable s;
-  s.table.columns = {"time"};
-  s.table.units = {"s"};
+  s.table.columns = {"time", "acceleration_x", "acceleration_y", "acceleration_z", "acceleration_magnitude"};
+  s.table.units = {"s", "m/s^2", "m/s^2", "m/s^2", "m/s^2"};
   s.table.rows.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) s.table.rows[i].push_back(points[i].at("time").get<double>());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    auto& row = s.table.rows[i];
+    row.push_back(points[i].at("time").get<double>());
+    double squared = 0.0;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double value = points[i].at("acceleration").at(a).get<double>();
+      row.push_back(value);
+      squared += value * value;
+    }
+    row.push_back(std::sqrt(squared));
+  }
   for (std::size_t t = 0; t < tanks.size(); ++t) {
     const std::string name = tanks[t].at("name").get<std::string>();
     std::vector<SweepLevel> levels;
@@ -58,13 +68,29 @@ ScheduleTable tabulate_schedule(const std::vector<nlohmann::json>& points, const
   };
   add("liquid_mass", "kg");
   for (const char* axis : {"x", "y", "z"}) add(std::string("liquid_cg_") + axis, "m");
+  // The rigid body (constant along the schedule) and body + frozen liquids: what a GNC table needs
+  // beside the slosh parameters.
+  const nlohmann::json& body = context.at("body");
+  add("body_mass", "kg");
+  for (const char* axis : {"x", "y", "z"}) add(std::string("body_cg_") + axis, "m");
+  for (const char* axis : {"xx", "yy", "zz"}) add(std::string("body_inertia_") + axis, "kg m^2");
+  add("total_mass", "kg");
+  for (const char* axis : {"x", "y", "z"}) add(std::string("total_cg_") + axis, "m");
   const std::size_t frequencies = points.empty() ? 0 : points[0].at("vehicle").at("coupled_frequencies").size();
   for (std::size_t k = 1; k <= frequencies; ++k) add("coupled_frequency" + std::to_string(k), "Hz");
   for (std::size_t i = 0; i < points.size(); ++i) {
     const nlohmann::json& v = points[i].at("vehicle");
     auto& row = s.table.rows[i];
-    row.push_back(v.at("liquid_mass").get<double>());
+    const double liquid = v.at("liquid_mass").get<double>(), solid = body.at("mass").get<double>();
+    row.push_back(liquid);
     for (std::size_t a = 0; a < 3; ++a) row.push_back(v.at("liquid_cg").at(a).get<double>());
+    row.push_back(solid);
+    for (std::size_t a = 0; a < 3; ++a) row.push_back(body.at("cg").at(a).get<double>());
+    for (std::size_t a = 0; a < 3; ++a) row.push_back(body.at("inertia").at(a).at(a).get<double>());
+    row.push_back(solid + liquid);
+    for (std::size_t a = 0; a < 3; ++a)
+      row.push_back((solid * body.at("cg").at(a).get<double>() + liquid * v.at("liquid_cg").at(a).get<double>()) /
+                    (solid + liquid));
     for (const auto& f : v.at("coupled_frequencies")) row.push_back(number_or_nan(f));
   }
   return s;

@@ -297,6 +297,13 @@ void run_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
 
 namespace {
 
+// The liquid of `c` without the body, about its own cg x_F.
+LiquidCoupling liquid_about_cg(LiquidCoupling c) {
+  c.body_mass = 0.0;
+  c.body_inertia.setZero();
+  return move_reference_point(c, c.frozen_cg);
+}
+
 // The exported state space: all N retained modes, or with coupled_only_state_space only those
 // that couple (TruncationStudyOptions::coupling_fraction), the others' residues moved to D_inf.
 void export_state_space(TankAnalysis& a) {
@@ -304,10 +311,7 @@ void export_state_space(TankAnalysis& a) {
   std::vector<bool> keep(std::size_t(N), true);
   if (a.coupled_only_state_space) {
     const TruncationStudyOptions defaults;
-    LiquidCoupling liquid = truncate_coupling(a.coupling, N);
-    liquid.body_mass = 0.0;
-    liquid.body_inertia.setZero();
-    keep = coupling_modes(move_reference_point(liquid, liquid.frozen_cg), defaults.coupling_fraction);
+    keep = coupling_modes(liquid_about_cg(truncate_coupling(a.coupling, N)), defaults.coupling_fraction);
   }
   const DynamicMassModel model = select_poles(*a.dynamic_mass, keep, &a.state_space_modes);
   a.state_space = build_state_space(model, a.state_space_modes);
@@ -322,7 +326,52 @@ void export_state_space(TankAnalysis& a) {
 
 }  // namespace
 
+namespace {
+
+void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int retained_modes);
+
+// Lateral families (m = 1 radial indices) the sweep and schedule tables and the GNC summary show.
+constexpr int kLateralFamilies = 3;
+
+// Whether the meridian modes need a larger count: the highest computed mode still couples (the
+// modal solve stopped inside the coupling modes, so the selection kept all of them without knowing
+// the next one), or fewer than kLateralFamilies m = 1 families were reached (the only family that
+// couples to lateral motion and pitch in a tank of revolution).
+bool meridian_needs_more_modes(const TankAnalysis& a) {
+  const TruncationStudySummary& t = a.truncation;
+  if (!t.coupling.empty() && t.coupling.back()) return true;
+  const Eigen::VectorXi& m = a.meridian->modes.m;
+  return (m.array() == 1).count() < kLateralFamilies;
+}
+
+}  // namespace
+
 void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
+  coupling_stage_once(a, progress, retained_modes);
+  // The meridian solves are cheap and self-contained (their error estimate solves its own coarser
+  // meshes), so there the mode count doubles (twice at most) until the highest computed mode no
+  // longer couples and three m = 1 families are in; the 3-D path keeps its count (its coarse
+  // estimate was started with it) and its selection note says when it did not converge.
+  for (int round = 0; round < 2 && a.meridian && a.has_free_surface && retained_modes <= 0 && meridian_needs_more_modes(a);
+       ++round) {
+    const int before = a.problem.modes;
+    a.problem.modes = std::min(2 * before, limits::kMaxModes);
+    try {
+      check_mode_count(a);
+    } catch (const InputError&) {
+      a.problem.modes = before;
+      break;
+    }
+    run_modes_stage(a, {});
+    coupling_stage_once(a, progress, retained_modes);
+    a.truncation_note += " (meridian modes recomputed with " + std::to_string(a.problem.modes) + " instead of " +
+                         std::to_string(before) + " to reach the coupling modes)";
+  }
+}
+
+namespace {
+
+void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   if (a.meridian) {
     run_meridian_coupling_stage(a, progress);
   } else {
@@ -382,10 +431,14 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
     const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;
     options.bottom = cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
     options.mode_error_estimate = a.lambda_error_estimate;
+    // The fits see the liquid alone about its cg, whatever the body and reference point: the same
+    // tank at the same fill then gets the same oscillators in analyze, sweep and vehicle (the fit's
+    // stopping point would otherwise move with the conditioning, 1e-7 of a small slosh mass).
+    const ReducedModel liquid = build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true);
     options.type = EquivalentModelType::spring_mass;
-    a.spring_mass = fit_equivalent_model(a.reduced, options);
+    a.spring_mass = fit_equivalent_model(liquid, options);
     options.type = EquivalentModelType::pendulum;
-    a.pendulum = fit_equivalent_model(a.reduced, options);
+    a.pendulum = fit_equivalent_model(liquid, options);
     if (a.damping) {
       attach_oscillator_damping(a.spring_mass->model, a.damping->zeta().head(N));
       attach_oscillator_damping(a.pendulum->model, a.damping->zeta().head(N));
@@ -393,5 +446,7 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   }
   a.timings["reduced_model"] = seconds_since(reduced_start);
 }
+
+}  // namespace
 
 }  // namespace sloshfem

@@ -54,6 +54,18 @@ TEST(SweepModeMatching, SplitPairsAndFewerShapesThanColumns) {
   EXPECT_EQ(match_oscillators_by_shape({}, 3).size(), 0u);
 }
 
+// Issue 28 found 1: the columns were the shapes of the lowest level only, so a family first found
+// at a higher fill (the capsule's (1,2) pair) never got one.
+TEST(SweepModeMatching, FamiliesAbsentAtTheLowestLevelStillGetAColumn) {
+  const std::vector<std::vector<std::string>> shapes = {
+      {"m=1,circles=0"},
+      {"m=1,circles=0", "m=1,circles=1"},
+  };
+  const auto columns = match_oscillators_by_shape(shapes, 3);
+  EXPECT_EQ(columns[0], (std::vector<int>{0, -1, -1}));
+  EXPECT_EQ(columns[1], (std::vector<int>{0, 1, -1}));
+}
+
 TEST(SweepModeMatching, NegligibleOscillatorsTakeNoColumn) {
   // A mode the mesh mixed into a lateral one (empty key, below 1e-6 m_L) sits between two real ones.
   const std::vector<std::vector<std::string>> shapes = {
