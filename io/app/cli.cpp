@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/results/equivalent_export.hpp"
+#include "io/results/gnc_summary.hpp"
 #include "coupling/time_integration.hpp"
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
@@ -157,6 +158,9 @@ int run_analyze(const CommandLine& cl) {
   }
   add_coupling_blocks(results, a);
   if (const auto rows = analytic_case_rows(a); !rows.empty()) results["validation"] = validation_json(rows);
+  add_meridian_blocks(results, a);  // before the summary and the report: the path, the section mesh
+  results["gnc_summary"] = gnc_summary_json(results);
+  out.write("gnc_summary.csv", gnc_summary_csv(results["gnc_summary"]));
   if (!a.truncation.rows.empty()) out.write("truncation.csv", a.truncation.csv());
   if (a.dynamic_mass) out.write("dynamic_mass.csv", dynamic_mass_csv(*a.dynamic_mass, dynamic_mass_grid(*a.dynamic_mass, 400)));
   if (a.state_space) {

@@ -84,7 +84,7 @@ nlohmann::json coupled_modes_json(const CoupledModes& modes) {
 }
 
 std::string coupled_modes_csv(const CoupledModes& modes) {
-  std::string out = "index,kind,omega [rad/s],frequency [Hz],sloshing_fraction\n";
+  std::string out = "index [-],kind [-],omega [rad/s],frequency [Hz],sloshing_fraction [-]\n";
   for (Eigen::Index k = 0; k < modes.omega.size(); ++k) {
     out += std::to_string(k + 1) + ",\"" + modes.label[k] + "\",";  // labels hold commas
     append_round_trip_number(out, modes.omega(k));

@@ -43,6 +43,12 @@ void add_ring_baffle_damping(const TankAnalysis& a, DampingEstimate& d) {
     d.modes[n].zeta += zeta;
     ++matched;
   }
+  // The validity text names the terms zeta holds (issue 28: it said "no baffle dissipation" here).
+  if (matched > 0)
+    d.validity =
+        "laminar Stokes layers thin against the tank (delta << L) and small amplitudes for the boundary-layer "
+        "part; the ring-baffle part is Miles' (1958) empirical correlation at the stated wave height; no "
+        "contact-line or meniscus dissipation; accurate to tens of percent against experiments (docs/damping.md)";
   d.notes.push_back("ring-baffle damping (Miles 1958, empirical) " + format_number(zeta) + " from " +
                     std::to_string(wetted) + " wetted baffle(s) added to the " + std::to_string(matched) +
                     " mode(s) of the first lateral pair, at a wave height of " +

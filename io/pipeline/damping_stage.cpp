@@ -63,6 +63,10 @@ void add_correlations(const TankAnalysis& a, DampingEstimate& d, double g) {
     d.modes[n].stephens = stephens_damping_ratio(d.kinematic_viscosity, R, h, g);
     if (h >= R) d.modes[n].mikishev = mikishev_damping_ratio(d.kinematic_viscosity, R, g);
   }
+  if (pair.empty()) {
+    d.notes.push_back("no correlation applied: the first lateral (1,1) pair is not among the computed modes");
+    return;
+  }
   d.notes.push_back("correlations on the " + std::to_string(pair.size()) +
                     " mode(s) of the first lateral (1,1) pair; Stephens for all depths, Mikishev for h/R >= 1");
 }

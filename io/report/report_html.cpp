@@ -103,6 +103,7 @@ std::string render_report_html(const json& results, const ReportGeometry& geomet
   out += "<nav><ol>";
   for (const auto& s : sections()) out += "<li><a href=\"#" + s.id + "\">" + s.title + "</a></li>";
   out += "</ol></nav>\n</header>\n<main>\n";
+  out += guarded("gnc", [&] { return section_gnc(r); });
   out += guarded("inputs", [&] { return section_inputs(r); });
   out += guarded("liquid", [&] { return section_liquid(r); });
   out += guarded("mesh", [&] { return section_mesh(r); });
@@ -111,6 +112,7 @@ std::string render_report_html(const json& results, const ReportGeometry& geomet
   out += guarded("inertia", [&] { return section_inertia(r); });
   out += guarded("reduced", [&] { return section_reduced(r); });
   out += guarded("equivalent", [&] { return section_equivalent(r, geometry); });
+  out += guarded("damping", [&] { return section_damping(r); });
   out += guarded("dynamic-mass", [&] { return section_dynamic_mass(r); });
   out += guarded("validation", [&] { return section_validation(r); });
   out += guarded("timings", [&] { return section_timings(r); });

@@ -26,6 +26,8 @@ std::optional<double> liquid_mass_of(const json& r);
 // Rows "a.b.c" for the leaves of a nested object (3 levels).
 void flatten(const json& j, const std::string& prefix, std::vector<Row>& rows, int depth = 0);
 
+std::string section_gnc(const json& r);
+std::string section_damping(const json& r);
 std::string section_inputs(const json& r);
 std::string section_liquid(const json& r);
 std::string section_mesh(const json& r);

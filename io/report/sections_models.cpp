@@ -299,7 +299,7 @@ std::string section_other(const json& r) {
   static const std::set<std::string> known = {
       "schema",      "software",        "input",         "liquid",         "free_surface",     "mesh",
       "modes",       "modal_solver",    "timings",       "liquid_inertia", "stokes_zhukovsky", "reduced_model",
-      "coupled_modes", "dynamic_mass",  "state_space",   "equivalent_model", "validation"};
+      "coupled_modes", "dynamic_mass",  "state_space",   "equivalent_model", "validation", "gnc_summary", "damping"};
   std::vector<Row> rows;
   if (r.is_object())
     for (auto it = r.begin(); it != r.end(); ++it)

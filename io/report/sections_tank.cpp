@@ -12,6 +12,7 @@ namespace sloshfem::report {
 
 const std::vector<Section>& sections() {
   static const std::vector<Section> list = {
+      {"gnc", "GNC summary"},
       {"inputs", "Inputs"},
       {"liquid", "Liquid and free surface"},
       {"mesh", "Mesh summary and quality"},
@@ -20,6 +21,7 @@ const std::vector<Section>& sections() {
       {"inertia", "Liquid inertia: I<sub>l</sub> versus the frozen inertia (Lomen)"},
       {"reduced", "Reduced coupled model"},
       {"equivalent", "Equivalent mechanical models"},
+      {"damping", "Damping (estimates)"},
       {"dynamic-mass", "Dynamic mass D(&omega;) and state space"},
       {"validation", "Validation"},
       {"timings", "Timings and software"},
@@ -121,6 +123,23 @@ std::string section_mesh(const json& r) {
   std::string s = h2("mesh");
   const json* mesh = at(r, "mesh");
   if (!mesh) return s + not_computed("the <code>mesh</code> block is missing") + "</section>\n";
+  // A meridian run solved a 2-D section: that mesh first, the revolved tetrahedra are only its picture.
+  if (const json* m = at(r, "meridian"); m && m->is_object()) {
+    s += "<p>Solved on the <b>meridian</b> section (axisymmetric path, azimuthal Fourier modes): the mesh "
+         "that ran is the section below; the tetrahedral mesh after it is the revolved picture for the "
+         "plots and mesh.vtu.</p>\n";
+    s += kv_table(field_rows(m, {{"section triangles", "triangles"},
+                                 {"section nodes", "nodes"},
+                                 {"element order", "order"},
+                                 {"curved", "curved"},
+                                 {"degrees of freedom per azimuthal number", "dofs"},
+                                 {"free-surface dofs", "free_surface_dofs"},
+                                 {"bulk size", "bulk_size", "m"},
+                                 {"size on the free surface", "surface_size", "m"},
+                                 {"min angle", "min_angle_deg", "deg"},
+                                 {"error-estimate section triangles", "error_estimate_triangles"}}));
+    s += "<h3>Revolved picture mesh (not solved)</h3>\n";
+  }
   std::vector<Row> rows = field_rows(mesh, {
       {"tetrahedra", "tetrahedra"},
       {"vertices", "vertices"},

@@ -181,11 +181,11 @@ nlohmann::json equivalent_models_json(const EquivalentModelFit& spring_mass, con
 
 std::string equivalent_model_csv(const EquivalentModel& m) {
   std::string out =
-      "index,type,direction,modes,mass [kg],mass_fraction,omega [rad/s],frequency [Hz],stiffness [N/m],length [m],"
-      "mass_height_above_cg [m],hinge_height_above_cg [m],mass_height_above_bottom [m],hinge_height_above_bottom [m],"
-      "lateral_offset [m],axis_x,axis_y,axis_z,omega_y [rad/s],stiffness_y [N/m],length_y [m],"
-      "hinge_height_y_above_cg [m],zeta_estimate,damper_c_estimate [N s/m],zeta_y_estimate,"
-      "damper_c_y_estimate [N s/m]\n";
+      "index [-],type [-],direction [-],modes [-],mass [kg],mass_fraction [-],omega [rad/s],frequency [Hz],"
+      "stiffness [N/m],length [m],mass_height_above_cg [m],hinge_height_above_cg [m],mass_height_above_bottom [m],"
+      "hinge_height_above_bottom [m],lateral_offset [m],axis_x [-],axis_y [-],axis_z [-],omega_y [rad/s],"
+      "stiffness_y [N/m],length_y [m],hinge_height_y_above_cg [m],zeta_estimate [-],damper_c_estimate [N s/m],"
+      "zeta_y_estimate [-],damper_c_y_estimate [N s/m],pitch_inertia [kg m^2]\n";
   auto num = [&](double v) {
     out += ',';
     append_round_trip_number(out, v);
@@ -222,6 +222,26 @@ std::string equivalent_model_csv(const EquivalentModel& m) {
     optnum(o.zeta ? std::optional<double>(2.0 * *o.zeta * o.mass * o.omega) : std::nullopt);
     optnum(o.zeta_y);
     optnum(o.zeta_y ? std::optional<double>(2.0 * *o.zeta_y * o.mass * o.omega_y) : std::nullopt);
+    out += ",\n";
+  }
+  // Dodge's planar fixed parts (one row per lateral plane, type "fixed"): m_0 in mass, z_0 in
+  // mass_height_above_cg (and above the bottom), the plane's axis, I_0 in pitch_inertia; the
+  // oscillator-only columns are empty.
+  for (int k = 0; k < 2; ++k) {
+    const PlanarFixedPart& f = m.planar_fixed[std::size_t(k)];
+    out += std::string(k == 0 ? "fixed_x" : "fixed_y") + ",fixed," + (k == 0 ? "x" : "y") + ",";
+    num(f.mass);
+    num(f.mass / m.liquid_mass);
+    out += ",,,,";
+    num(f.height);
+    out += ',';
+    optnum(m.above_bottom(f.height));
+    out += ",,";
+    num(f.axis.x());
+    num(f.axis.y());
+    num(f.axis.z());
+    out += ",,,,,,,,";  // omega_y .. damper_c_y_estimate
+    num(f.pitch_inertia);
     out += '\n';
   }
   return out;

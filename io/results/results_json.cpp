@@ -267,10 +267,11 @@ std::string modes_csv(const TankAnalysis& a) {
   const ModalQuantities& q = a.quantities;
   std::ostringstream out;
   out.precision(12);
-  out << "index,frequency_hz,omega_rad_s,lambda_1_m,modal_mass_kg_m2,slosh_mass_x_kg,slosh_mass_y_kg,slosh_mass_z_kg,"
-         "azimuthal_m,relative_error_estimate,zeta_estimate,zeta_method,zeta_wall_estimate,zeta_interior_estimate,"
-         "zeta_stephens_correlation_estimate,zeta_mikishev_correlation_estimate,"
-         "zeta_mikishev_sphere_correlation_estimate\n";
+  // One header style in every CSV: `name [unit]`.
+  out << "index [-],frequency [Hz],omega [rad/s],lambda [1/m],modal_mass [kg/m^2],slosh_mass_x [kg],slosh_mass_y [kg],"
+         "slosh_mass_z [kg],azimuthal_m [-],relative_error_estimate [-],zeta_estimate [-],zeta_method [-],"
+         "zeta_wall_estimate [-],zeta_interior_estimate [-],zeta_stephens_correlation_estimate [-],"
+         "zeta_mikishev_correlation_estimate [-],zeta_mikishev_sphere_correlation_estimate [-]\n";
   const auto optional_cell = [&](const std::optional<double>& v) {
     out << ',';
     if (v) out << *v;

@@ -600,10 +600,16 @@ TEST(EquivalentModel, JsonAndCsvExports) {
   std::string line;
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0].rfind("index,type,direction,modes,mass [kg]", 0), 0u);
+  ASSERT_EQ(lines.size(), 6u);  // header, three oscillators, the two planar fixed parts
+  EXPECT_EQ(lines[0].rfind("index [-],type [-],direction [-],modes [-],mass [kg]", 0), 0u);
   EXPECT_EQ(lines[1].rfind("1,spring_mass,xy,1;2,", 0), 0u);
-  EXPECT_EQ(std::count(lines[1].begin(), lines[1].end(), ','), std::count(lines[0].begin(), lines[0].end(), ','));
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    EXPECT_EQ(std::count(lines[i].begin(), lines[i].end(), ','), std::count(lines[0].begin(), lines[0].end(), ',')) << i;
+  // Issue 28 found 6: the fixed part (m_0, z_0, I_0) per plane is in the table.
+  EXPECT_EQ(lines[4].rfind("fixed_x,fixed,x,", 0), 0u);
+  EXPECT_EQ(lines[5].rfind("fixed_y,fixed,y,", 0), 0u);
+  std::string m0 = lines[4].substr(std::string("fixed_x,fixed,x,,").size());
+  EXPECT_NEAR(std::stod(m0.substr(0, m0.find(','))), spring.model.planar_fixed[0].mass, 1e-9 * spring.model.liquid_mass);
   const std::string pcsv = equivalent_model_csv(pendulum.model);
   EXPECT_NE(pcsv.find(",,"), std::string::npos);  // heights above an unknown bottom are empty
   const std::string text = equivalent_full_report(spring);

@@ -289,18 +289,18 @@ TEST_P(ExportedModel, OctaveAndPythonReproduceResults) {
 
   // The CSV exports carry the damping estimates of results.json.
   const auto modes = read_csv_columns(out + "/modes.csv");
-  ASSERT_TRUE(modes.count("zeta_estimate") && modes.count("zeta_method")) << "modes.csv lacks the damping columns";
+  ASSERT_TRUE(modes.count("zeta_estimate [-]") && modes.count("zeta_method [-]")) << "modes.csv lacks the damping columns";
   const json& damping = results.at("damping").at("modes");
-  ASSERT_EQ(modes.at("zeta_estimate").size(), damping.size());
+  ASSERT_EQ(modes.at("zeta_estimate [-]").size(), damping.size());
   for (std::size_t n = 0; n < damping.size(); ++n) {
-    EXPECT_LE(relative(std::stod(modes.at("zeta_estimate")[n]), damping[n].at("zeta").get<double>()), 1e-10);
-    EXPECT_EQ(modes.at("zeta_method")[n], damping[n].at("method").get<std::string>());
+    EXPECT_LE(relative(std::stod(modes.at("zeta_estimate [-]")[n]), damping[n].at("zeta").get<double>()), 1e-10);
+    EXPECT_EQ(modes.at("zeta_method [-]")[n], damping[n].at("method").get<std::string>());
   }
   const auto springs = read_csv_columns(out + "/equivalent_spring_mass.csv");
   const json& dampers = sm.at("dampers").at("oscillators");
-  ASSERT_EQ(springs.at("damper_c_estimate [N s/m]").size(), dampers.size());
+  ASSERT_EQ(springs.at("damper_c_estimate [N s/m]").size(), dampers.size() + 2);  // + the two fixed-part rows
   for (std::size_t i = 0; i < dampers.size(); ++i) {
-    EXPECT_LE(relative(std::stod(springs.at("zeta_estimate")[i]), dampers[i].at("zeta").get<double>()), 1e-10);
+    EXPECT_LE(relative(std::stod(springs.at("zeta_estimate [-]")[i]), dampers[i].at("zeta").get<double>()), 1e-10);
     EXPECT_LE(relative(std::stod(springs.at("damper_c_estimate [N s/m]")[i]), dampers[i].at("c").get<double>()), 1e-10);
   }
 }
