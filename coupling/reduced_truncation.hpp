@@ -18,10 +18,10 @@ struct TruncationStudyOptions {
   bool gravity_stiffness = true;  // K_tt of the reduced models [true]
   // A mode COUPLES when its slosh mass |c_alpha_n|^2 / mu_n is at least coupling_fraction m_L, or
   // its rotational residue |c_beta_n - mu_n c_tilde_n|^2 / mu_n (the pole vector's moment part, about
-  // the liquid cg x_F) is at least coupling_fraction |frozen inertia about x_F|_2 [1e-4]. Every coupling mode is
+  // the liquid cg x_F) is at least coupling_fraction |frozen inertia about x_F|_2 [1e-3: 0.1 % of the liquid; the static residual carries the rest exactly at DC]. Every coupling mode is
   // kept; modes below the threshold in both carry less than this fraction of the liquid's mass and
   // moment into the tank load.
-  double coupling_fraction = 1e-4;
+  double coupling_fraction = 1e-3;
   // Neighbouring modes with lambda_{n+1} - lambda_n <= cluster_tolerance lambda_{n+1} form a
   // degenerate group that a truncation never splits (a split cos/sin pair makes an axisymmetric
   // tank anisotropic) [1e-3: the modal solve's pair tolerance for mesh-split partners].

@@ -64,7 +64,7 @@ constexpr const char* kUsage =
     "  --fill-fraction F   liquid volume fraction in (0, 1]\n"
     "  --method M          auto | 3d | axisymmetric (meridian path for tanks of revolution along gravity)\n"
     "  --state-space S     retained | coupled: export all N retained modes [retained] or only the\n"
-    "                      coupling ones (slosh mass or moment >= 1e-4 of the liquid's)\n"
+    "                      coupling ones (slosh mass or moment >= 1e-3 of the liquid's)\n"
     "  --quiet             no progress on stderr\n"
     "  --help              this text\n"
     "  --version           version and the BLAS library in use\n"

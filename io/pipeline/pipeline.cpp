@@ -409,7 +409,7 @@ void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int 
     N = choose_num_modes(a.coupling, {}, &a.truncation);
     a.truncation_note = a.truncation.converged
                             ? "smallest N (degenerate groups whole) keeping every coupling mode (slosh mass or moment "
-                              ">= 1e-4 of the liquid's) with D(omega) within 1e-6 of all computed modes"
+                              ">= 1e-3 of the liquid's) with D(omega) within 1e-6 of all computed modes"
                             : "mode selection not converged with the computed modes (a coupling mode or a D(omega) "
                               "change remains at the last one): all modes kept";
   } else {

@@ -62,7 +62,7 @@ TEST(Truncation, ChoosesTheSmallestConvergedNumberOfModes) {
   EXPECT_EQ(chosen->dropped_coupling_modes, 0);
   for (auto it = s.rows.begin(); it != chosen; ++it)
     EXPECT_TRUE(it->dynamic_mass_change >= 1e-6 || it->dropped_coupling_modes > 0);
-  // Those beyond N fall below 1e-4 of m_L.
+  // Those beyond N fall below 1e-3 of m_L.
   for (int n = N; n < s.available_modes; ++n) EXPECT_FALSE(s.coupling[std::size_t(n)]) << n;
   const std::string csv = s.csv();
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(s.rows.size()) + 1);

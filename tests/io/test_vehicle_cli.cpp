@@ -183,3 +183,47 @@ TEST(VehicleCli, ShardedScheduleMergesToTheUnshardedOne) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 28 deliver 1: one tank at one fill gives the same modes, slosh masses and fixed part in
+// `analyze`, `sweep` and `vehicle --schedule` (the bundled capsule at fill 0.9, 20 m/s^2, the
+// acceleration of the upper stage's first schedule row), and the mode-2 columns are filled at
+// every level of a sweep that starts in the bottom dome.
+TEST(SameModesEverywhere, AnalyzeSweepAndScheduleAgreeOnTheCapsule) {
+  TempDir dir;
+  std::string tank = bytes(source("data/tanks/capsule.yaml"));
+  const std::string from = "gravity: [0, 0, -25.0]";
+  ASSERT_NE(tank.find(from), std::string::npos);
+  tank.replace(tank.find(from), from.size(), "gravity: [0, 0, -20.0]");
+  std::ofstream(dir.file("capsule20.yaml")) << tank;
+  ASSERT_EQ(run("analyze '" + dir.file("capsule20.yaml") + "' --fill-fraction 0.9 --out '" + dir.file("analyze") + "'"), 0);
+  ASSERT_EQ(run("sweep '" + dir.file("capsule20.yaml") + "' --fill 0.03:0.9:0.87 --out '" + dir.file("sweep") + "'"), 0);
+  ASSERT_EQ(run("vehicle '" + source("data/vehicles/upper_stage.yaml") + "' --schedule --out '" + dir.file("schedule") + "'"), 0);
+  const nlohmann::json sweep = nlohmann::json::parse(bytes(dir.file("sweep/sweep.json"))).at("columns");
+  const nlohmann::json schedule = nlohmann::json::parse(bytes(dir.file("schedule/schedule.json"))).at("columns");
+  const nlohmann::json analyze = nlohmann::json::parse(bytes(dir.file("analyze/results.json")));
+  int compared = 0;
+  for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+    const nlohmann::json& column = it.value().at("values");
+    ASSERT_EQ(column.size(), 2u);
+    if (it.key().rfind("lateral_mode2", 0) == 0 || it.key().rfind("slosh_mass2", 0) == 0)
+      for (const auto& v : column) EXPECT_TRUE(v.is_number()) << it.key() << " empty at a level";
+    if (it.key().find("at_g=") != std::string::npos) continue;
+    const nlohmann::json& other = schedule.at("lox." + it.key()).at("values").at(0);  // schedule row 0: fill 0.9
+    if (!column[1].is_number()) continue;
+    const double a = column[1].get<double>(), b = other.get<double>();
+    EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(a))) << it.key();
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+  const nlohmann::json& planar = analyze.at("equivalent_model").at("spring_mass").at("fixed").at("planar");
+  const double m0 = schedule.at("lox.fixed_mass").at("values").at(0).get<double>();
+  EXPECT_NEAR(planar.at(0).at("mass").get<double>(), m0, 1e-9 * m0);
+  EXPECT_NEAR(planar.at(1).at("mass").get<double>(), m0, 1e-9 * m0);  // pitch and yaw alike
+  const nlohmann::json& oscillators = analyze.at("equivalent_model").at("spring_mass").at("oscillators");
+  const double m2 = sweep.at("slosh_mass2").at("values").at(1).get<double>();
+  EXPECT_NEAR(oscillators.at(1).at("mass").get<double>(), m2, 1e-9 * m2);
+}
+
+}  // namespace
