@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -146,8 +147,10 @@ int run_analyze(const CommandLine& cl) {
   TankAnalysis a = load_tank(cl);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
+  const auto run_start = std::chrono::steady_clock::now();
   analyse_tank(cl, a, display, 0, kWritingStart);
   display.update("writing output files", kWritingStart);
+  const auto writing_start = std::chrono::steady_clock::now();
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
   add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
@@ -169,7 +172,10 @@ int run_analyze(const CommandLine& cl) {
         {"state_space_C.csv", StateSpaceMatrix::C}, {"state_space_D.csv", StateSpaceMatrix::D}};
     for (const auto& [name, which] : matrices) out.write(name, state_space_csv(*a.state_space, which));
   }
-  // The report shows the timings of the stages, all done by now.
+  // The report shows the timings of the stages, all done by now; the total is the wall clock of the
+  // whole run (the concurrent coarse solve overlaps the stages, so the stages do not add up to it).
+  a.timings["writing"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - writing_start).count();
+  a.timings["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
   results["timings"] = timings_json(a);
   if (a.state_space) out.write("sloshfem_model.m", matlab_model_script(*a.state_space, results));
   out.write("report.html",

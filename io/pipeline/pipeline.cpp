@@ -435,6 +435,7 @@ void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int 
     // tank at the same fill then gets the same oscillators in analyze, sweep and vehicle (the fit's
     // stopping point would otherwise move with the conditioning, 1e-7 of a small slosh mass).
     const ReducedModel liquid = build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true);
+    const auto fit_start = std::chrono::steady_clock::now();
     options.type = EquivalentModelType::spring_mass;
     a.spring_mass = fit_equivalent_model(liquid, options);
     options.type = EquivalentModelType::pendulum;
@@ -443,7 +444,9 @@ void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int 
       attach_oscillator_damping(a.spring_mass->model, a.damping->zeta().head(N));
       attach_oscillator_damping(a.pendulum->model, a.damping->zeta().head(N));
     }
+    a.timings["equivalent_fits"] = seconds_since(fit_start);
   }
+  // Mode selection, reduced model, coupled modes, D(omega), state space and the fits.
   a.timings["reduced_model"] = seconds_since(reduced_start);
 }
 

@@ -286,6 +286,10 @@ std::string section_timings(const json& r) {
     }
     if (!t->contains("total")) rows.push_back({"<em>sum of the stages</em>", fmt(total), "s"});
     s += kv_table(rows);
+    s += "<p>total: wall clock of the whole run. error_estimate: the time the run waited for the coarser "
+         "solve of the error estimate, which runs concurrently from the mesh stage on (its own work overlaps "
+         "the other stages). reduced_model includes mode selection, coupled modes, D(&omega;), the state space "
+         "and equivalent_fits; the damping estimates are inside modes.</p>\n";
   }
   s += "<h3>Software</h3>\n";
   std::vector<Row> rows;

@@ -64,7 +64,13 @@ std::string section_inputs(const json& r) {
                                                     {"mesh.size", "m"},       {"fill.height", "m"},
                                                     {"mesh.surface_size", "m"},
                                                     {"origin", "m"},          {"radius", "m"},
-                                                    {"length", "m"}};
+                                                    {"length", "m"},
+                                                    {"liquid.kinematic_viscosity", "m&sup2;/s"},
+                                                    {"liquid.surface_tension", "N/m"},
+                                                    {"body.mass", "kg"},
+                                                    {"body.cg", "m"},
+                                                    {"body.inertia", "kg m&sup2;"},
+                                                    {"modes", "-"}};
   flatten(*input, "", rows);
   for (auto& row : rows) {
     const auto it = units.find(row.label);

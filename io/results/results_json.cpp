@@ -1,5 +1,6 @@
 #include "io/results/results_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -78,6 +79,31 @@ nlohmann::json results_header(const TankProblem& problem) {
                             {"order", problem.mesh.order},
                             {"curved", problem.mesh.curved}}},
                           {"modes", problem.modes}};
+  // The rest of what the run was given, so the report's Inputs table is complete.
+  static const char* const kMethods[] = {"auto", "3d", "axisymmetric"};
+  input["method"] = kMethods[int(problem.method)];
+  input["liquid"] = {{"name", problem.liquid_name.empty() ? nlohmann::json() : nlohmann::json(problem.liquid_name)},
+                     {"kinematic_viscosity", problem.kinematic_viscosity ? nlohmann::json(*problem.kinematic_viscosity)
+                                                                         : nlohmann::json()},
+                     {"surface_tension", problem.surface_tension ? nlohmann::json(*problem.surface_tension)
+                                                                 : nlohmann::json()}};
+  if (problem.body)
+    input["body"] = {{"mass", problem.body->mass}, {"cg", to_json(problem.body->cg)}, {"inertia", to_json(problem.body->inertia)}};
+  nlohmann::json internals = nlohmann::json::array();
+  static const char* const kKinds[] = {"ring_baffle", "disc", "tube", "solid"};
+  for (const Internal& in : problem.internals) {
+    nlohmann::json item = {{"kind", kKinds[std::min(int(in.kind), 3)]}};
+    if (in.kind != InternalKind::solid) {
+      item["inner_radius"] = in.inner_radius;
+      item["outer_radius"] = std::isfinite(in.outer_radius) ? nlohmann::json(in.outer_radius) : nlohmann::json("wall");
+      item["bottom"] = std::isfinite(in.bottom) ? nlohmann::json(in.bottom) : nlohmann::json("through");
+      item["top"] = std::isfinite(in.top) ? nlohmann::json(in.top) : nlohmann::json("through");
+    } else {
+      item["surface_file"] = in.surface_file;
+    }
+    internals.push_back(item);
+  }
+  if (!internals.empty()) input["internals"] = internals;
   const BlasInfo blas = loaded_blas();
   const nlohmann::json software = {{"name", "sloshfem"},
                                    {"version", SLOSHFEM_VERSION},
