@@ -129,6 +129,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   apply_overrides(cl, a.problem);
   run_guarded("input checks", [&] { check_before_meshing(a.problem); }, cl.quiet);
   a.estimate_errors = cl.command != "mesh";
+  a.complete_coupling_modes = true;  // the same modes as `sweep` and `vehicle` (pipeline.hpp)
   a.mesh_only = cl.command == "mesh";
   // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").

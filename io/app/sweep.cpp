@@ -90,6 +90,7 @@ SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fil
   a.problem.fill = {by_fraction, fill};
   a.estimate_errors = true;
   a.picture_mesh = false;
+  a.complete_coupling_modes = true;
   run_mesh_stage(a, {}, mesh_lock);
   run_fe_stage(a, {});
   if (a.has_free_surface) run_modes_stage(a, {});

@@ -39,6 +39,7 @@ void analyse_tank(VehicleTankAnalysis& t, const VehicleTank& tank, const FillSpe
   a.problem.fill = fill;
   a.problem.body.reset();
   a.problem.gravity = tank.placement.rotation.transpose() * acceleration;
+  a.complete_coupling_modes = true;
   try {
     run_mesh_stage(a, {}, mesh_lock);
     run_fe_stage(a, {});

@@ -352,7 +352,8 @@ void run_coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int r
   // meshes), so there the mode count doubles (twice at most) until the highest computed mode no
   // longer couples and three m = 1 families are in; the 3-D path keeps its count (its coarse
   // estimate was started with it) and its selection note says when it did not converge.
-  for (int round = 0; round < 2 && a.meridian && a.has_free_surface && retained_modes <= 0 && meridian_needs_more_modes(a);
+  for (int round = 0; round < 2 && a.complete_coupling_modes && a.meridian && a.has_free_surface && retained_modes <= 0 &&
+                      meridian_needs_more_modes(a);
        ++round) {
     const int before = a.problem.modes;
     a.problem.modes = std::min(2 * before, limits::kMaxModes);
@@ -434,7 +435,11 @@ void coupling_stage_once(TankAnalysis& a, const ProgressFunction& progress, int 
     // The fits see the liquid alone about its cg, whatever the body and reference point: the same
     // tank at the same fill then gets the same oscillators in analyze, sweep and vehicle (the fit's
     // stopping point would otherwise move with the conditioning, 1e-7 of a small slosh mass).
-    const ReducedModel liquid = build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true);
+    // Without the static residual: the N oscillators stand for the N kept modes as in Dodge's
+    // models (their slosh masses are the modal ones); the omitted modes' residual stays in
+    // D(omega) and the state space, which a mechanical model of N oscillators cannot carry.
+    const ReducedModel liquid =
+        build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true, false);
     const auto fit_start = std::chrono::steady_clock::now();
     options.type = EquivalentModelType::spring_mass;
     a.spring_mass = fit_equivalent_model(liquid, options);

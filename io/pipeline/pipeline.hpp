@@ -109,6 +109,10 @@ struct TankAnalysis {
   // The exported state space (and its damped twin) holds only the coupling modes of the selection
   // (select_poles; `--state-space coupled`) instead of all N retained ones.
   bool coupled_only_state_space = false;
+  // Meridian path: recompute the modes with a larger count while the highest computed mode still
+  // couples or fewer than three m = 1 families are in (run_coupling_stage); set by the commands
+  // (analyze, sweep, vehicle) so that their tables have the lateral families; off for direct use.
+  bool complete_coupling_modes = false;
   std::vector<int> state_space_modes;  // 1-based mode numbers of the exported states' modes
   std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
   std::map<std::string, double> timings;  // stage -> seconds

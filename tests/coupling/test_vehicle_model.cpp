@@ -21,6 +21,8 @@
 #include "coupling/reduced_model.hpp"
 #include "coupling/reduced_truncation.hpp"
 #include "coupling/vehicle_model.hpp"
+#include "fem/lateral_axis.hpp"
+#include <Eigen/Geometry>
 #include "io/pipeline/pipeline.hpp"
 
 namespace {
@@ -210,6 +212,26 @@ TEST(VehicleModel, PlacedFixedPartAxesAreInTheBodyFrame) {
   EXPECT_LT((placed.planar_fixed[1].axis - placed.lateral_y).norm(), 1e-15);
   EXPECT_LT((placed.planar_fixed[0].axis - p.rotation * fit.model.planar_fixed[0].axis).norm(), 1e-15);
   EXPECT_LT((placed.lateral_x - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+}
+
+// Issue 28 found 7: one lateral-axis helper. With up within 30 degrees of body x (|up.x| > 0.87)
+// the lateral axis is body y projected; the equivalent model's lateral_x follows the helper (the
+// report's plots and the modal solve's cos/sin partners call the same function).
+TEST(VehicleModel, LateralAxisOfATankWhoseUpIsNearBodyX) {
+  const Eigen::Vector3d up = Eigen::Vector3d(0.9, 0.0, std::sqrt(1.0 - 0.81));
+  EXPECT_LT((lateral_axis(up) - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  EXPECT_LT((lateral_axis_y(up) - up.cross(Eigen::Vector3d::UnitY())).norm(), 1e-15);
+  const Eigen::Vector3d tilted = Eigen::Vector3d(0.5, 0.0, std::sqrt(0.75));
+  EXPECT_LT((lateral_axis(tilted) - (Eigen::Vector3d::UnitX() - 0.5 * tilted).normalized()).norm(), 1e-15);
+  // A tank whose axis (its up) is rotated onto up: the fitted model's lateral_x is lateral_axis(up).
+  const SharedAnalysis& s = shared();
+  TankPlacement p;
+  p.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up).toRotationMatrix();
+  EquivalentModelOptions options;
+  options.num_modes = choose_num_modes(s.free_coupling);
+  const EquivalentModelFit fit = fit_equivalent_model(place_coupling(s.free_coupling, p), options);
+  EXPECT_LT((fit.model.up - up).norm(), 1e-12);
+  EXPECT_LT((fit.model.lateral_x - lateral_axis(up)).norm(), 1e-12);
 }
 
 // Issue 28 found 2: pitch and yaw fixed parts of an axisymmetric tank differed by 1 % (a split pair).

@@ -17,6 +17,7 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "io/report/report_html.hpp"
+#include "io/results/gnc_summary.hpp"
 #include "io/app/sweep.hpp"
 #include "tests/report_test_support.hpp"
 #include "tests/cli_harness.hpp"
@@ -190,6 +191,11 @@ json full_document() {
         {"tolerance", 1e-2}, {"passed", false}}});
   r["timings"] = {{"mesh", 0.43}, {"assembly", 0.21}, {"modes", 1.7}, {"stokes_zhukovsky", 0.5}};
   r["simulation"] = {{"steps", 100}, {"report", "line 1\nline <2>"}};
+  // The damping estimates and the GNC summary the report leads with (issue 28).
+  r["damping"] = {{"note", "ESTIMATE"}, {"liquid_name", "water"}, {"kinematic_viscosity", 1e-6},
+                  {"validity", "laminar Stokes layers"}, {"modes", json::array({{{"index", 1}, {"zeta", 0.001},
+                  {"method", "boundary_layer"}, {"zeta_wall", 0.0009}, {"zeta_interior", 0.0001}}})}};
+  r["gnc_summary"] = sloshfem::gnc_summary_json(r);
   return r;
 }
 

@@ -79,6 +79,13 @@ TEST(VehicleCli, BundledExampleNominalAndSchedule) {
   for (const char* f : {"vehicle_report.html", "dynamic_mass.csv", "state_space_A.csv", "coupled_modes.csv",
                         "equivalent_lox_pendulum.csv", "equivalent_hydrazine_spring_mass.csv"})
     EXPECT_TRUE(fs::exists(dir.file(std::string("nominal/") + f))) << f;
+  // Issue 28 deliver 2: state names carry the tank's name, k counted within the tank.
+  const auto& names = results["vehicle"]["state_space"]["state_names"];
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names[0], "lox.a1_rel");
+  const int lox_modes = results["tanks"][0]["modal_dofs"]["count"].get<int>();
+  EXPECT_EQ(names[std::size_t(lox_modes)], "hydrazine.a1_rel");
+  EXPECT_EQ(names[names.size() / 2], "lox.a1_rel_dot");
 
   ASSERT_EQ(run("vehicle " + vehicle + " --schedule --out '" + dir.file("schedule") + "'"), 0);
   std::ifstream sin(dir.file("schedule/schedule.json"));
@@ -88,6 +95,12 @@ TEST(VehicleCli, BundledExampleNominalAndSchedule) {
   for (const char* c : {"lox.lateral_mode1_frequency", "hydrazine.slosh_mass1", "lox.fill_fraction",
                         "vehicle.coupled_frequency1", "vehicle.liquid_mass"})
     ASSERT_TRUE(columns.contains(c)) << c;
+  // Issue 28 deliver 2: the apparent acceleration and the body are in the table.
+  EXPECT_EQ(columns["acceleration_x"]["values"][0].get<double>(), -20.0);
+  EXPECT_EQ(columns["acceleration_magnitude"]["values"][4].get<double>(), 43.0);
+  EXPECT_EQ(columns["vehicle.body_mass"]["values"][0].get<double>(), 2500.0);
+  EXPECT_NEAR(columns["vehicle.total_mass"]["values"][0].get<double>(),
+              2500.0 + columns["vehicle.liquid_mass"]["values"][0].get<double>(), 1e-9);
   // The tanks drain along the schedule.
   const auto& mass = columns["vehicle.liquid_mass"]["values"];
   for (std::size_t i = 1; i < mass.size(); ++i) EXPECT_LT(mass[i].get<double>(), mass[i - 1].get<double>());
