@@ -143,9 +143,9 @@ LiquidCoupling meridian_liquid_coupling(const MeridianStokesZhukovsky& msz, cons
     FreeSurfaceMoments m;
     m.tilt = rho * I_Gamma * lateral;
     m.translation = -rho * I_Gamma * skew(sz.up);
-    const Eigen::Matrix3d Q =
-        rho * pi * meridian_surface_moment(mesh, msz.b, 2) * lateral + m.translation * skew(msz.xi_axis - sz.xi).transpose();
-    m.rotation = Q + Q.transpose() - rho * pi * msz.surface_psi_energy * lateral;
+    // The rotation moment T is not set on this path: its m = 1 closed form disagreed with the 3-D
+    // one by a few percent of D in the cross check (issue 28, unresolved), so the modal sum stands
+    // for D(0)(theta, theta) here; S and P (K_s and the pitch|lateral DC gain) are exact.
     c.surface_moments = m;
   }
   if (body) {
