@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "io/results/equivalent_export.hpp"
+#include "io/results/gnc_summary.hpp"
 #include "coupling/time_integration.hpp"
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
@@ -118,11 +120,13 @@ TankAnalysis load_tank(const CommandLine& cl) {
   apply_overrides(cl, a.problem);
   run_guarded("input checks", [&] { check_before_meshing(a.problem); }, cl.quiet);
   a.estimate_errors = cl.command != "mesh";
+  a.complete_coupling_modes = true;  // the same modes as `sweep` and `vehicle` (pipeline.hpp)
   a.mesh_only = cl.command == "mesh";
   // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
   if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
   if (cl.max_memory) a.memory_limit = *cl.max_memory;
+  a.coupled_only_state_space = cl.coupled_state_space;
   return a;
 }
 
@@ -130,8 +134,10 @@ int run_analyze(const CommandLine& cl) {
   TankAnalysis a = load_tank(cl);
   OutputDirectory out(output_directory(cl, cl.positional[0]));
   ProgressDisplay display(progress_style(cl.quiet));
+  const auto run_start = std::chrono::steady_clock::now();
   analyse(cl, a, Stage::coupling, display, kWritingStart);
   display.update("writing output files", kWritingStart);
+  const auto writing_start = std::chrono::steady_clock::now();
   out.write("mesh.vtu", mesh_to_vtu(a.mesh));
   nlohmann::json results = results_header(a.problem);
   add_liquid_blocks(results, a.problem, *a.geometry, a.plane, a.mesh, a.mesh_summary);
@@ -142,6 +148,9 @@ int run_analyze(const CommandLine& cl) {
   }
   add_coupling_blocks(results, a);
   if (const auto rows = analytic_case_rows(a); !rows.empty()) results["validation"] = validation_json(rows);
+  add_meridian_blocks(results, a);  // before the summary and the report: the path, the section mesh
+  results["gnc_summary"] = gnc_summary_json(results);
+  out.write("gnc_summary.csv", gnc_summary_csv(results["gnc_summary"]));
   if (!a.truncation.rows.empty()) out.write("truncation.csv", a.truncation.csv());
   if (a.dynamic_mass) out.write("dynamic_mass.csv", dynamic_mass_csv(*a.dynamic_mass, dynamic_mass_grid(*a.dynamic_mass, 400)));
   if (a.state_space) {
@@ -150,7 +159,10 @@ int run_analyze(const CommandLine& cl) {
         {"state_space_C.csv", StateSpaceMatrix::C}, {"state_space_D.csv", StateSpaceMatrix::D}};
     for (const auto& [name, which] : matrices) out.write(name, state_space_csv(*a.state_space, which));
   }
-  // The report shows the timings of the stages, all done by now.
+  // The report shows the timings of the stages, all done by now; the total is the wall clock of the
+  // whole run (the concurrent coarse solve overlaps the stages, so the stages do not add up to it).
+  a.timings["writing"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - writing_start).count();
+  a.timings["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
   results["timings"] = timings_json(a);
   if (a.state_space) out.write("sloshfem_model.m", matlab_model_script(*a.state_space, results));
   out.write("report.html",

@@ -98,6 +98,14 @@ const std::vector<OptionSpec> kOptions = {
      [](OptionValues& v, const std::string& t) { v.fill_fraction = parse_fill_fraction(t); }},
     {"--method", "", "M", "auto | 3d | axisymmetric (meridian path for tanks of revolution along gravity)",
      kTankCommands, true, [](OptionValues& v, const std::string& t) { v.method = parse_method(t); }},
+    {"--state-space", "", "retained|coupled",
+     "export all N retained modes [retained] or only the coupling ones (slosh mass or moment >= 1e-3 of the liquid's)",
+     "analyze simulate", true,
+     [](OptionValues& v, const std::string& t) {
+       if (t != "retained" && t != "coupled")
+         throw InputError("command line: --state-space: '" + t + "' (expected retained or coupled)");
+       v.coupled_state_space = t == "coupled";
+     }},
     {"--fill", "", "A:B:STEP", "fill levels A to B by STEP (at most 1000)", "sweep", true,
      [](OptionValues& v, const std::string& t) { v.fills = parse_fill_range(t); }},
     {"--by", "", "height|fraction", "--fill levels are depths [m] or volume fractions (default)", "sweep", true,

@@ -32,6 +32,7 @@ struct OptionValues {
   std::optional<std::uint64_t> max_memory;             // --max-memory M [bytes]
   std::optional<int> order;                            // --order 1|2
   std::optional<int> modes;                            // --modes N
+  bool coupled_state_space = false;                    // --state-space coupled
   std::optional<double> fill_height;                   // --fill-height H [m]
   std::optional<double> fill_fraction;                 // --fill-fraction F
   std::optional<AnalysisMethod> method;                // --method auto|3d|axisymmetric

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "coupling/reduced_truncation.hpp"
 #include "io/results/equivalent_export.hpp"
 #include "fem/number_format.hpp"
 #include "fem/errors.hpp"
@@ -37,19 +38,35 @@ void analyse_tank(VehicleTankAnalysis& t, const VehicleTank& tank, const FillSpe
   a.problem.fill = fill;
   a.problem.body.reset();
   a.problem.gravity = tank.placement.rotation.transpose() * acceleration;
+  a.complete_coupling_modes = true;
   try {
     AnalysisRun run;
     run.mesh_lock = mesh_lock;
-    run.retained_modes = a.problem.modes;
-    run_analysis(a, Stage::coupling, run);
+    run_analysis(a, Stage::coupling, run);  // analyze's mode selection
   } catch (const InputError& e) {
     throw InputError("tank " + tank.name + ": " + e.what());
   } catch (const DataError& e) {
     throw InputError("tank " + tank.name + ": " + e.what());
   }
-  t.placed = place_coupling(a.coupling, tank.placement);
+  // The tank's own mode selection (analyze's rule), so that its modes, masses and fixed part are
+  // those of `analyze` on the same tank.
+  t.placed = place_coupling(truncate_coupling(a.coupling, a.reduced.num_modes), tank.placement);
   if (a.spring_mass) t.spring_mass = placed_fit(*a.spring_mass, tank.placement);
   if (a.pendulum) t.pendulum = placed_fit(*a.pendulum, tank.placement);
+}
+
+// State names "<tank>.a<k>_rel" (k counted within the tank) instead of the stacked "a<n>_rel", so a
+// GNC model says which tank a state belongs to.
+void prefix_state_names(StateSpaceModel& ss, const VehicleSpec& spec, const std::vector<VehicleTankAnalysis>& tanks) {
+  const std::size_t N = ss.state_names.size() / 2;
+  for (std::size_t t = 0; t < tanks.size(); ++t)
+    for (int k = 0; k < tanks[t].block.count; ++k) {
+      const std::size_t n = std::size_t(tanks[t].block.first + k);
+      if (n >= N) continue;
+      const std::string local = spec.tanks[t].name + ".a" + std::to_string(k + 1) + "_rel";
+      ss.state_names[n] = local;
+      ss.state_names[N + n] = local + "_dot";
+    }
 }
 
 nlohmann::json coupled_modes_json(const CoupledModes& modes) {
@@ -68,7 +85,7 @@ nlohmann::json coupled_modes_json(const CoupledModes& modes) {
 }
 
 std::string coupled_modes_csv(const CoupledModes& modes) {
-  std::string out = "index,kind,omega [rad/s],frequency [Hz],sloshing_fraction\n";
+  std::string out = "index [-],kind [-],omega [rad/s],frequency [Hz],sloshing_fraction [-]\n";
   for (Eigen::Index k = 0; k < modes.omega.size(); ++k) {
     out += std::to_string(k + 1) + ",\"" + modes.label[k] + "\",";  // labels hold commas
     append_round_trip_number(out, modes.omega(k));
@@ -149,6 +166,7 @@ VehicleAnalysis analyse_vehicle(const VehicleSpec& spec, const std::vector<FillS
   if (v.reduced.num_modes > 0) {
     v.dynamic_mass = dynamic_mass_model(v.reduced);
     v.state_space = build_state_space(*v.dynamic_mass);
+    prefix_state_names(*v.state_space, spec, v.tanks);
     Eigen::VectorXd zeta = Eigen::VectorXd::Zero(v.reduced.num_modes);
     bool damped = false;
     for (const VehicleTankAnalysis& t : v.tanks) {
@@ -161,6 +179,7 @@ VehicleAnalysis analyse_vehicle(const VehicleSpec& spec, const std::vector<FillS
     if (damped) {
       v.zeta = zeta;
       v.damped_state_space = build_damped_state_space(*v.dynamic_mass, zeta);
+      prefix_state_names(*v.damped_state_space, spec, v.tanks);
     }
   }
   v.timings["vehicle"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -262,7 +281,10 @@ nlohmann::json schedule_context(const VehicleSpec& spec) {
     tanks.push_back({{"name", spec.tanks[i].name}, {"by_fraction", spec.schedule.front().fills[i].by_fraction}});
   nlohmann::json times = nlohmann::json::array();
   for (const SchedulePoint& p : spec.schedule) times.push_back(p.time);
-  return {{"vehicle_file", spec.source_file}, {"name", spec.name}, {"tanks", tanks}, {"times", times}};
+  const nlohmann::json body = {{"mass", spec.body.mass},
+                               {"cg", vec(spec.body.cg)},
+                               {"inertia", to_json(spec.body.inertia)}};
+  return {{"vehicle_file", spec.source_file}, {"name", spec.name}, {"tanks", tanks}, {"times", times}, {"body", body}};
 }
 
 }  // namespace sloshfem

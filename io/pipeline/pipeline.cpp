@@ -5,10 +5,12 @@
 #include <cmath>
 #include <future>
 
+#include "coupling/vehicle_model.hpp"
 #include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
 #include "fem/stopwatch.hpp"
 #include "io/formats/geometry_input.hpp"
+#include "io/formats/input_limits.hpp"
 #include "io/pipeline/analysis_route.hpp"
 #include "io/pipeline/damping_stage.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
@@ -69,25 +71,84 @@ void modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
   run_damping_stage(a);
 }
 
-// The parts of the coupling stage both routes share, after the route's LiquidCoupling: the reduced
-// oscillator (N from retained_modes, or the truncation study when there is a body), the coupled
-// modes, D(omega), the state-space models and the equivalent-model fits.
+// The liquid of `c` without the body, about its own cg x_F.
+LiquidCoupling liquid_about_cg(LiquidCoupling c) {
+  c.body_mass = 0.0;
+  c.body_inertia.setZero();
+  return move_reference_point(c, c.frozen_cg);
+}
+
+// The exported state space: all N retained modes, or with coupled_only_state_space only those
+// that couple (TruncationStudyOptions::coupling_fraction), the others' residues moved to D_inf.
+void export_state_space(TankAnalysis& a) {
+  const int N = a.reduced.num_modes;
+  std::vector<bool> keep(std::size_t(N), true);
+  if (a.coupled_only_state_space) {
+    const TruncationStudyOptions defaults;
+    keep = coupling_modes(liquid_about_cg(truncate_coupling(a.coupling, N)), defaults.coupling_fraction);
+  }
+  const DynamicMassModel model = select_poles(*a.dynamic_mass, keep, &a.state_space_modes);
+  a.state_space = build_state_space(model, a.state_space_modes);
+  if (a.damping) {
+    const Eigen::VectorXd zeta = a.damping->zeta().head(N);
+    Eigen::VectorXd kept(Eigen::Index(a.state_space_modes.size()));
+    for (std::size_t k = 0; k < a.state_space_modes.size(); ++k) kept(Eigen::Index(k)) = zeta(a.state_space_modes[k] - 1);
+    a.damped_state_space = build_damped_state_space(model, kept);
+    a.damped_state_space->state_names = a.state_space->state_names;
+  }
+}
+
+// The equivalent-model fits of the N kept modes.
+void fit_equivalent_models(TankAnalysis& a, const ProgressFunction& progress, int N) {
+  report_progress(progress, "equivalent-model fits (Ceres)", 0.75);
+  EquivalentModelOptions options;
+  // Heights above the bottom are measured from the lowest wetted point below the liquid cg.
+  const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;
+  options.bottom = cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
+  options.mode_error_estimate = a.lambda_error_estimate;
+  // The fits see the liquid alone about its cg, whatever the body and reference point: the same
+  // tank at the same fill then gets the same oscillators in analyze, sweep and vehicle (the fit's
+  // stopping point would otherwise move with the conditioning, 1e-7 of a small slosh mass).
+  // Without the static residual: the N oscillators stand for the N kept modes as in Dodge's
+  // models (their slosh masses are the modal ones); the omitted modes' residual stays in
+  // D(omega) and the state space, which a mechanical model of N oscillators cannot carry.
+  const ReducedModel liquid = build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true, false);
+  const auto fit_start = std::chrono::steady_clock::now();
+  options.type = EquivalentModelType::spring_mass;
+  a.spring_mass = fit_equivalent_model(liquid, options);
+  options.type = EquivalentModelType::pendulum;
+  a.pendulum = fit_equivalent_model(liquid, options);
+  if (a.damping) {
+    attach_oscillator_damping(a.spring_mass->model, a.damping->zeta().head(N));
+    attach_oscillator_damping(a.pendulum->model, a.damping->zeta().head(N));
+  }
+  a.timings["equivalent_fits"] = seconds_since(fit_start);
+}
+
+// The parts of the coupling stage both routes share, after the route's LiquidCoupling: the mode
+// selection (N from retained_modes, or one rule for analyze, sweep and the tanks of a vehicle:
+// coupling/reduced_truncation.hpp), the reduced oscillator, the coupled modes, D(omega), the
+// state-space models and the equivalent-model fits.
 void build_reduced_models(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   const auto reduced_start = std::chrono::steady_clock::now();
   const int available = int(a.coupling.lambda.size());
   int N = available;
   if (retained_modes > 0) {
-    N = std::min(retained_modes, available);
-    a.truncation_note = "N set on the command line / simulation block";
-  } else if (available > 0 && a.problem.body) {
-    report_progress(progress, "reduced model: truncation study", 0.5);
+    N = whole_group_count(a.coupling, std::min(retained_modes, available));
+    a.truncation_note = N == std::min(retained_modes, available)
+                            ? "N set on the command line / simulation block"
+                            : "N set on the command line / simulation block, raised to " + std::to_string(N) +
+                                  " to keep a degenerate pair whole";
+  } else if (available > 0) {
+    report_progress(progress, "reduced model: mode selection", 0.5);
     N = choose_num_modes(a.coupling, {}, &a.truncation);
     a.truncation_note = a.truncation.converged
-                            ? "smallest N whose first coupled frequencies change by < 1e-6 when N doubles"
-                            : "truncation study not converged with the computed modes: all modes kept";
+                            ? "smallest N (degenerate groups whole) keeping every coupling mode (slosh mass or moment "
+                              ">= 1e-3 of the liquid's) with D(omega) within 1e-6 of all computed modes"
+                            : "mode selection not converged with the computed modes (a coupling mode or a D(omega) "
+                              "change remains at the last one): all modes kept";
   } else {
-    a.truncation_note = available == 0 ? "no free surface: no sloshing modes"
-                                       : "no body: the coupled problem is not posed, all computed modes kept";
+    a.truncation_note = "no free surface: no sloshing modes";
   }
   report_progress(progress, "reduced model and coupled modes", 0.6);
   a.reduced = build_reduced_model(a.coupling, N, true);
@@ -98,24 +159,51 @@ void build_reduced_models(TankAnalysis& a, const ProgressFunction& progress, int
   }
   if (N > 0) {
     a.dynamic_mass = dynamic_mass_model(a.reduced);
-    a.state_space = build_state_space(*a.dynamic_mass);
-    if (a.damping) a.damped_state_space = build_damped_state_space(*a.dynamic_mass, a.damping->zeta().head(N));
-    report_progress(progress, "equivalent-model fits (Ceres)", 0.75);
-    EquivalentModelOptions options;
-    // Heights above the bottom are measured from the lowest wetted point below the liquid cg.
-    const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;
-    options.bottom = cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
-    options.mode_error_estimate = a.lambda_error_estimate;
-    options.type = EquivalentModelType::spring_mass;
-    a.spring_mass = fit_equivalent_model(a.reduced, options);
-    options.type = EquivalentModelType::pendulum;
-    a.pendulum = fit_equivalent_model(a.reduced, options);
-    if (a.damping) {
-      attach_oscillator_damping(a.spring_mass->model, a.damping->zeta().head(N));
-      attach_oscillator_damping(a.pendulum->model, a.damping->zeta().head(N));
-    }
+    export_state_space(a);
+    fit_equivalent_models(a, progress, N);
   }
+  // Mode selection, reduced model, coupled modes, D(omega), state space and the fits.
   a.timings["reduced_model"] = seconds_since(reduced_start);
+}
+
+// Lateral families (m = 1 radial indices) the sweep and schedule tables and the GNC summary show.
+constexpr int kLateralFamilies = 3;
+
+// Whether the meridian modes need a larger count: the highest computed mode still couples (the
+// modal solve stopped inside the coupling modes, so the selection kept all of them without knowing
+// the next one), or fewer than kLateralFamilies m = 1 families were reached (the only family that
+// couples to lateral motion and pitch in a tank of revolution).
+bool meridian_needs_more_modes(const TankAnalysis& a) {
+  const TruncationStudySummary& t = a.truncation;
+  if (!t.coupling.empty() && t.coupling.back()) return true;
+  const Eigen::VectorXi& m = a.meridian->modes.m;
+  return (m.array() == 1).count() < kLateralFamilies;
+}
+
+void coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
+  a.route->liquid_coupling(a, progress);
+  build_reduced_models(a, progress, retained_modes);
+  // The meridian solves are cheap and self-contained (their error estimate solves its own
+  // order-raised problems), so there the mode count doubles (twice at most) until the highest
+  // computed mode no longer couples and three m = 1 families are in; the 3-D path keeps its count
+  // (its coarse estimate was started with it) and its selection note says when it did not converge.
+  for (int round = 0; round < 2 && a.complete_coupling_modes && a.meridian && a.has_free_surface && retained_modes <= 0 &&
+                      meridian_needs_more_modes(a);
+       ++round) {
+    const int before = a.problem.modes;
+    a.problem.modes = std::min(2 * before, limits::kMaxModes);
+    try {
+      check_mode_count(a);
+    } catch (const InputError&) {
+      a.problem.modes = before;
+      break;
+    }
+    modes_stage(a, {});
+    a.route->liquid_coupling(a, progress);
+    build_reduced_models(a, progress, retained_modes);
+    a.truncation_note += " (meridian modes recomputed with " + std::to_string(a.problem.modes) + " instead of " +
+                         std::to_string(before) + " to reach the coupling modes)";
+  }
 }
 
 void run_stage(TankAnalysis& a, Stage stage, const ProgressFunction& progress, const AnalysisRun& run) {
@@ -123,9 +211,7 @@ void run_stage(TankAnalysis& a, Stage stage, const ProgressFunction& progress, c
     case Stage::mesh: return mesh_stage(a, progress, run.mesh_lock);
     case Stage::fe: return a.route->fe(a, progress);
     case Stage::modes: return modes_stage(a, progress);
-    case Stage::coupling:
-      a.route->liquid_coupling(a, progress);
-      return build_reduced_models(a, progress, run.retained_modes);
+    case Stage::coupling: return coupling_stage(a, progress, run.retained_modes);
     case Stage::none: return;
   }
 }

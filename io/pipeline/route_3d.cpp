@@ -218,7 +218,7 @@ class ThreeDRoute final : public AnalysisRoute {
     none.zeta.resize(a.space.surface_nodes.size(), 0);
     const SloshModes& modes = a.has_free_surface ? a.modes : none;
     a.coupling = make_liquid_coupling(a.stokes_zhukovsky, modes, a.space, a.M_G, a.problem.density, g, a.plane.up,
-                                      a.problem.body);
+                                      a.problem.body, &solver);
     a.timings["stokes_zhukovsky"] = seconds_since(start);
   }
 

@@ -1,5 +1,6 @@
 #include "io/results/results_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -53,6 +54,31 @@ nlohmann::json results_header(const TankProblem& problem) {
                             {"order", problem.mesh.order},
                             {"curved", problem.mesh.curved}}},
                           {"modes", problem.modes}};
+  // The rest of what the run was given, so the report's Inputs table is complete.
+  static const char* const kMethods[] = {"auto", "3d", "axisymmetric"};
+  input["method"] = kMethods[int(problem.method)];
+  input["liquid"] = {{"name", problem.liquid_name.empty() ? nlohmann::json() : nlohmann::json(problem.liquid_name)},
+                     {"kinematic_viscosity", problem.kinematic_viscosity ? nlohmann::json(*problem.kinematic_viscosity)
+                                                                         : nlohmann::json()},
+                     {"surface_tension", problem.surface_tension ? nlohmann::json(*problem.surface_tension)
+                                                                 : nlohmann::json()}};
+  if (problem.body)
+    input["body"] = {{"mass", problem.body->mass}, {"cg", to_json(problem.body->cg)}, {"inertia", to_json(problem.body->inertia)}};
+  nlohmann::json internals = nlohmann::json::array();
+  static const char* const kKinds[] = {"ring_baffle", "disc", "tube", "solid"};
+  for (const Internal& in : problem.internals) {
+    nlohmann::json item = {{"kind", kKinds[std::min(int(in.kind), 3)]}};
+    if (in.kind != InternalKind::solid) {
+      item["inner_radius"] = in.inner_radius;
+      item["outer_radius"] = std::isfinite(in.outer_radius) ? nlohmann::json(in.outer_radius) : nlohmann::json("wall");
+      item["bottom"] = std::isfinite(in.bottom) ? nlohmann::json(in.bottom) : nlohmann::json("through");
+      item["top"] = std::isfinite(in.top) ? nlohmann::json(in.top) : nlohmann::json("through");
+    } else {
+      item["surface_file"] = in.surface_file;
+    }
+    internals.push_back(item);
+  }
+  if (!internals.empty()) input["internals"] = internals;
   const BlasInfo blas = loaded_blas();
   const nlohmann::json software = {{"name", "sloshfem"},
                                    {"version", SLOSHFEM_VERSION},
@@ -187,7 +213,17 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
                               {"dof_units", m.dof_units},
                               {"M", to_json(m.M)},
                               {"K", to_json(m.K)},
-                              {"K_tt", to_json(m.rotation_stiffness)}};
+                              {"K_tt", to_json(m.rotation_stiffness)},
+                              {"static_correction", m.static_correction},
+                              {"static_residual_mass", to_json(Eigen::MatrixXd(m.static_residual_mass))},
+                              {"static_residual_stiffness", to_json(m.static_residual_stiffness)}};
+  if (!a.truncation.coupling.empty()) {
+    nlohmann::json coupling = nlohmann::json::array();
+    for (std::size_t n = 0; n < a.truncation.coupling.size(); ++n)
+      if (a.truncation.coupling[n]) coupling.push_back(n + 1);
+    results["reduced_model"]["coupling_modes"] = coupling;
+    results["reduced_model"]["coupling_fraction"] = a.truncation.coupling_fraction;
+  }
   if (a.coupled_modes) {
     nlohmann::json list = nlohmann::json::array();
     const CoupledModes& c = *a.coupled_modes;
@@ -215,7 +251,11 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
                                {"pole_omega", to_json(d.pole_omega)},
                                {"csv", "dynamic_mass.csv"}};
   }
-  if (a.state_space) results["state_space"] = state_space_json(*a.state_space);
+  if (a.state_space) {
+    results["state_space"] = state_space_json(*a.state_space);
+    results["state_space"]["mode_set"] = a.coupled_only_state_space ? "coupling" : "retained";
+    results["state_space"]["mode_numbers"] = a.state_space_modes;
+  }
   if (a.spring_mass && a.pendulum) {
     results["equivalent_model"] = equivalent_models_json(*a.spring_mass, *a.pendulum);
   } else {
@@ -228,10 +268,11 @@ std::string modes_csv(const TankAnalysis& a) {
   const ModalQuantities& q = a.quantities;
   std::ostringstream out;
   out.precision(12);
-  out << "index,frequency_hz,omega_rad_s,lambda_1_m,modal_mass_kg_m2,slosh_mass_x_kg,slosh_mass_y_kg,slosh_mass_z_kg,"
-         "azimuthal_m,relative_error_estimate,zeta_estimate,zeta_method,zeta_wall_estimate,zeta_interior_estimate,"
-         "zeta_stephens_correlation_estimate,zeta_mikishev_correlation_estimate,"
-         "zeta_mikishev_sphere_correlation_estimate\n";
+  // One header style in every CSV: `name [unit]`.
+  out << "index [-],frequency [Hz],omega [rad/s],lambda [1/m],modal_mass [kg/m^2],slosh_mass_x [kg],slosh_mass_y [kg],"
+         "slosh_mass_z [kg],azimuthal_m [-],relative_error_estimate [-],zeta_estimate [-],zeta_method [-],"
+         "zeta_wall_estimate [-],zeta_interior_estimate [-],zeta_stephens_correlation_estimate [-],"
+         "zeta_mikishev_correlation_estimate [-],zeta_mikishev_sphere_correlation_estimate [-]\n";
   const auto optional_cell = [&](const std::optional<double>& v) {
     out << ',';
     if (v) out << *v;

@@ -17,8 +17,12 @@
 
 #include "coupling/coupled_modes.hpp"
 #include "coupling/dynamic_mass.hpp"
+#include "coupling/equivalent_model.hpp"
 #include "coupling/reduced_model.hpp"
+#include "coupling/reduced_truncation.hpp"
 #include "coupling/vehicle_model.hpp"
+#include "fem/lateral_axis.hpp"
+#include <Eigen/Geometry>
 #include "io/pipeline/pipeline.hpp"
 
 namespace {
@@ -169,6 +173,10 @@ TEST(VehicleModel, DensityScalingIsACongruence) {
   heavy.c_beta *= k;
   heavy.liquid_inertia *= k;
   heavy.frozen_inertia *= k;
+  ASSERT_TRUE(heavy.surface_moments && heavy.surface_moments->rotation);
+  heavy.surface_moments->tilt *= k;  // rho-weighted moments
+  heavy.surface_moments->translation *= k;
+  *heavy.surface_moments->rotation *= k;
   TankPlacement a, b;
   a.position = Eigen::Vector3d(0, 1.0, 0);
   b.position = Eigen::Vector3d(0, -1.0, 0.2);
@@ -182,6 +190,65 @@ TEST(VehicleModel, DensityScalingIsACongruence) {
     const Matrix6d expected = Ta.transpose() * dynamic_mass(d1, omega) * Ta + Tb.transpose() * dynamic_mass(d2, omega) * Tb;
     EXPECT_LT(relative(dynamic_mass(dv, omega), expected), 1e-10) << omega;
   }
+}
+
+// The equivalent model of the shared cylinder with analyze's mode selection (no body).
+EquivalentModelFit selected_fit() {
+  const SharedAnalysis& s = shared();
+  EquivalentModelOptions options;
+  options.num_modes = choose_num_modes(s.free_coupling);
+  return fit_equivalent_model(s.free_coupling, options);
+}
+
+// Issue 28 found 3: place_equivalent_model left the planar fixed parts' axes in the tank frame.
+TEST(VehicleModel, PlacedFixedPartAxesAreInTheBodyFrame) {
+  const EquivalentModelFit fit = selected_fit();
+  TankPlacement p;
+  p.rotation << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // tank z (up) -> body x
+  const EquivalentModel placed = place_equivalent_model(fit.model, p);
+  EXPECT_LT((placed.planar_fixed[0].axis - placed.lateral_x).norm(), 1e-15);
+  EXPECT_LT((placed.planar_fixed[1].axis - placed.lateral_y).norm(), 1e-15);
+  EXPECT_LT((placed.planar_fixed[0].axis - p.rotation * fit.model.planar_fixed[0].axis).norm(), 1e-15);
+  EXPECT_LT((placed.lateral_x - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+}
+
+// Issue 28 found 7: one lateral-axis helper. With up within 30 degrees of body x (|up.x| > 0.87)
+// the lateral axis is body y projected; the equivalent model's lateral_x follows the helper (the
+// report's plots and the modal solve's cos/sin partners call the same function).
+TEST(VehicleModel, LateralAxisOfATankWhoseUpIsNearBodyX) {
+  const Eigen::Vector3d up = Eigen::Vector3d(0.9, 0.0, std::sqrt(1.0 - 0.81));
+  EXPECT_LT((lateral_axis(up) - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  EXPECT_LT((lateral_axis_y(up) - up.cross(Eigen::Vector3d::UnitY())).norm(), 1e-15);
+  const Eigen::Vector3d tilted = Eigen::Vector3d(0.5, 0.0, std::sqrt(0.75));
+  EXPECT_LT((lateral_axis(tilted) - (Eigen::Vector3d::UnitX() - 0.5 * tilted).normalized()).norm(), 1e-15);
+  // A tank whose axis (its up) is rotated onto up: the fitted model's lateral_x is lateral_axis(up).
+  const SharedAnalysis& s = shared();
+  TankPlacement p;
+  p.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up).toRotationMatrix();
+  EquivalentModelOptions options;
+  options.num_modes = choose_num_modes(s.free_coupling);
+  const EquivalentModelFit fit = fit_equivalent_model(place_coupling(s.free_coupling, p), options);
+  EXPECT_LT((fit.model.up - up).norm(), 1e-12);
+  EXPECT_LT((fit.model.lateral_x - lateral_axis(up)).norm(), 1e-12);
+}
+
+// Issue 28 found 2: pitch and yaw fixed parts of an axisymmetric tank differed by 1 % (a split pair).
+TEST(VehicleModel, PitchAndYawOfAnAxisymmetricTankAgree) {
+  const EquivalentModelFit fit = selected_fit();
+  const PlanarFixedPart& x = fit.model.planar_fixed[0];
+  const PlanarFixedPart& y = fit.model.planar_fixed[1];
+  const double mL = fit.model.liquid_mass, l = 1.2;
+  EXPECT_NEAR(x.mass, y.mass, 1e-4 * mL);
+  EXPECT_NEAR(x.height, y.height, 1e-4 * l);
+  EXPECT_NEAR(x.pitch_inertia, y.pitch_inertia, 1e-4 * mL * l * l);
+  int along_x = 0, along_y = 0;
+  for (const EquivalentOscillator& o : fit.model.oscillators) {
+    if (o.mass < 1e-4 * mL) continue;
+    along_x += o.direction == "x" || o.direction == "xy";
+    along_y += o.direction == "y" || o.direction == "xy";
+  }
+  EXPECT_EQ(along_x, along_y);
+  EXPECT_GT(along_x, 0);
 }
 
 }  // namespace

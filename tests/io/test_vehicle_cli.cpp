@@ -79,6 +79,13 @@ TEST(VehicleCli, BundledExampleNominalAndSchedule) {
   for (const char* f : {"vehicle_report.html", "dynamic_mass.csv", "state_space_A.csv", "coupled_modes.csv",
                         "equivalent_lox_pendulum.csv", "equivalent_hydrazine_spring_mass.csv"})
     EXPECT_TRUE(fs::exists(dir.file(std::string("nominal/") + f))) << f;
+  // Issue 28 deliver 2: state names carry the tank's name, k counted within the tank.
+  const auto& names = results["vehicle"]["state_space"]["state_names"];
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names[0], "lox.a1_rel");
+  const int lox_modes = results["tanks"][0]["modal_dofs"]["count"].get<int>();
+  EXPECT_EQ(names[std::size_t(lox_modes)], "hydrazine.a1_rel");
+  EXPECT_EQ(names[names.size() / 2], "lox.a1_rel_dot");
 
   ASSERT_EQ(run("vehicle " + vehicle + " --schedule --out '" + dir.file("schedule") + "'"), 0);
   std::ifstream sin(dir.file("schedule/schedule.json"));
@@ -88,6 +95,12 @@ TEST(VehicleCli, BundledExampleNominalAndSchedule) {
   for (const char* c : {"lox.lateral_mode1_frequency", "hydrazine.slosh_mass1", "lox.fill_fraction",
                         "vehicle.coupled_frequency1", "vehicle.liquid_mass"})
     ASSERT_TRUE(columns.contains(c)) << c;
+  // Issue 28 deliver 2: the apparent acceleration and the body are in the table.
+  EXPECT_EQ(columns["acceleration_x"]["values"][0].get<double>(), -20.0);
+  EXPECT_EQ(columns["acceleration_magnitude"]["values"][4].get<double>(), 43.0);
+  EXPECT_EQ(columns["vehicle.body_mass"]["values"][0].get<double>(), 2500.0);
+  EXPECT_NEAR(columns["vehicle.total_mass"]["values"][0].get<double>(),
+              2500.0 + columns["vehicle.liquid_mass"]["values"][0].get<double>(), 1e-9);
   // The tanks drain along the schedule.
   const auto& mass = columns["vehicle.liquid_mass"]["values"];
   for (std::size_t i = 1; i < mass.size(); ++i) EXPECT_LT(mass[i].get<double>(), mass[i - 1].get<double>());
@@ -180,6 +193,50 @@ TEST(VehicleCli, ShardedScheduleMergesToTheUnshardedOne) {
   for (const char* f : {"schedule.csv", "schedule.json", "schedule_report.html"})
     EXPECT_EQ(bytes(dir.file(std::string("merged/") + f)), bytes(dir.file(std::string("whole/") + f))) << f;
   EXPECT_EQ(run("merge" + shard_dirs(dir, {1, 2}) + " --out '" + dir.file("bad") + "'"), 2);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 28 deliver 1: one tank at one fill gives the same modes, slosh masses and fixed part in
+// `analyze`, `sweep` and `vehicle --schedule` (the bundled capsule at fill 0.9, 20 m/s^2, the
+// acceleration of the upper stage's first schedule row), and the mode-2 columns are filled at
+// every level of a sweep that starts in the bottom dome.
+TEST(SameModesEverywhere, AnalyzeSweepAndScheduleAgreeOnTheCapsule) {
+  TempDir dir;
+  std::string tank = bytes(source("data/tanks/capsule.yaml"));
+  const std::string from = "gravity: [0, 0, -25.0]";
+  ASSERT_NE(tank.find(from), std::string::npos);
+  tank.replace(tank.find(from), from.size(), "gravity: [0, 0, -20.0]");
+  std::ofstream(dir.file("capsule20.yaml")) << tank;
+  ASSERT_EQ(run("analyze '" + dir.file("capsule20.yaml") + "' --fill-fraction 0.9 --out '" + dir.file("analyze") + "'"), 0);
+  ASSERT_EQ(run("sweep '" + dir.file("capsule20.yaml") + "' --fill 0.03:0.9:0.87 --out '" + dir.file("sweep") + "'"), 0);
+  ASSERT_EQ(run("vehicle '" + source("data/vehicles/upper_stage.yaml") + "' --schedule --out '" + dir.file("schedule") + "'"), 0);
+  const nlohmann::json sweep = nlohmann::json::parse(bytes(dir.file("sweep/sweep.json"))).at("columns");
+  const nlohmann::json schedule = nlohmann::json::parse(bytes(dir.file("schedule/schedule.json"))).at("columns");
+  const nlohmann::json analyze = nlohmann::json::parse(bytes(dir.file("analyze/results.json")));
+  int compared = 0;
+  for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+    const nlohmann::json& column = it.value().at("values");
+    ASSERT_EQ(column.size(), 2u);
+    if (it.key().rfind("lateral_mode2", 0) == 0 || it.key().rfind("slosh_mass2", 0) == 0)
+      for (const auto& v : column) EXPECT_TRUE(v.is_number()) << it.key() << " empty at a level";
+    if (it.key().find("at_g=") != std::string::npos) continue;
+    const nlohmann::json& other = schedule.at("lox." + it.key()).at("values").at(0);  // schedule row 0: fill 0.9
+    if (!column[1].is_number()) continue;
+    const double a = column[1].get<double>(), b = other.get<double>();
+    EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(a))) << it.key();
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+  const nlohmann::json& planar = analyze.at("equivalent_model").at("spring_mass").at("fixed").at("planar");
+  const double m0 = schedule.at("lox.fixed_mass").at("values").at(0).get<double>();
+  EXPECT_NEAR(planar.at(0).at("mass").get<double>(), m0, 1e-9 * m0);
+  EXPECT_NEAR(planar.at(1).at("mass").get<double>(), m0, 1e-9 * m0);  // pitch and yaw alike
+  const nlohmann::json& oscillators = analyze.at("equivalent_model").at("spring_mass").at("oscillators");
+  const double m2 = sweep.at("slosh_mass2").at("values").at(1).get<double>();
+  EXPECT_NEAR(oscillators.at(1).at("mass").get<double>(), m2, 1e-9 * m2);
 }
 
 }  // namespace
