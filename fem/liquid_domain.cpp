@@ -306,6 +306,11 @@ class LiquidDomain final : public TankGeometry {
   double size_scale() const override { return tank_->size_scale(); }
   bool axisymmetric() const override { return axisymmetric_; }
   int internal_count() const { return int(parts_.size()); }
+  double distance_to_internals(const Vector3d& x) const {
+    double nearest = kInf;
+    for (const Part& p : parts_) nearest = std::min(nearest, std::abs(p.solid->implicit(x)));
+    return nearest;
+  }
   Vector3d axis_origin() const override { return tank_->axis_origin(); }
   Vector3d axis_direction() const override { return tank_->axis_direction(); }
 
@@ -584,6 +589,11 @@ void check_liquid_connected(const TankGeometry& geometry, const SurfacePlane& pl
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface) {
   const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
   return domain ? domain->size_field(plane, has_free_surface) : SizeField();
+}
+
+double distance_to_internals(const TankGeometry& geometry, const Eigen::Vector3d& x) {
+  const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
+  return domain ? domain->distance_to_internals(x) : std::numeric_limits<double>::infinity();
 }
 
 double internals_refinement_integral(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,

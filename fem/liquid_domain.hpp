@@ -41,6 +41,10 @@ inline constexpr double kInternalSizeFraction = 2.0;
 inline constexpr double kInternalSizeGrowth = 1.0;
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface);
 
+// Distance from x to the nearest internal's surface (the magnitude of its implicit function, a
+// distance near the surface); +infinity for a geometry without internals.
+double distance_to_internals(const TankGeometry& geometry, const Eigen::Vector3d& x);
+
 // Integral over the liquid below `plane` of s(x)^-3 - outer(x)^-3 where the internals' size field s
 // is the smaller (outer empty: no bound): the element density that the refinement near the
 // internals adds to a mesh of edge length `outer`, integrated along the normals of each internal's

@@ -17,6 +17,7 @@
 #include "fem/liquid_domain.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/number_format.hpp"
+#include "fem/singular_edges.hpp"
 #include "fem/wall_nodes.hpp"
 
 namespace sloshfem {
@@ -171,6 +172,20 @@ DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane
   }
   return depth_grading(options.graded_modes, free_surface_section(geometry, plane).area, perimeter, options.size,
                        options.surface_size, options.accuracy);
+}
+
+// The singular edges' summary (MeshingSummary).
+void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
+                           MeshingSummary& summary) {
+  summary.singular_edges = int(edges.size());
+  summary.singular_edge_length = 0.0;
+  summary.singular_edges_on_internals = false;
+  const double near = 1e-3 * geometry.size_scale();
+  for (const SingularEdge& e : edges) {
+    summary.singular_edge_length += (e.b - e.a).norm();
+    if (distance_to_internals(geometry, 0.5 * (e.a + e.b)) < near) summary.singular_edges_on_internals = true;
+  }
+  summary.smallest_singular_exponent = smallest_singular_exponent(edges);
 }
 
 // Rim neighbours of every vertex: the other ends of its edges shared by a wall and a
@@ -378,20 +393,30 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   TriangleSurface liquid_boundary = liquid_boundary_at(0.5 * options.size);
   SizeField size;
   summary.surface_size = summary.bulk_size = options.size;
+  double felt_depth = std::numeric_limits<double>::infinity();
   if (graded) {
     // Where the mesh is finer than the bulk-size tessellation, the wall is tessellated again at
     // the surface size so that the rim and the wall are as fine as the mesh there.
     const DepthGrading grading = grading_for(geometry, plane, options, &liquid_boundary);
     if (grading.surface_size < 0.5 * options.size) liquid_boundary = liquid_boundary_at(grading.surface_size);
     summary.surface_size = grading.surface_size;
+    felt_depth = kFeltDepthWavelengths / grading.k_min;
     size = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
   }
   // Thin internals: Mesh_3's restricted Delaunay surface is a faithful copy of a plate only where it
   // samples the plate on the scale of its thickness (docs/geometry.md, "Meshing thin internals").
   if (const SizeField near = internals_size_field(geometry, plane, has_free_surface)) {
-    size = [outer = std::move(size), near, bulk = options.size](const Eigen::Vector3d& x) {
-      return std::min(outer ? outer(x) : bulk, near(x));
-    };
+    size = [outer = std::move(size), near, bulk = options.size, scale = options.internal_size_scale](
+               const Eigen::Vector3d& x) { return std::min(outer ? outer(x) : bulk, scale * near(x)); };
+  }
+  const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
+  record_singular_edges(geometry, singular, summary);
+  if (options.singular_edge_ratio > 0) {
+    if (const SizeField edge = singular_edge_size_field(singular, options.singular_edge_ratio * summary.surface_size,
+                                                        options.order))
+      size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
+        return std::min(outer ? outer(x) : bulk, edge(x));
+      };
   }
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "fem/geometry.hpp"
@@ -35,6 +36,14 @@ struct MeshingOptions {
   double radius_edge_ratio = 2.0;    // cell shape bound [2]
   int seed = 0;                      // CGAL random seed, fixed for determinism [0]
   bool optimise = true;              // perturb + exude [true]
+  // > 0: the mesh is graded towards the singular edges of the liquid boundary (fem/singular_edges.hpp)
+  // from an edge size of this many surface sizes (the uniform size without grading), for elements of
+  // `order`; 0: no singular-edge grading. A coarser mesh of the same options scales it with its
+  // surface size, as the error estimate's second mesh needs.
+  double singular_edge_ratio = 0.0;
+  int order = 2;
+  // Multiplies the edge-length bound near internals (internals_size_field) [1].
+  double internal_size_scale = 1.0;
   std::function<void(const std::string&)> progress;  // stage messages (may be empty)
   // Raised by another thread to stop meshing at its next check point (between the steps, inside
   // Mesh_3's refinement) with Cancelled (fem/cancellation.hpp); null: never.
@@ -57,6 +66,12 @@ struct MeshingSummary {
   // Wall vertices left short of the exact wall so that no tetrahedron inverts (coarse meshes on
   // strongly curved walls; fem/liquid_mesh.cpp).
   int partially_snapped_wall_vertices = 0;
+  // Singular edges of the liquid boundary felt by the modes (fem/singular_edges.hpp): their number
+  // in the boundary tessellation, total length and smallest exponent pi / omega (+inf: none).
+  int singular_edges = 0;
+  double singular_edge_length = 0.0;
+  double smallest_singular_exponent = std::numeric_limits<double>::infinity();
+  bool singular_edges_on_internals = false;  // some lie on an internal's surface
 };
 
 // Meshes the liquid {x in tank : up . x <= offset} of `geometry`. Throws NumericalError when

@@ -113,8 +113,24 @@ void estimate_mode_errors(TankAnalysis& a) {
   const bool curved_wall = a.problem.shape.kind != ShapeKind::box && a.problem.shape.kind != ShapeKind::surface;
   const bool exact = a.problem.mesh.order == 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
-  a.lambda_error_estimate = richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio,
-                                                       eigenvalue_error_order(a.problem.mesh.order, exact));
+  const MeshingSummary& m = a.mesh_summary;
+  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.smallest_singular_exponent);
+  a.lambda_error_estimate =
+      richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
+  a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
+  a.lambda_error_note.clear();
+  if (m.singular_edges == 0) return;
+  char exponent[160];
+  std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f): extrapolated with order %.2f",
+                m.smallest_singular_exponent, a.lambda_error_order);
+  a.lambda_error_note = exponent;
+  // Without the grading the size at an internal's rims is its own thickness-bound on both meshes, so
+  // their difference misses the edges' error (20 to 400 times too small on ring baffles).
+  if (m.singular_edges_on_internals && !(a.problem.mesh.graded && a.problem.mesh.singular_edge_ratio > 0)) {
+    a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
+    a.lambda_error_note += "; not trusted: the mesh is not graded towards the internals' rims, so the second mesh "
+                           "is as fine there as this one";
+  }
 }
 
 }  // namespace
@@ -209,6 +225,9 @@ void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   options.graded_modes = mesh.graded ? kAccuracyModes : 0;
   options.surface_size = mesh.surface_size;
   options.accuracy = mesh.accuracy;
+  options.order = mesh.order;
+  options.singular_edge_ratio = mesh.graded ? mesh.singular_edge_ratio : 0.0;
+  options.internal_size_scale = mesh.internal_size_scale;
   const MeshEstimate estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
   check_memory(a, estimate.tetrahedra, estimate.dofs, estimate.surface_dofs, "meshing");
   check_estimated_mode_count(a, estimate, sizing_field(mesh) + " " + sizing_value(mesh));

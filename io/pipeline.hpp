@@ -91,6 +91,11 @@ struct TankAnalysis {
   // Per mode: estimated relative error |lambda_h - lambda| / lambda of the eigenvalue (empty when
   // not estimated). Filled by the modes stage.
   Eigen::VectorXd lambda_error_estimate;
+  // The order of the extrapolation behind it (modal/error_estimate.hpp: lower near singular edges),
+  // and per mode whether the estimate can be trusted; lambda_error_note says why not, or what bounds it.
+  double lambda_error_order = 0.0;
+  std::vector<bool> lambda_error_trusted;
+  std::string lambda_error_note;
   // Damping stage (io/damping_stage.hpp, run by the modes stage): Bond / Galilei / Froude numbers,
   // and the per-mode damping estimates when the liquid's viscosity is known.
   std::optional<FlowRegime> flow_regime;

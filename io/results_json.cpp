@@ -156,7 +156,12 @@ void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
                            {"slosh_mass", to_json(Eigen::Vector3d(q.slosh_mass.row(n).transpose()))},
                            {"coupling", to_json(Eigen::Vector3d(q.coupling.row(n).transpose()))},
                            {"group", a.modes.group[n]}};
-    if (n < a.lambda_error_estimate.size()) mode["relative_error_estimate"] = a.lambda_error_estimate[n];
+    if (n < a.lambda_error_estimate.size()) {
+      // An estimate that cannot be trusted is not printed as a number (docs/performance.md).
+      const bool trusted = std::size_t(n) >= a.lambda_error_trusted.size() || a.lambda_error_trusted[std::size_t(n)];
+      mode["error_estimate_trusted"] = trusted;
+      if (trusted) mode["relative_error_estimate"] = a.lambda_error_estimate[n];
+    }
     if (a.modes.azimuthal) {
       mode["azimuthal_m"] = a.modes.azimuthal->m[n];
       mode["azimuthal_purity"] = a.modes.azimuthal->fraction[n];
@@ -165,6 +170,15 @@ void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
     modes.push_back(mode);
   }
   results["modes"] = modes;
+  if (a.lambda_error_order > 0) {
+    const MeshingSummary& m = a.mesh_summary;
+    results["error_estimate"] = {{"order", a.lambda_error_order}, {"singular_edges", m.singular_edges}};
+    if (m.singular_edges > 0) {
+      results["error_estimate"]["smallest_singular_exponent"] = m.smallest_singular_exponent;
+      results["error_estimate"]["singular_edge_length"] = m.singular_edge_length;
+    }
+    if (!a.lambda_error_note.empty()) results["error_estimate"]["note"] = a.lambda_error_note;
+  }
   add_damping_blocks(results, a);
   const SloshModeSummary& s = a.modes_summary;
   results["modal_solver"] = {

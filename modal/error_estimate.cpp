@@ -1,6 +1,8 @@
 #include "modal/error_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace sloshfem {
@@ -8,6 +10,12 @@ namespace sloshfem {
 double eigenvalue_error_order(int order, bool exact_geometry) {
   if (order == 1) return 2.0;
   return exact_geometry ? 4.0 : 3.0;
+}
+
+double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent) {
+  const double smooth = eigenvalue_error_order(order, exact_geometry);
+  if (!(singular_exponent < std::numeric_limits<double>::infinity())) return smooth;
+  return std::min(smooth, 2.0 * std::min(double(order), singular_exponent));
 }
 
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,

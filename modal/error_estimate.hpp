@@ -9,6 +9,12 @@ namespace sloshfem {
 // Asymptotic order of the eigenvalue error: 2 for P1; 4 for P2 on exact (curved or flat-walled)
 // geometry; 3 for straight-sided P2 on a curved wall, whose geometric error dominates.
 double eigenvalue_error_order(int order, bool exact_geometry);
+// The same on a liquid whose boundary has singular edges of smallest exponent pi / omega =
+// `singular_exponent` (+infinity: none; fem/singular_edges.hpp): the smaller of the smooth order and
+// 2 min(order, singular_exponent). Since the conforming eigenvalue errors of the smooth part and
+// of the edges add with one sign, extrapolating with the smaller order bounds the error from above:
+// the estimate is at most (ratio^p_smooth - 1) / (ratio^p - 1) times the true error.
+double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent);
 
 // Relative error estimates |lambda_h - lambda| / lambda_h of the fine eigenvalues (N, ascending
 // except inside degenerate groups; `group` N indices, consecutive members share one) from the

@@ -147,6 +147,13 @@ std::string section_mesh(const json& r) {
   return s + "</section>\n";
 }
 
+// The mode's error estimate, or "not trusted" where results.json says it cannot be trusted.
+std::string estimate_cell(const json& mode) {
+  const json* trusted = at(&mode, "error_estimate_trusted");
+  if (trusted && trusted->is_boolean() && !trusted->get<bool>()) return "not trusted";
+  return num_cell(at(&mode, "relative_error_estimate"));
+}
+
 std::string section_modes(const json& r) {
   std::string s = h2("modes");
   const json* modes = at(r, "modes");
@@ -163,7 +170,7 @@ std::string section_modes(const json& r) {
   const double liquid_mass = liquid_mass_of(r).value_or(0.0);
   for (const json& m : *modes) {
     s += "<tr><td>" + num_cell(at(&m, "index")) + "</td><td>" + num_cell(at(&m, "frequency_hz")) + "</td><td>" +
-         num_cell(at(&m, "relative_error_estimate")) + "</td><td>" + num_cell(at(&m, "omega")) + "</td><td>" +
+         estimate_cell(m) + "</td><td>" + num_cell(at(&m, "omega")) + "</td><td>" +
          num_cell(at(&m, "lambda")) + "</td><td>" +
          num_cell(at(&m, "modal_mass")) + "</td>";
     const auto sm = vec3(at(&m, "slosh_mass"));
@@ -183,6 +190,10 @@ std::string section_modes(const json& r) {
          "&thinsp;% of the liquid mass (the rest moves with the tank).</p>\n";
   s += "<p>The error estimate is the relative error |&lambda;<sub>h</sub> &minus; &lambda;| / &lambda; estimated by "
        "Richardson extrapolation against a mesh twice as coarse (the frequency error is half of it).</p>\n";
+  if (const json* note = at(r, "error_estimate")) {
+    if (const json* text = at(note, "note"); text && text->is_string())
+      s += "<p>Error estimate: " + html_escape(text->get<std::string>()) + ".</p>\n";
+  }
   s += "<p>&lambda; = &omega;&sup2;/g; the slosh mass of mode n along axis j is |c<sub>&alpha;,n,j</sub>|&sup2;/&mu;<sub>n</sub>. "
        "Modes of one degenerate group share a frequency (pairs of a tank of revolution).</p>\n";
   if (const json* solver = at(r, "modal_solver")) {

@@ -1,0 +1,94 @@
+// Singular edges of the liquid boundary (fem/singular_edges.hpp) and the error estimate near them:
+// found on internals' rims and on a contact line above a dome's equator, not on smooth or
+// right-angled tanks; the estimate of a baffled tank is not the 20-400 times too small number the
+// smooth order gave (issue 27).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "fem/singular_edges.hpp"
+#include "io/pipeline.hpp"
+#include "modal/error_estimate.hpp"
+
+namespace sloshfem {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TankProblem cylinder_problem(double fill) {
+  TankProblem p;
+  p.source_file = "cylinder";
+  p.shape.kind = ShapeKind::cylinder;
+  p.shape.radius = 1.0;
+  p.shape.length = 2.0;
+  p.fill = {false, fill};
+  p.mesh.size = 0.0;
+  p.mesh.graded = true;
+  p.mesh.accuracy = 1e-2;
+  p.modes = 6;
+  p.method = AnalysisMethod::three_d;
+  return p;
+}
+
+// Cylinder R = 1 filled to 1.2 with a ring baffle `width` wide and `thickness` thick, `depth` below the surface.
+TankProblem baffled_problem(double depth, double width, double thickness) {
+  TankProblem p = cylinder_problem(1.2);
+  Internal ring;
+  ring.kind = InternalKind::ring_baffle;
+  ring.inner_radius = 1.0 - width;
+  ring.outer_radius = kInf;
+  ring.bottom = 1.2 - depth - 0.5 * thickness;
+  ring.top = 1.2 - depth + 0.5 * thickness;
+  p.internals.push_back(ring);
+  return p;
+}
+
+MeshingSummary meshed(const TankProblem& problem) {
+  TankAnalysis a;
+  a.problem = problem;
+  run_mesh_stage(a, {});
+  return a.mesh_summary;
+}
+
+TEST(SingularEdges, OrderOfTheEigenvalueError) {
+  EXPECT_DOUBLE_EQ(singular_eigenvalue_order(2, 2.0 / 3.0), 4.0 / 3.0);
+  EXPECT_DOUBLE_EQ(singular_eigenvalue_order(1, 1.5), 2.0);
+  EXPECT_DOUBLE_EQ(eigenvalue_error_order(2, true, kInf), 4.0);
+  EXPECT_DOUBLE_EQ(eigenvalue_error_order(2, true, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(eigenvalue_error_order(2, false, 1.9), 3.0);
+}
+
+TEST(SingularEdges, NoneOnAnUprightCylinderOrABox) {
+  EXPECT_EQ(meshed(cylinder_problem(1.0)).singular_edges, 0);
+  TankProblem box = cylinder_problem(0.5);
+  box.shape.kind = ShapeKind::box;
+  box.shape.size = Eigen::Vector3d(1.2, 0.8, 1.0);
+  EXPECT_EQ(meshed(box).singular_edges, 0);
+}
+
+TEST(SingularEdges, TheSquareRimsOfARingBaffle) {
+  const MeshingSummary s = meshed(baffled_problem(0.15, 0.3, 0.05));
+  EXPECT_GT(s.singular_edges, 0);
+  EXPECT_TRUE(s.singular_edges_on_internals);
+  EXPECT_NEAR(s.smallest_singular_exponent, 2.0 / 3.0, 0.03);  // omega = 3 pi / 2
+  // Two rims of radius 0.7 (the tessellation's chords are a little shorter).
+  EXPECT_NEAR(s.singular_edge_length, 2 * 2 * std::numbers::pi * 0.7, 0.2);
+}
+
+TEST(SingularEdges, TheContactLineAboveASphereEquator) {
+  TankProblem p = cylinder_problem(0.0);
+  p.shape.kind = ShapeKind::sphere;
+  p.fill = {false, 1.6};  // 0.6 R above the centre: the wall meets the surface at 90 + 36.9 degrees
+  const MeshingSummary s = meshed(p);
+  EXPECT_GT(s.singular_edges, 0);
+  EXPECT_FALSE(s.singular_edges_on_internals);
+  EXPECT_NEAR(s.smallest_singular_exponent, 180.0 / (90.0 + std::asin(0.6) * 180.0 / std::numbers::pi), 0.05);
+  p.fill = {false, 0.7};  // below the equator the angle is acute: smooth
+  EXPECT_EQ(meshed(p).singular_edges, 0);
+}
+
+}  // namespace
+}  // namespace sloshfem
