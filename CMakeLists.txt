@@ -68,7 +68,7 @@ if(SLOSHFEM_TESTS)
   set(SLOSHFEM_SLOW_TESTS test_box_modes test_coupled_operators test_equivalent_fe test_liquid_mesh
       test_mesh_regressions test_stokes_zhukovsky test_validate_quick test_error_estimate test_thin_layers
       test_axisymmetric_cross_check test_axisymmetric_damping test_internals test_shape_validation
-      test_internals_meshing)
+      test_internals_meshing test_singular_edges)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})

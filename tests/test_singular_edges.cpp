@@ -90,5 +90,44 @@ TEST(SingularEdges, TheContactLineAboveASphereEquator) {
   EXPECT_EQ(meshed(p).singular_edges, 0);
 }
 
+TankAnalysis modes_with_estimate(TankProblem problem, double edge_ratio) {
+  problem.mesh.singular_edge_ratio = edge_ratio;
+  TankAnalysis a;
+  a.problem = problem;
+  a.estimate_errors = true;
+  run_mesh_stage(a, {});
+  run_fe_stage(a, {});
+  run_modes_stage(a, {});
+  return a;
+}
+
+// The conforming eigenvalue errors are positive, so lambda_h - lambda_graded (the same sizing with
+// the mesh graded towards the rims, which lowers it) is a lower bound of the true error of lambda_h.
+// Before the change the default mesh's estimate of this ring's first pair was a number (order 4,
+// from a second mesh as fine at the rims) far below that bound; now it is either at least a third
+// of the bound or marked as not trusted.
+TEST(SingularEdgeEstimate, ABaffledTankGetsNoTooSmallEstimate) {
+  TankProblem problem = baffled_problem(0.15, 0.3, 0.04);
+  problem.mesh.accuracy = 3e-3;
+  const TankAnalysis plain = modes_with_estimate(problem, 0.0);
+  const TankAnalysis graded = modes_with_estimate(problem, 0.5);
+  ASSERT_GE(plain.modes.lambda.size(), 2);
+  ASSERT_EQ(plain.lambda_error_trusted.size(), std::size_t(plain.modes.lambda.size()));
+  EXPECT_LT(plain.lambda_error_order, 1.5);
+  const double lambda = 0.5 * (plain.modes.lambda[0] + plain.modes.lambda[1]);
+  const double better = 0.5 * (graded.modes.lambda[0] + graded.modes.lambda[1]);
+  const double bound = (lambda - better) / lambda;
+  std::printf("first pair: %.10f, graded %.10f, error >= %.2e, estimate %.2e (%s); graded estimate %.2e (%s)\n",
+              lambda, better, bound, plain.lambda_error_estimate[0],
+              plain.lambda_error_trusted[0] ? "trusted" : "not trusted", graded.lambda_error_estimate[0],
+              graded.lambda_error_trusted[0] ? "trusted" : "not trusted");
+  ASSERT_GT(bound, 0.0);
+  if (plain.lambda_error_trusted[0]) {
+    EXPECT_GE(plain.lambda_error_estimate[0], bound / 3.0);
+  }
+  EXPECT_FALSE(plain.lambda_error_trusted[0]);
+  EXPECT_TRUE(graded.lambda_error_trusted[0]);
+}
+
 }  // namespace
 }  // namespace sloshfem
