@@ -1,4 +1,5 @@
 #include "io/results_json.hpp"
+#include "io/trusted_estimate.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -278,7 +279,7 @@ std::string modes_csv(const TankAnalysis& a) {
     out << n + 1 << ',' << q.frequency_hz[n] << ',' << q.omega[n] << ',' << q.lambda[n] << ',' << q.modal_mass[n];
     for (int j = 0; j < 3; ++j) out << ',' << q.slosh_mass(n, j);
     out << ',' << (a.modes.azimuthal ? std::to_string(a.modes.azimuthal->m[n]) : std::string()) << ',';
-    if (n < a.lambda_error_estimate.size()) out << a.lambda_error_estimate[n];
+    if (std::isfinite(trusted_error_estimate(a, n))) out << trusted_error_estimate(a, n);
     // Damping ESTIMATES (docs/damping.md); empty without a viscosity.
     if (a.damping && std::size_t(n) < a.damping->modes.size()) {
       const ModeDampingEstimate& d = a.damping->modes[std::size_t(n)];

@@ -1,4 +1,5 @@
 #include "io/sweep.hpp"
+#include "io/trusted_estimate.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -114,8 +115,11 @@ SweepLevel sweep_level_of(const TankAnalysis& a, double fill) {
       const EquivalentOscillator& s = a.spring_mass->model.oscillators[k];
       const EquivalentOscillator& p = a.pendulum->model.oscillators[k];
       double estimate = 0.0;
-      for (const int n : s.modes)
-        if (n >= 0 && n < a.lambda_error_estimate.size()) estimate = std::max(estimate, a.lambda_error_estimate[n]);
+      for (const int n : s.modes) {
+        if (n < 0 || n >= a.lambda_error_estimate.size()) continue;
+        const double e = trusted_error_estimate(a, n);  // NaN: not trusted, and so the oscillator's
+        estimate = std::isnan(e) ? kNaN : std::max(estimate, e);
+      }
       const double zeta = s.zeta.value_or(kNaN);
       level.oscillators.push_back({shapes[k],
                                    {s.omega / (2 * M_PI), estimate, s.mass, cg_height + s.mass_height, p.length,
@@ -128,7 +132,10 @@ SweepLevel sweep_level_of(const TankAnalysis& a, double fill) {
   }
   const auto& I = a.stokes_zhukovsky.liquid_inertia;
   level.tail.insert(level.tail.end(), {I(0, 0), I(1, 1), I(2, 2), a.stokes_zhukovsky.frozen_inertia(0, 0)});
-  level.tail.push_back(a.lambda_error_estimate.size() ? a.lambda_error_estimate.maxCoeff() : kNaN);
+  double worst = a.lambda_error_estimate.size() ? 0.0 : kNaN;
+  for (Eigen::Index n = 0; n < a.lambda_error_estimate.size() && !std::isnan(worst); ++n)
+    worst = std::isnan(trusted_error_estimate(a, n)) ? kNaN : std::max(worst, a.lambda_error_estimate[n]);
+  level.tail.push_back(worst);
   return level;
 }
 
