@@ -27,7 +27,7 @@ constexpr int kModes = 10;
 struct Level {
   double accuracy = 0;
   long dofs = 0;
-  double seconds = 0;
+  double seconds = 0, surface_size = 0;
   Eigen::VectorXd lambda, estimate;
   std::vector<int> trusted;
 };
@@ -76,6 +76,7 @@ Level run(TankProblem problem, double edge_ratio, double accuracy) {
   l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   l.accuracy = accuracy;
   l.dofs = long(a.space.nodes.rows());
+  l.surface_size = a.mesh_summary.surface_size;
   l.lambda = a.modes.lambda;
   l.estimate = a.lambda_error_estimate;
   std::printf("accuracy %.0e: %ld dofs, %.1f s, singular edges %d (smallest exponent %.3f), estimate order %.2f\n",
@@ -104,14 +105,14 @@ int main(int argc, char** argv) {
   std::vector<Level> levels;
   for (int i = first; i < argc; ++i) levels.push_back(run(problem, edge_ratio, std::atof(argv[i])));
   if (levels.size() < 3) return 0;
-  // Extrapolation from the last three levels, mode by mode, with their observed order in
-  // terms of the dofs (error ~ dofs^(-q/3)).
+  // Extrapolation from the last three levels, mode by mode, with their observed order in terms of
+  // the free-surface size, which every size of the mesh follows (the rims' grading too).
   const Level &a = levels[levels.size() - 3], &b = levels[levels.size() - 2], &c = levels.back();
   std::printf("\nmode  observed order (in h)  extrapolated lambda  true error per level (estimate / true)\n");
   for (int n = 0; n < kModes; ++n) {
-    const double hb = std::cbrt(double(a.dofs) / double(b.dofs)), hc = std::cbrt(double(b.dofs) / double(c.dofs));
+    const double hb = a.surface_size / b.surface_size, hc = b.surface_size / c.surface_size;
     const double d1 = a.lambda[n] - b.lambda[n], d2 = b.lambda[n] - c.lambda[n];
-    // Solve d1 / d2 = (hb^q - 1) hc^q / (hc^q - 1) for q by bisection (h ratios of the dofs).
+    // Solve d1 / d2 = (hb^q - 1) hc^q / (hc^q - 1) for q by bisection.
     const auto residual = [&](double q) {
       return (std::pow(hb, q) - 1.0) * std::pow(hc, q) / (std::pow(hc, q) - 1.0) - d1 / d2;
     };
