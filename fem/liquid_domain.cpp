@@ -307,9 +307,9 @@ class LiquidDomain final : public TankGeometry {
   bool axisymmetric() const override { return axisymmetric_; }
   int internal_count() const { return int(parts_.size()); }
   double distance_to_internals(const Vector3d& x) const {
-    double nearest = kInf;
-    for (const Part& p : parts_) nearest = std::min(nearest, std::abs(p.solid->implicit(x)));
-    return nearest;
+    double d = kInf;
+    for (const Part& p : parts_) d = std::min(d, std::abs(p.solid->implicit(x)));
+    return d;
   }
   Vector3d axis_origin() const override { return tank_->axis_origin(); }
   Vector3d axis_direction() const override { return tank_->axis_direction(); }
@@ -344,9 +344,7 @@ class LiquidDomain final : public TankGeometry {
     const auto liquid = [&](const Vector3d& x) { return std::max(implicit(x), above(x)); };
     const auto wetted = [&](const Vector3d& x) { return tank_->implicit(x) < -tol && above(x) < 0.0; };
     const auto on_internal = [&](const Vector3d& x) {
-      double nearest = kInf;
-      for (const Part& p : parts_) nearest = std::min(nearest, std::abs(p.solid->implicit(x)));
-      return nearest <= std::max(std::abs(tank_->implicit(x)), std::abs(above(x)));
+      return distance_to_internals(x) <= std::max(std::abs(tank_->implicit(x)), std::abs(above(x)));
     };
     const std::vector<double> near = near_sizes(plane, has_free_surface);
     // Excess density along the ray from x0 along n, for the field s + t, weighted by t^weight_power.
