@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "io/pipeline.hpp"
+#include "io/pipeline/pipeline.hpp"
 
 using namespace sloshfem;
 
