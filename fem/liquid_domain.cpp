@@ -306,6 +306,11 @@ class LiquidDomain final : public TankGeometry {
   double size_scale() const override { return tank_->size_scale(); }
   bool axisymmetric() const override { return axisymmetric_; }
   int internal_count() const { return int(parts_.size()); }
+  double distance_to_internals(const Vector3d& x) const {
+    double d = kInf;
+    for (const Part& p : parts_) d = std::min(d, std::abs(p.solid->implicit(x)));
+    return d;
+  }
   Vector3d axis_origin() const override { return tank_->axis_origin(); }
   Vector3d axis_direction() const override { return tank_->axis_direction(); }
 
@@ -339,9 +344,7 @@ class LiquidDomain final : public TankGeometry {
     const auto liquid = [&](const Vector3d& x) { return std::max(implicit(x), above(x)); };
     const auto wetted = [&](const Vector3d& x) { return tank_->implicit(x) < -tol && above(x) < 0.0; };
     const auto on_internal = [&](const Vector3d& x) {
-      double nearest = kInf;
-      for (const Part& p : parts_) nearest = std::min(nearest, std::abs(p.solid->implicit(x)));
-      return nearest <= std::max(std::abs(tank_->implicit(x)), std::abs(above(x)));
+      return distance_to_internals(x) <= std::max(std::abs(tank_->implicit(x)), std::abs(above(x)));
     };
     const std::vector<double> near = near_sizes(plane, has_free_surface);
     // Excess density along the ray from x0 along n, for the field s + t, weighted by t^weight_power.
@@ -584,6 +587,11 @@ void check_liquid_connected(const TankGeometry& geometry, const SurfacePlane& pl
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface) {
   const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
   return domain ? domain->size_field(plane, has_free_surface) : SizeField();
+}
+
+double distance_to_internals(const TankGeometry& geometry, const Eigen::Vector3d& x) {
+  const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
+  return domain ? domain->distance_to_internals(x) : std::numeric_limits<double>::infinity();
 }
 
 double internals_refinement_integral(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,

@@ -1,4 +1,5 @@
 #include "io/results/results_json.hpp"
+#include "io/results/trusted_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -158,7 +159,12 @@ void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
                            {"slosh_mass", to_json(Eigen::Vector3d(q.slosh_mass.row(n).transpose()))},
                            {"coupling", to_json(Eigen::Vector3d(q.coupling.row(n).transpose()))},
                            {"group", a.modes.group[n]}};
-    if (n < a.lambda_error_estimate.size()) mode["relative_error_estimate"] = a.lambda_error_estimate[n];
+    if (n < a.lambda_error_estimate.size()) {
+      // An estimate that cannot be trusted is not printed as a number (docs/performance.md).
+      const bool trusted = std::size_t(n) >= a.lambda_error_trusted.size() || a.lambda_error_trusted[std::size_t(n)];
+      mode["error_estimate_trusted"] = trusted;
+      if (trusted) mode["relative_error_estimate"] = a.lambda_error_estimate[n];
+    }
     if (a.modes.azimuthal) {
       mode["azimuthal_m"] = a.modes.azimuthal->m[n];
       mode["azimuthal_purity"] = a.modes.azimuthal->fraction[n];
@@ -167,6 +173,15 @@ void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
     modes.push_back(mode);
   }
   results["modes"] = modes;
+  if (a.lambda_error_order > 0) {
+    const MeshingSummary& m = a.mesh_summary;
+    results["error_estimate"] = {{"order", a.lambda_error_order}, {"singular_edges", m.singular_edges}};
+    if (m.singular_edges > 0) {
+      results["error_estimate"]["smallest_singular_exponent"] = m.smallest_singular_exponent;
+      results["error_estimate"]["singular_edge_length"] = m.singular_edge_length;
+    }
+    if (!a.lambda_error_note.empty()) results["error_estimate"]["note"] = a.lambda_error_note;
+  }
   add_damping_blocks(results, a);
   const SloshModeSummary& s = a.modes_summary;
   results["modal_solver"] = {
@@ -281,7 +296,7 @@ std::string modes_csv(const TankAnalysis& a) {
     out << n + 1 << ',' << q.frequency_hz[n] << ',' << q.omega[n] << ',' << q.lambda[n] << ',' << q.modal_mass[n];
     for (int j = 0; j < 3; ++j) out << ',' << q.slosh_mass(n, j);
     out << ',' << (a.modes.azimuthal ? std::to_string(a.modes.azimuthal->m[n]) : std::string()) << ',';
-    if (n < a.lambda_error_estimate.size()) out << a.lambda_error_estimate[n];
+    if (std::isfinite(trusted_error_estimate(a, n))) out << trusted_error_estimate(a, n);
     // Damping ESTIMATES (docs/damping.md); empty without a viscosity.
     if (a.damping && std::size_t(n) < a.damping->modes.size()) {
       const ModeDampingEstimate& d = a.damping->modes[std::size_t(n)];
