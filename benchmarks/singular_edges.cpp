@@ -69,9 +69,7 @@ Level run(TankProblem problem, double edge_ratio, double accuracy) {
   a.problem = problem;
   a.estimate_errors = true;
   const auto start = std::chrono::steady_clock::now();
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   Level l;
   l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   l.accuracy = accuracy;

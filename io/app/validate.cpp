@@ -58,7 +58,7 @@ void cylinder_case(double depth, const Settings& run, bool show_progress, std::v
   TankAnalysis a = analyse(p, show_progress);
   const double liquid_mass = p.density * volume_moments(a.space).volume;
   cylinder_mode_rows(a, name, depth, liquid_mass, run.tol, true, rows);
-  run_coupling_stage(a, {});
+  run_analysis(a, Stage::coupling);
   cylinder_static_rows(a, name, depth, run.tol.equivalent, rows);
 }
 

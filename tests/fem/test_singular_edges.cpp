@@ -50,7 +50,7 @@ TankProblem baffled_problem(double depth, double width, double thickness) {
 MeshingSummary meshed(const TankProblem& problem) {
   TankAnalysis a;
   a.problem = problem;
-  run_mesh_stage(a, {});
+  run_analysis(a, Stage::mesh);
   return a.mesh_summary;
 }
 
@@ -96,9 +96,7 @@ TankAnalysis modes_with_estimate(TankProblem problem, double edge_ratio) {
   TankAnalysis a;
   a.problem = problem;
   a.estimate_errors = true;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   return a;
 }
 
