@@ -17,6 +17,7 @@
 #include "fem/liquid_domain.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/number_format.hpp"
+#include "fem/thin_layer.hpp"
 #include "fem/wall_nodes.hpp"
 
 namespace sloshfem {
@@ -347,8 +348,12 @@ void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
 
 }  // namespace
 
-LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
-                       const MeshingOptions& options, MeshingSummary& summary) {
+void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary) { compute_topology(mesh, summary); }
+
+namespace {
+
+LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
+                           const MeshingOptions& options, MeshingSummary& summary) {
   const auto start = std::chrono::steady_clock::now();
   auto report = [&](const std::string& message) {
     check_cancelled(options.cancel, "meshing");
@@ -438,8 +443,24 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   return mesh;
 }
 
+}  // namespace
+
+LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
+                       const MeshingOptions& options, MeshingSummary& summary) {
+  const auto plan = thin_layer_plan(geometry, plane, has_free_surface, options);
+  if (!plan) return mesh_with_mesh3(geometry, plane, has_free_surface, options, summary);
+  if (auto layered = mesh_thin_layer(geometry, plane, *plan, options, summary)) return std::move(*layered);
+  // Not a vertical graph over its free surface: Mesh_3 needs a size the layer holds several cells deep.
+  MeshingOptions isotropic = options;
+  isotropic.size = std::min(options.size, std::max(automatic_bulk_size(geometry.size_scale(), plan->depth),
+                                                   options.surface_size));
+  return mesh_with_mesh3(geometry, plane, has_free_surface, isotropic, summary);
+}
+
 MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, int order) {
+  if (const auto plan = thin_layer_plan(geometry, plane, has_free_surface, options))
+    return estimate_thin_layer(*plan, order);
   // Densities of Mesh_3 meshes with this mesher's criteria (uniform cylinder and box meshes, edge
   // length h): 4.47 tetrahedra per h^3 of volume, 3.43 P2 nodes per h^2 of free surface; P2 nodes
   // are 1.40 per tetrahedron, vertices 0.19 per tetrahedron.

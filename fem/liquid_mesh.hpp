@@ -57,9 +57,12 @@ struct MeshingSummary {
   // Wall vertices left short of the exact wall so that no tetrahedron inverts (coarse meshes on
   // strongly curved walls; fem/liquid_mesh.cpp).
   int partially_snapped_wall_vertices = 0;
+  // > 0: a layered mesh of a thin liquid layer with this many layers (fem/thin_layer.hpp).
+  int thin_layer_layers = 0;
 };
 
-// Meshes the liquid {x in tank : up . x <= offset} of `geometry`. Throws NumericalError when
+// Meshes the liquid {x in tank : up . x <= offset} of `geometry`: in layers of prisms when it is a thin
+// layer (fem/thin_layer.hpp), else with Mesh_3. Throws NumericalError when
 // CGAL fails or a boundary facet cannot be classified.
 LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                        const MeshingOptions& options, MeshingSummary& summary);
@@ -74,9 +77,13 @@ struct MeshEstimate {
   double dofs = 0.0;          // Lagrange nodes of the given order
   double surface_dofs = 0.0;  // of them on Gamma0
   double surface_size = 0.0, bulk_size = 0.0;
+  bool thin_layer = false;  // the layered mesher of fem/thin_layer.hpp will mesh it
 };
 MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, int order);
+
+// Connected components, boundary components and first Betti number of the mesh, into the summary.
+void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary);
 
 // Volume moments of the tetrahedral mesh (exact for the straight-sided tets).
 Moments mesh_moments(const LiquidMesh& mesh);

@@ -13,6 +13,7 @@
 #include "fem/mesh_sizing.hpp"
 #include "fem/neumann.hpp"
 #include "fem/ordering.hpp"
+#include "fem/thin_layer.hpp"
 #include "io/blas_info.hpp"
 #include "io/input_limits.hpp"
 #include "io/memory_guard.hpp"
@@ -68,6 +69,28 @@ void check_memory(const TankAnalysis& a, double tetrahedra, double dofs, double 
                    " of memory before " + before + ", more than the " + format_bytes(limit) +
                    (a.memory_limit > 0 ? " of --max-memory" : " available") +
                    (modes_drive ? " (expected fewer modes)" : " (expected a coarser mesh setting)"));
+}
+
+double predicted_run_seconds(const MeshEstimate& e) {
+  // Wall time of mesh + FE + modes + error estimate on this project's 2-core test machine, fitted
+  // to the runs of docs/hardening.md ("Thin liquid layers", time model): Mesh_3 refines about
+  // kMesh3TetrahedraPerSecond tetrahedra a second, the layered mesher far more; the solve grows
+  // like the factor, dofs^(5/4).
+  constexpr double kMesh3TetrahedraPerSecond = 6000.0, kLayeredTetrahedraPerSecond = 2e5;
+  constexpr double kSolveSecondsPerDof = 2e-5, kSolveExponent = 1.25;
+  const double meshing = e.tetrahedra / (e.thin_layer ? kLayeredTetrahedraPerSecond : kMesh3TetrahedraPerSecond);
+  return 1.0 + meshing + kSolveSecondsPerDof * std::pow(std::max(e.dofs, 1.0), kSolveExponent);
+}
+
+void check_time(const TankAnalysis& a, const MeshEstimate& e) {
+  if (!(a.time_limit > 0)) return;
+  const double seconds = predicted_run_seconds(e);
+  if (seconds <= a.time_limit) return;
+  char counts[160];
+  std::snprintf(counts, sizeof counts, "%.3g tetrahedra and %.3g dofs, predicted %.3g s", e.tetrahedra, e.dofs, seconds);
+  throw OverTimeLimit(a.problem.source_file + ": " + sizing_field(a.problem.mesh) + ": " + sizing_value(a.problem.mesh) +
+                      " needs about " + counts + ", over the time budget of " + format_number(a.time_limit) +
+                      " s (expected a coarser mesh setting or a larger budget)");
 }
 
 // Starts solve_coarse_modes for the analysis whose sizes run_mesh_stage has just resolved; the
@@ -184,17 +207,15 @@ void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress, st
   run_mesh_stage(analysis, progress);
 }
 
-void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
-  a.geometry = tank_geometry(a.problem);
-  a.plane = tank_free_surface(a.problem, *a.geometry);
-  if (use_axisymmetric_method(a)) {
-    run_meridian_mesh_stage(a, progress);
-    return;
-  }
+namespace {
+
+// The 3-D path's meshing options for the analysis (sizes resolved into a.problem.mesh), after the
+// checks of the mesh estimate: memory, time budget, mode count, free-surface width.
+MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) {
   MeshOptions& mesh = a.problem.mesh;
   if (mesh.size == 0.0) {
-    const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
-    mesh.size = std::max(automatic_bulk_size(a.geometry->size_scale(), depth), mesh.surface_size);
+    mesh.size = std::max(automatic_liquid_size(*a.geometry, a.plane, mesh.graded ? kAccuracyModes : 0, mesh.accuracy),
+                         mesh.surface_size);
   }
   if (mesh.graded && mesh.surface_size > mesh.size)
     throw InputError(a.problem.source_file + ": mesh.surface_size: " + format_number(mesh.surface_size) +
@@ -209,10 +230,39 @@ void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
   options.graded_modes = mesh.graded ? kAccuracyModes : 0;
   options.surface_size = mesh.surface_size;
   options.accuracy = mesh.accuracy;
-  const MeshEstimate estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
+  estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
   check_memory(a, estimate.tetrahedra, estimate.dofs, estimate.surface_dofs, "meshing");
+  check_time(a, estimate);
   check_estimated_mode_count(a, estimate, sizing_field(mesh) + " " + sizing_value(mesh));
   check_free_surface_width(a, estimate.surface_size, sizing_field(mesh) + " " + sizing_value(mesh));
+  return options;
+}
+
+}  // namespace
+
+void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, bool solves_modes) {
+  TankAnalysis a;
+  a.problem = problem;
+  a.memory_limit = memory_limit;
+  a.estimate_errors = solves_modes;
+  a.mesh_only = !solves_modes;
+  a.geometry = tank_geometry(a.problem);
+  a.plane = tank_free_surface(a.problem, *a.geometry);
+  if (use_axisymmetric_method(a)) return;
+  MeshEstimate estimate;
+  checked_meshing_options(a, estimate);
+}
+
+void run_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) {
+  a.geometry = tank_geometry(a.problem);
+  a.plane = tank_free_surface(a.problem, *a.geometry);
+  if (use_axisymmetric_method(a)) {
+    run_meridian_mesh_stage(a, progress);
+    return;
+  }
+  MeshEstimate estimate;
+  MeshingOptions options = checked_meshing_options(a, estimate);
+  MeshOptions& mesh = a.problem.mesh;
   if (a.estimate_errors && a.has_free_surface) start_coarse_modes(a, estimate.surface_size);
   options.cancel = a.cancel;
   if (progress)

@@ -39,6 +39,12 @@ struct CoarseModes {
 };
 struct MeridianAnalysis;  // io/pipeline_axisymmetric.hpp
 
+// A run refused before meshing because its predicted time exceeds TankAnalysis::time_limit (the
+// message gives the prediction); a sweep skips such a level instead of failing.
+struct OverTimeLimit : InputError {
+  using InputError::InputError;
+};
+
 // The coarser analysis of the error estimate, run on a second thread. Destroying or replacing it
 // before its result is taken (a later stage of the fine analysis failed) raises its cancel flag
 // first, so that the coarse solve stops at its next check point instead of holding the error back.
@@ -110,6 +116,9 @@ struct TankAnalysis {
   std::map<std::string, double> timings;  // stage -> seconds
   // Memory a run may use [bytes]; 0: what the machine has available (io/memory_guard.hpp).
   std::uint64_t memory_limit = 0;
+  // Wall-clock seconds a run may take; > 0: refused before meshing (OverTimeLimit) when the
+  // prediction from the mesh estimate is larger (predicted_run_seconds).
+  double time_limit = 0.0;
   // The mesh stage starts the coarse analysis and the modes stage fills lambda_error_estimate; set by
   // the commands that report modes (it costs a second, coarser solve).
   bool estimate_errors = false;
@@ -135,6 +144,10 @@ struct TankAnalysis {
 
 // Geometry, free-surface plane and liquid mesh of a parsed tank problem.
 void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress);
+// The checks run_mesh_stage makes from the mesh estimate before meshing (memory, mode count,
+// free-surface width), on their own: a sweep or schedule checks every level with them before its
+// first level runs. No-op on the meridian path.
+void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, bool solves_modes = true);
 // The same holding `mesh_lock` when it is not null: the sweeps' threads mesh one at a time.
 void run_mesh_stage(TankAnalysis& analysis, const ProgressFunction& progress, std::mutex* mesh_lock);
 // FE space (order, curved from the problem), stiffness and free-surface masses.

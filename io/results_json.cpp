@@ -8,6 +8,7 @@
 
 #include "coupling/equivalent_export.hpp"
 #include "io/blas_info.hpp"
+#include "io/machine_resources.hpp"
 
 namespace sloshfem {
 namespace {
@@ -62,6 +63,15 @@ nlohmann::json to_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
+std::string json_text(const nlohmann::json& json, int indent) {
+  return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+nlohmann::json resources_json(const DetectedResources& r) {
+  return {{"workers", r.workers}, {"workers_source", r.workers_source}, {"memory_bytes", r.memory_bytes},
+          {"memory_source", r.memory_source}};
+}
+
 nlohmann::json results_header(const TankProblem& problem) {
   nlohmann::json input = {{"file", problem.source_file},
                           {"shape", shape_name(problem.shape.kind)},
@@ -80,7 +90,8 @@ nlohmann::json results_header(const TankProblem& problem) {
   const BlasInfo blas = loaded_blas();
   const nlohmann::json software = {{"name", "sloshfem"},
                                    {"version", SLOSHFEM_VERSION},
-                                   {"blas", {{"vendor", blas.vendor}, {"library", blas.library}, {"threads", blas.threads}}}};
+                                   {"blas", {{"vendor", blas.vendor}, {"library", blas.library}, {"threads", blas.threads}}},
+                                   {"resources", resources_json(detect_resources())}};
   return {{"schema", "sloshfem.results/1"}, {"software", software}, {"input", input}};
 }
 
@@ -139,6 +150,8 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
                      {"first_betti_number", summary.first_betti_number},
                      {"simply_connected", summary.simply_connected},
                      {"partially_snapped_wall_vertices", summary.partially_snapped_wall_vertices},
+                     {"strategy", summary.thin_layer_layers > 0 ? "thin layer" : "isotropic"},
+                     {"thin_layer_layers", summary.thin_layer_layers},
                      {"volume_relative_error", relative_error(discrete.volume, exact.volume)}};
 }
 

@@ -15,6 +15,12 @@ nlohmann::json to_json(const Eigen::MatrixXd& m);  // vectors as lists, matrices
 
 // Schema tag, software version and the echoed input.
 nlohmann::json results_header(const TankProblem& problem);
+// The text of a JSON output file: invalid UTF-8 in a string (a file name, vehicle.name) is written as
+// U+FFFD instead of making the writer throw; indent < 0: one line.
+std::string json_text(const nlohmann::json& json, int indent = 2);
+// What detect_resources found (io/machine_resources.hpp): results.json software.resources.
+struct DetectedResources;
+nlohmann::json resources_json(const DetectedResources& resources);
 
 // `liquid`, `free_surface` and `mesh` blocks: mesh-based values beside the exact ones.
 void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, const TankGeometry& geometry,

@@ -16,6 +16,7 @@
 
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
+#include "fem/thin_layer.hpp"
 #include "io/input_limits.hpp"
 #include "io/pipeline.hpp"
 #include "io/pipeline_axisymmetric.hpp"
@@ -92,6 +93,15 @@ void check_before_meshing(const TankProblem& problem) {
   } else if (mesh.graded && mesh.surface_size > minimum) {
     minimum = mesh.surface_size;
     why = "mesh.surface_size, the edge length at the free surface";
+  }
+  // The layered mesher of thin layers (fem/thin_layer.hpp) needs no cells across the depth.
+  if (depth < minimum && depth >= limits::kLength.low && depth > 0) {
+    MeshingOptions options;
+    options.size = mesh.size > 0 ? mesh.size : 0.05 * geometry->size_scale();
+    options.graded_modes = mesh.graded ? kAccuracyModes : 0;
+    options.surface_size = mesh.surface_size;
+    options.accuracy = mesh.accuracy;
+    if (thin_layer_plan(*geometry, plane, plane.offset < geometry->support_max(plane.up), options)) return;
   }
   if (depth < minimum) {
     const std::string key = problem.fill.by_fraction ? "fill.fraction" : "fill.height";

@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 #include <string>
 
 #include "fem/fe_space.hpp"
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
+#include "fem/thin_layer.hpp"
 #include "io/pipeline.hpp"
 #include "io/tank_file.hpp"
 #include "tests/fem_test_meshes.hpp"
@@ -100,6 +103,59 @@ TEST(ThinLayers, NearlyFullSphereAndHorizontalCylinderSolve) {
       "fill: {fraction: 0.999}\nliquid: {density: 1000}\n"
       "mesh: {size: 0.125, order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
   EXPECT_GT(horizontal, 1.0);
+}
+
+
+TankAnalysis solved(const std::string& tank_text) {
+  TankAnalysis a;
+  a.problem = parse_tank_text("shallow.yaml", tank_text);
+  run_mesh_stage(a, {});
+  run_fe_stage(a, {});
+  run_modes_stage(a, {});
+  return a;
+}
+
+// Issue 29: the box 2 x 1 x 1 m at fill fraction 0.01 (depth 0.01 m) under the default graded mesh
+// did not finish meshing; the layered mesher extrudes the free surface in prisms and the first
+// modes meet the default accuracy against k tanh(k h), k = pi sqrt((i/2)^2 + j^2).
+TEST(ThinLayers, ShallowBoxIsMeshedInLayersAndSloshesAsKTanhKh) {
+  const double h = 0.01;
+  const TankAnalysis a = solved("tank: {shape: box, size: [2, 1, 1]}\nfill: {fraction: 0.01}\n"
+                                "liquid: {density: 1000}\nmesh: {order: 2}\nanalysis: {modes: 4, method: 3d}\n");
+  EXPECT_GT(a.mesh_summary.thin_layer_layers, 0);
+  EXPECT_LT(a.mesh_summary.tetrahedra, 200000);
+  std::vector<double> k;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (i + j > 0) k.push_back(std::numbers::pi * std::hypot(i / 2.0, double(j)));
+  std::sort(k.begin(), k.end());
+  for (int n = 0; n < 4; ++n)
+    EXPECT_NEAR(a.modes.lambda(n) / (k[n] * std::tanh(k[n] * h)) - 1.0, 0.0, 1e-4) << "mode " << n + 1;
+}
+
+// A sloping wall meets the free surface at the rim of a shallow sphere: those columns collapse, and
+// the layered mesh still holds the exact liquid volume to its straight facets' sagitta.
+TEST(ThinLayers, ShallowSphereColumnsCollapseAtTheRim) {
+  const TankAnalysis a = solved("tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.01}\nliquid: {density: 1000}\n"
+                                "mesh: {order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
+  EXPECT_GT(a.mesh_summary.thin_layer_layers, 0);
+  const double exact = a.geometry->clipped_moments(a.plane).volume;
+  EXPECT_NEAR(mesh_moments(a.mesh).volume / exact, 1.0, 0.01);
+  // Axisymmetric liquid: the first two modes are a degenerate pair.
+  EXPECT_NEAR(a.modes.lambda(1) / a.modes.lambda(0), 1.0, 1e-3);
+}
+
+// A liquid that is not a vertical graph over its free surface (a wall overhanging it) keeps the
+// isotropic mesher: the columns would miss the liquid under the overhang.
+TEST(ThinLayers, OverhangingWallKeepsTheIsotropicMesher) {
+  const auto tank = TankGeometry::create(test_support::sphere(1.0));
+  const SurfacePlane plane = free_surface_plane(*tank, Vector3d(0, 0, -9.81), FillSpec{true, 0.9});
+  MeshingOptions options;
+  options.size = 0.5;  // the 1.7 m deep liquid is "thin" for a uniform 0.5 m mesh
+  const auto plan = thin_layer_plan(*tank, plane, true, options);
+  ASSERT_TRUE(plan);
+  MeshingSummary summary;
+  EXPECT_FALSE(mesh_thin_layer(*tank, plane, *plan, options, summary));
 }
 
 }  // namespace
