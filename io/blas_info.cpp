@@ -1,4 +1,5 @@
 #include "io/blas_info.hpp"
+#include "io/machine_resources.hpp"
 
 #include <dlfcn.h>
 
@@ -51,7 +52,7 @@ bool set_blas_threads_unless_fixed(int threads) {
 }
 
 int default_blas_threads(int concurrent_analyses) {
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = available_workers();
   return std::max(1, cores / (2 * std::max(1, concurrent_analyses)));
 }
 

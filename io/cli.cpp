@@ -19,6 +19,7 @@
 #include "io/blas_info.hpp"
 #include "io/cli_commands.hpp"
 #include "io/input_limits.hpp"
+#include "io/machine_resources.hpp"
 #include "io/matlab_export.hpp"
 #include "io/memory_guard.hpp"
 #include "io/output_files.hpp"
@@ -56,6 +57,7 @@ constexpr const char* kUsage =
     "  --surface-size S    mesh graded from the free surface, edge length S there [m]\n"
     "  --accuracy E        automatic graded mesh for relative eigenvalue errors E [1e-4]\n"
     "  --max-memory M      refuse runs predicted to need more than M (e.g. 4G) [available memory]\n"
+    "  --level-time S      sweep: skip (and report) a level predicted or still running after S s [600]\n"
     "  --order 1|2         finite-element order\n"
     "  --modes N           number of sloshing modes\n"
     "  --fill-height H     liquid depth along gravity [m]\n"
@@ -92,7 +94,7 @@ void finish(const CommandLine& cl, ProgressDisplay& display, OutputDirectory& ou
             const TankAnalysis& a, const std::string& what) {
   results["timings"] = timings_json(a);
   add_meridian_blocks(results, a);
-  out.write("results.json", results.dump(2) + "\n");
+  out.write("results.json", json_text(results));
   out.commit();
   display.finish();
   if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
@@ -127,7 +129,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   a.mesh_only = cl.command == "mesh";
   // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
-  if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  if (a.problem.internals.empty()) a.factor_blas_threads = available_workers();
   if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
     a.memory_limit = parse_memory_size("--max-memory", it->second);
   return a;

@@ -9,6 +9,7 @@
 
 #include "fem/errors.hpp"
 #include "io/input_limits.hpp"
+#include "io/machine_resources.hpp"
 
 namespace sloshfem {
 namespace {
@@ -39,19 +40,13 @@ int parse_integer(const std::string& option, const std::string& text, int low, i
   return int(value);
 }
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
 CommandLine parse_command_line(int argc, char** argv) {
   static const std::vector<std::string> valued = {"--out", "--size", "--surface-size", "--order", "--modes", "--fill-height",
                                                   "--fill-fraction", "--fill", "--by", "--gravity-levels", "--shard",
-                                                  "--accuracy", "--max-memory", "--method"};
+                                                  "--accuracy", "--max-memory", "--method", "--level-time"};
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -136,9 +131,9 @@ std::string output_directory(const CommandLine& cl, const std::string& input_fil
   return (std::filesystem::path("out") / std::filesystem::path(input_file).stem()).string();
 }
 
-std::string run_input_hash(const CommandLine& cl, const std::vector<std::string>& files) {
+std::string run_input_hash(const CommandLine& cl) {
   std::vector<std::string> parts = {cl.command, SLOSHFEM_VERSION};
-  for (const std::string& f : files) parts.push_back(file_bytes(f));
+  for (const std::string& digest : input_file_digests()) parts.push_back(digest);
   for (const auto& [option, value] : cl.options)
     if (option != "--out" && option != "--shard") parts.push_back(option + "=" + value);
   return content_hash(parts);
@@ -173,7 +168,9 @@ SweepOptions sweep_options(const CommandLine& cl) {
       options.gravity_levels.push_back(
           parse_quantity("--gravity-levels", item, limits::kGravityLevel, "accelerations > 0 in m/s^2"));
   }
-  options.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  options.threads = available_workers();
+  if (auto it = cl.options.find("--level-time"); it != cl.options.end())
+    options.level_seconds = parse_quantity("--level-time", it->second, limits::kTime, "a time budget per level in s");
   return options;
 }
 

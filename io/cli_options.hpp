@@ -32,9 +32,10 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem);
 // --out, or out/<stem of the input file>.
 std::string output_directory(const CommandLine& cl, const std::string& input_file);
 
-// Identity of a run for sharding and restarts: the input files' bytes and every option that can
-// change a number (all but --out, --shard, --quiet).
-std::string run_input_hash(const CommandLine& cl, const std::vector<std::string>& files);
+// Identity of a run for sharding and restarts: the bytes of every input file read so far
+// (input_file_digests: the tank or vehicle file and every profile, surface, internals and table
+// file they name) and every option that can change a number (all but --out, --shard, --quiet).
+std::string run_input_hash(const CommandLine& cl);
 
 // --shard K/N, or the single shard 1/1.
 Shard shard_option(const CommandLine& cl);

@@ -7,37 +7,10 @@
 #include <limits>
 
 #include "fem/errors.hpp"
+#include "io/machine_resources.hpp"
 
 namespace sloshfem {
-namespace {
-
-std::uint64_t read_number(const char* path) {
-  std::ifstream in(path);
-  std::string text;
-  if (!(in >> text) || text == "max") return std::numeric_limits<std::uint64_t>::max();
-  try {
-    return std::stoull(text);
-  } catch (const std::exception&) {
-    return std::numeric_limits<std::uint64_t>::max();
-  }
-}
-
-}  // namespace
-
-std::uint64_t available_memory_bytes() {
-  std::uint64_t available = std::numeric_limits<std::uint64_t>::max();
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  std::uint64_t kb = 0;
-  std::string unit;
-  while (meminfo >> key >> kb >> unit)
-    if (key == "MemAvailable:") available = kb * 1024;
-  const std::uint64_t limit = read_number("/sys/fs/cgroup/memory.max");
-  const std::uint64_t used = read_number("/sys/fs/cgroup/memory.current");
-  if (limit != std::numeric_limits<std::uint64_t>::max() && used != std::numeric_limits<std::uint64_t>::max())
-    available = std::min(available, limit > used ? limit - used : 0);
-  return available;
-}
+std::uint64_t available_memory_bytes() { return detect_resources().memory_bytes; }
 
 std::uint64_t parse_memory_size(const std::string& option, const std::string& text) {
   std::size_t used = 0;

@@ -7,7 +7,8 @@
 
 namespace sloshfem {
 
-// Bytes available to this process now: min(MemAvailable, cgroup memory.max - memory.current).
+// Bytes available to this process now: the smallest of MemAvailable, the cgroup v1 / v2 limits less
+// their usage, RLIMIT_AS less the mapped size and Slurm's job memory (io/machine_resources.hpp).
 std::uint64_t available_memory_bytes();
 
 // "4G", "512M", "300k" or plain bytes (k/M/G/T binary multiples); InputError naming `option`.
