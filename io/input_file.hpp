@@ -29,6 +29,8 @@ class InputFile {
   std::string path_, what_, expected_;
   int fd_ = -1;
   std::uintmax_t size_ = 0, done_ = 0;
+  std::uint64_t digest_ = 14695981039346656037ull;  // FNV-1a of the bytes read so far
+  bool recorded_ = false;
 };
 
 }  // namespace sloshfem

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 #include "fem/errors.hpp"
 #include "io/input_file.hpp"
@@ -88,6 +90,32 @@ std::string escape_for_message(std::string_view text) {
   return out;
 }
 
+namespace {
+
+std::mutex digests_lock;
+std::vector<std::pair<std::string, std::string>> digests;  // path, digest
+
+void record_digest(const std::string& path, std::uint64_t digest) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(digest));
+  const std::lock_guard<std::mutex> lock(digests_lock);
+  for (auto& [known, value] : digests)
+    if (known == path) {
+      value = hex;
+      return;
+    }
+  digests.emplace_back(path, hex);
+}
+
+}  // namespace
+
+std::vector<std::string> input_file_digests() {
+  const std::lock_guard<std::mutex> lock(digests_lock);
+  std::vector<std::string> out;
+  for (const auto& [path, digest] : digests) out.push_back(digest);
+  return out;
+}
+
 InputFile::InputFile(const std::string& path, std::string_view what, std::uintmax_t max_bytes,
                      std::string_view expected)
     : path_(path), what_(what), expected_(expected) {
@@ -133,6 +161,14 @@ std::size_t InputFile::read_some(std::string& out, std::size_t count) {
   }
   out.resize(old + got);
   done_ += got;
+  for (std::size_t i = old; i < old + got; ++i) {
+    digest_ ^= static_cast<unsigned char>(out[i]);
+    digest_ *= 1099511628211ull;
+  }
+  if (done_ == size_ && !recorded_) {
+    record_digest(path_, digest_);
+    recorded_ = true;
+  }
   return got;
 }
 

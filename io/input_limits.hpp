@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fem/number_format.hpp"
 
@@ -36,6 +37,8 @@ inline constexpr long long kMaxOutputRows = 1'000'000;    // simulate: steps / o
 inline constexpr std::uintmax_t kMaxTankFileBytes = 1u << 20;      // 1 MiB YAML
 inline constexpr std::uintmax_t kMaxSurfaceFileBytes = 64u << 20;  // 64 MiB STL / OFF
 inline constexpr std::uintmax_t kMaxTableFileBytes = 16u << 20;    // 16 MiB excitation CSV
+inline constexpr std::uintmax_t kMaxProfileFileBytes = 16u << 20;  // 16 MiB revolution profile (z r lines)
+inline constexpr std::size_t kMaxProfilePoints = 1'000'000;        // points of one revolution profile
 }  // namespace limits
 
 // The problem with magnitude |x| for quantity q ("1e+300 is out of the supported range"), or
@@ -58,5 +61,11 @@ std::string escape_for_message(std::string_view text);
 // Throws InputError "<path>: <problem> (expected <expected>)".
 std::string read_input_file(const std::string& path, std::string_view what, std::uintmax_t max_bytes,
                             std::string_view expected);
+
+// Digests of the input files read completely so far through read_input_file or InputFile, in the
+// order first read (a file read again replaces its digest): the input hash of a sweep or schedule
+// covers every file its inputs pulled in (profiles, surfaces, internals, vehicle tanks, tables),
+// not only the ones a caller thought to list.
+std::vector<std::string> input_file_digests();
 
 }  // namespace sloshfem

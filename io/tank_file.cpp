@@ -226,8 +226,8 @@ class TankParser : private yaml::Reader {
           const std::string path = element("tank.profile", i);
           if (!profile[i].IsSequence() || profile[i].size() != 2)
             fail(path, describe(profile[i]) + " is not a point", "a point [z, r] in m");
-          s.profile.emplace_back(number(profile[i][0], path + "[0]", "a height z in m"),
-                                 number(profile[i][1], path + "[1]", "a radius r >= 0 in m"));
+          s.profile.emplace_back(in_range(profile[i][0], path + "[0]", limits::kCoordinate, "a height z in m"),
+                                 in_range(profile[i][1], path + "[1]", limits::kCoordinate, "a radius r >= 0 in m"));
         }
       } else {
         std::filesystem::path profile_path(name(profile, "tank.profile", expected));
@@ -238,6 +238,9 @@ class TankParser : private yaml::Reader {
           throw InputError(file() + ": tank.profile: " + e.what());
         }
       }
+      // A sampled curve of 1e5 points cost the meridian solver minutes for a geometry a few hundred
+      // points describe to 1e-5 of its size (io/profile_file.hpp).
+      s.profile = simplified_long_profile(s.profile);
       if (const YAML::Node interp = node["interpolation"]) {
         const std::string kind = name(interp, "tank.interpolation", "linear or spline");
         if (kind != "linear" && kind != "spline")
@@ -246,28 +249,36 @@ class TankParser : private yaml::Reader {
       }
     } else if (s.kind == ShapeKind::cone) {
       const std::string radius = "an end radius >= 0 in m";
-      s.radius = non_negative(required(node, "tank", "radius", radius + for_shape), "tank.radius", radius);
-      s.top_radius = non_negative(required(node, "tank", "top_radius", radius + for_shape), "tank.top_radius", radius);
-      s.length = positive(required(node, "tank", "length", "a length > 0 in m" + for_shape), "tank.length");
+      s.radius = end_radius(required(node, "tank", "radius", radius + for_shape), "tank.radius");
+      s.top_radius = end_radius(required(node, "tank", "top_radius", radius + for_shape), "tank.top_radius");
+      s.length = positive_in_range(required(node, "tank", "length", "a length > 0 in m" + for_shape), "tank.length",
+                                   limits::kLength, "a length > 0 in m");
       if (const YAML::Node domes = node["domes"]) {
         check_map(domes, "tank.domes", {"bottom", "top"}, "a map {bottom: ..., top: ...}");
         if (const YAML::Node d = domes["bottom"]) s.bottom = dome(d, "tank.domes.bottom");
         if (const YAML::Node d = domes["top"]) s.top = dome(d, "tank.domes.top");
       }
     } else {
-      s.major_radius = positive(required(node, "tank", "major_radius", "the axis-to-section-centre distance > 0 in m"),
-                                "tank.major_radius");
+      s.major_radius = positive_in_range(required(node, "tank", "major_radius", "the axis-to-section-centre distance > 0 in m"),
+                                         "tank.major_radius", limits::kLength, "the axis-to-section-centre distance > 0 in m");
       const std::string expected = "a section radius > 0 in m, or [radial, axial] semi-axes";
       const YAML::Node minor = required(node, "tank", "minor_radius", expected + for_shape);
       if (minor.IsSequence()) {
         if (minor.size() != 2) fail("tank.minor_radius", describe(minor) + " is not 2 semi-axes", expected);
-        s.minor_semi_axes = {positive(minor[0], "tank.minor_radius[0]", expected),
-                             positive(minor[1], "tank.minor_radius[1]", expected)};
+        s.minor_semi_axes = {positive_in_range(minor[0], "tank.minor_radius[0]", limits::kLength, expected),
+                             positive_in_range(minor[1], "tank.minor_radius[1]", limits::kLength, expected)};
       } else {
-        const double a = positive(minor, "tank.minor_radius", expected);
+        const double a = positive_in_range(minor, "tank.minor_radius", limits::kLength, expected);
         s.minor_semi_axes = {a, a};
       }
     }
+  }
+
+  // A cone's end radius: 0 (an apex) or a length in limits::kLength.
+  double end_radius(const YAML::Node& node, const std::string& path) const {
+    const double r = non_negative(node, path, "an end radius >= 0 in m");
+    if (r == 0.0) return r;
+    return positive_in_range(node, path, limits::kLength, "an end radius: 0 (an apex) or a length in m");
   }
 
   Dome dome(const YAML::Node& node, const std::string& path) const {
