@@ -64,7 +64,7 @@ if(SLOSHFEM_TESTS)
   # tanks with CGAL in-process, `unit` is everything else (seconds; `ctest -L unit`).
   set(SLOSHFEM_CLI_TESTS test_cli test_commands test_progress test_report_html test_report_schema
       test_report_browser test_sweep test_blas test_memory_guard test_exports test_hardening_cli
-      test_vehicle_cli test_internals_cli)
+      test_vehicle_cli test_internals_cli test_hostile_inputs)
   set(SLOSHFEM_SLOW_TESTS test_box_modes test_coupled_operators test_equivalent_fe test_liquid_mesh
       test_mesh_regressions test_stokes_zhukovsky test_validate_quick test_error_estimate test_thin_layers
       test_axisymmetric_cross_check test_axisymmetric_damping test_internals test_shape_validation
@@ -96,8 +96,10 @@ if(SLOSHFEM_TESTS)
   add_test(NAME sanitized_parser_tests COMMAND bash ${FUZZ_RUN} tests ${CMAKE_BINARY_DIR}/fuzz)
   add_test(NAME fuzz_tank_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 tank_file)
   add_test(NAME fuzz_surface_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 surface_file)
+  add_test(NAME fuzz_profile_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 profile_file)
+  add_test(NAME fuzz_vehicle_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 vehicle_file)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz_binaries TIMEOUT 900)
-  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file PROPERTIES
+  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file PROPERTIES
     FIXTURES_REQUIRED fuzz_binaries TIMEOUT 300)
 endif()
 

@@ -1,6 +1,7 @@
 // The commands that run many analyses: fill sweeps, vehicles and their burn schedules (both
 // shardable across processes), and the merge of shard directories.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,8 @@
 #include "fem/errors.hpp"
 #include "io/cli_commands.hpp"
 #include "io/input_limits.hpp"
+#include "io/machine_resources.hpp"
+#include "io/memory_guard.hpp"
 #include "io/output_files.hpp"
 #include "io/progress.hpp"
 #include "io/stage_guard.hpp"
@@ -24,19 +27,21 @@ namespace sloshfem {
 int run_sweep_command(const CommandLine& cl) {
   if (!cl.options.count("--fill")) throw InputError("command line: sweep needs --fill A:B:STEP");
   TankAnalysis a = load_tank(cl);
-  const SweepOptions options = sweep_options(cl);
+  SweepOptions options = sweep_options(cl);
+  options.memory_limit = a.memory_limit;
   // Every level before the first is solved, so that a bad level is blamed on the command line at once.
   for (const double fill : options.fills) {
     TankProblem level = a.problem;
     level.fill = {options.by_fraction, fill};
     level.fill_source = "--fill";
-    run_guarded("input checks", [&] { check_before_meshing(level); }, cl.quiet);
+    run_guarded("input checks", [&] {
+      check_before_meshing(level);
+      check_mesh_limits(level, a.memory_limit);
+    }, cl.quiet);
   }
-  std::vector<std::string> inputs = {cl.positional[0]};
-  if (a.problem.shape.kind == ShapeKind::surface) inputs.push_back(a.problem.shape.surface_file);
   ShardRun run;
   run.kind = "sweep";
-  run.input_hash = run_input_hash(cl, inputs);
+  run.input_hash = run_input_hash(cl);
   run.shard = shard_option(cl);
   run.levels = options.fills.size();
   run.context = {{"tank", a.problem.source_file},
@@ -45,9 +50,9 @@ int run_sweep_command(const CommandLine& cl) {
                  {"fills", options.fills},
                  {"gravity_levels", options.gravity_levels}};
   const std::string directory = output_directory(cl, cl.positional[0]);
-  // Refuses an unusable --out before any level runs (an uncommitted OutputDirectory leaves it as it
-  // was); the tables are written by write_sweep_outputs.
-  { const OutputDirectory check(directory); }
+  // Locked before the first level and until the tables are in place (an uncommitted OutputDirectory
+  // leaves DIR as it was, but for the complete level files a rerun resumes from).
+  OutputDirectory out(directory);
   ProgressDisplay display(progress_style(cl.quiet));
   const auto bar = display.span(0, kWritingStart);
   std::mutex mesh_lock;
@@ -55,7 +60,8 @@ int run_sweep_command(const CommandLine& cl) {
   run_guarded("sweep", [&] { payloads = run_shard_levels(
       directory, run, options.threads,
       [&](std::size_t i) {
-        return sweep_level_json(run_sweep_level(a.problem, options.by_fraction, options.fills[i], &mesh_lock));
+        return sweep_level_json(run_sweep_level(a.problem, options.by_fraction, options.fills[i], &mesh_lock,
+                                                options.level_seconds, options.memory_limit));
       },
       [&](std::size_t done, std::size_t total) {
         if (bar) bar("sweep: " + std::to_string(done) + " of " + std::to_string(total) + " fill levels done",
@@ -66,9 +72,14 @@ int run_sweep_command(const CommandLine& cl) {
     std::vector<SweepLevel> levels;
     for (std::size_t i = 0; i < payloads.size(); ++i)
       levels.push_back(sweep_level_from_json(payloads[i], "level " + std::to_string(i)));
-    write_sweep_outputs(directory, tabulate_sweep(levels, a.problem, options), a.problem, options);
+    const SweepTable table = tabulate_sweep(levels, a.problem, options);
+    // Skipped levels are results too (their rows are empty): said even under --quiet.
+    for (const auto& [fill, why] : table.skipped)
+      std::cerr << "sloshfem sweep: level " << format_number(fill) << " skipped: " << why << "\n";
+    write_sweep_outputs(out, table, a.problem, options);
   }
-  write_shard_manifest(directory, run);
+  write_shard_manifest(out, run);
+  out.commit();
   display.finish();
   if (!cl.quiet)
     std::cerr << "sloshfem sweep: " << payloads.size() << " fill levels"
@@ -82,38 +93,54 @@ int run_vehicle(const CommandLine& cl) {
   if (cl.options.count("--fill-height") || cl.options.count("--fill-fraction"))
     throw InputError("command line: vehicle: the fills are per tank (expected them in the vehicle file)");
   VehicleSpec spec = read_vehicle_file(cl.positional[0]);
-  std::vector<std::string> inputs = {cl.positional[0]};
-  for (VehicleTank& t : spec.tanks) {
-    apply_overrides(cl, t.problem);
-    inputs.insert(inputs.end(), t.input_files.begin(), t.input_files.end());
-  }
+  for (VehicleTank& t : spec.tanks) apply_overrides(cl, t.problem);
+  if (auto it = cl.options.find("--max-memory"); it != cl.options.end())
+    spec.memory_limit = parse_memory_size("--max-memory", it->second);
   const std::string directory = output_directory(cl, cl.positional[0]);
-  ProgressDisplay display(progress_style(cl.quiet));
   const bool schedule = cl.options.count("--schedule") > 0;
+  if (!schedule && cl.options.count("--shard")) throw InputError("command line: --shard: only with --schedule for vehicle");
+  if (schedule && spec.schedule.empty())
+    throw InputError(cl.positional[0] + ": schedule: missing (expected a list of {time, fill, acceleration} for --schedule)");
+  // Locked (and checked) before the analysis, held until the files are in place.
+  OutputDirectory out(directory);
+  ProgressDisplay display(progress_style(cl.quiet));
   if (!schedule) {
-    if (cl.options.count("--shard")) throw InputError("command line: --shard: only with --schedule for vehicle");
     const VehicleAnalysis v =
         analyse_vehicle(spec, nominal_fills(spec), spec.acceleration, display.span(0, kWritingStart));
     display.update("writing output files", kWritingStart);
-    write_vehicle_outputs(directory, spec, v);
+    write_vehicle_outputs(out, spec, v);
+    out.commit();
     display.finish();
     if (!cl.quiet)
       std::cerr << "sloshfem vehicle: " << spec.tanks.size() << " tanks, " << v.reduced.num_modes
                 << " sloshing dofs -> " << directory << "\n";
     return 0;
   }
-  if (spec.schedule.empty())
-    throw InputError(cl.positional[0] + ": schedule: missing (expected a list of {time, fill, acceleration} for --schedule)");
+  // Every row of every tank is checked before the first row runs, as the levels of a sweep are.
+  for (std::size_t i = 0; i < spec.schedule.size(); ++i)
+    for (std::size_t t = 0; t < spec.tanks.size(); ++t) {
+      TankProblem row = spec.tanks[t].problem;
+      row.fill = spec.schedule[i].fills.at(t);
+      row.body.reset();
+      row.gravity = spec.tanks[t].placement.rotation.transpose() * spec.schedule[i].acceleration;
+      try {
+        check_before_meshing(row);
+        check_mesh_limits(row, spec.memory_limit);
+      } catch (const InputError& e) {
+        throw InputError(cl.positional[0] + ": schedule[" + std::to_string(i) + "]: tank " + spec.tanks[t].name + ": " +
+                         e.what());
+      }
+    }
   ShardRun run;
   run.kind = "schedule";
-  run.input_hash = run_input_hash(cl, inputs);
+  run.input_hash = run_input_hash(cl);
   run.shard = shard_option(cl);
   run.levels = spec.schedule.size();
   run.context = schedule_context(spec);
   const auto bar = display.span(0, kWritingStart);
   std::mutex mesh_lock;
   const auto payloads = run_shard_levels(
-      directory, run, int(std::max(1u, std::thread::hardware_concurrency())),
+      directory, run, available_workers(),
       [&](std::size_t i) {
         const SchedulePoint& p = spec.schedule[i];
         return schedule_point_json(spec, analyse_vehicle(spec, p.fills, p.acceleration, {}, &mesh_lock), p);
@@ -123,16 +150,28 @@ int run_vehicle(const CommandLine& cl) {
             total ? double(done) / double(total) : 1.0);
       });
   display.update("writing output files", kWritingStart);
-  if (run.shard.count == 1) write_schedule_outputs(directory, payloads, run.context);
-  write_shard_manifest(directory, run);
+  if (run.shard.count == 1) write_schedule_outputs(out, payloads, run.context);
+  write_shard_manifest(out, run);
+  out.commit();
   display.finish();
   if (!cl.quiet) std::cerr << "sloshfem vehicle --schedule: " << payloads.size() << " points -> " << directory << "\n";
   return 0;
 }
 
 int run_merge(const CommandLine& cl) {
-  const auto out = cl.options.find("--out");
-  if (out == cl.options.end()) throw InputError("command line: merge needs --out DIR");
+  const auto option = cl.options.find("--out");
+  if (option == cl.options.end()) throw InputError("command line: merge needs --out DIR");
+  // Merge inputs are never written: an --out that is one of them (or inside one) is refused before
+  // anything is read or locked.
+  for (const std::string& input : cl.positional) {
+    std::error_code error;
+    const auto in = std::filesystem::weakly_canonical(input, error);
+    const auto target = std::filesystem::weakly_canonical(option->second, error);
+    if (!error && std::mismatch(in.begin(), in.end(), target.begin(), target.end()).first == in.end())
+      throw InputError("command line: --out: " + escape_for_message(option->second) + " is the shard directory " +
+                       escape_for_message(input) + " or inside it (expected a directory apart from the merge's inputs)");
+  }
+  OutputDirectory out(option->second);
   const MergedRun merged = merge_shard_directories(cl.positional);
   const nlohmann::json& context = merged.run.context;
   try {
@@ -140,7 +179,9 @@ int run_merge(const CommandLine& cl) {
       TankProblem base;
       base.source_file = context.at("tank").get<std::string>();
       const auto g = context.at("gravity").get<std::vector<double>>();
-      base.gravity = Eigen::Vector3d(g.at(0), g.at(1), g.at(2));
+      if (g.size() != 3) throw InputError(cl.positional[0] + ": shard.json: context.gravity: " + std::to_string(g.size()) +
+                                          " numbers (expected [x, y, z])");
+      base.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
       SweepOptions options;
       options.by_fraction = context.at("by_fraction").get<bool>();
       options.fills = context.at("fills").get<std::vector<double>>();
@@ -148,19 +189,24 @@ int run_merge(const CommandLine& cl) {
       std::vector<SweepLevel> levels;
       for (std::size_t i = 0; i < merged.levels.size(); ++i)
         levels.push_back(sweep_level_from_json(merged.levels[i], "level " + std::to_string(i)));
-      write_sweep_outputs(out->second, tabulate_sweep(levels, base, options), base, options);
+      if (options.fills.size() != merged.levels.size())
+        throw InputError(cl.positional[0] + ": shard.json: context.fills: " + std::to_string(options.fills.size()) +
+                         " fills for " + std::to_string(merged.levels.size()) + " levels (expected one per level)");
+      write_sweep_outputs(out, tabulate_sweep(levels, base, options), base, options);
     } else if (merged.run.kind == "schedule") {
-      write_schedule_outputs(out->second, merged.levels, context);
+      write_schedule_outputs(out, merged.levels, context);
     } else {
       throw InputError(cl.positional[0] + ": shard.json: kind '" + merged.run.kind + "' (expected sweep or schedule)");
     }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(cl.positional[0] + ": shard.json: context: " + e.what());
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(cl.positional[0] + ": shard.json: context: a field is missing or of the wrong type (expected "
+                     "the manifest sloshfem wrote for this run)");
   }
-  write_shard_manifest(out->second, merged.run);
+  write_shard_manifest(out, merged.run);
+  out.commit();
   if (!cl.quiet)
     std::cerr << "sloshfem merge: " << cl.positional.size() << " shards, " << merged.levels.size() << " levels -> "
-              << out->second << "\n";
+              << option->second << "\n";
   return 0;
 }
 

@@ -2,16 +2,17 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "fem/errors.hpp"
+#include "io/input_limits.hpp"
 
 namespace sloshfem {
 namespace {
@@ -39,6 +40,31 @@ bool is_old_temporary(const std::string& name) {
          std::all_of(name.begin() + static_cast<std::ptrdiff_t>(at + 4), name.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+// The previous run's manifest: names, one per line. Read only when it is a regular file of at most
+// 1 MiB, never through a link, and without waiting on a FIFO: anything else is no manifest.
+std::vector<std::string> read_manifest(const fs::path& path) {
+  std::vector<std::string> names;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return names;
+  struct stat info {};
+  std::string text;
+  if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size <= (1 << 20)) {
+    text.resize(std::size_t(info.st_size));
+    std::size_t got = 0;
+    while (got < text.size()) {
+      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    text.resize(got);
+  }
+  ::close(fd);
+  std::istringstream lines(text);
+  for (std::string name; std::getline(lines, name);) names.push_back(name);
+  return names;
+}
+
 void write_all(int fd, const std::string& content, const std::string& file) {
   std::size_t done = 0;
   while (done < content.size()) {
@@ -53,16 +79,24 @@ void write_all(int fd, const std::string& content, const std::string& file) {
 
 OutputDirectory::OutputDirectory(std::string directory) : directory_(std::move(directory)) {
   if (directory_.empty()) fail("", "the directory name is empty");
-  std::error_code error;
+  // error_code forms throughout: a name the file system refuses (ENAMETOOLONG, ELOOP) is bad input.
+  std::error_code error, status_error;
   fs::create_directories(directory_, error);
-  if (!fs::is_directory(directory_)) {
-    if (fs::exists(directory_)) fail(directory_, "exists and is not a directory");
-    fail(directory_, "cannot create the output directory (" + error.message() + ")");
+  if (!fs::is_directory(directory_, status_error)) {
+    if (fs::exists(directory_, status_error)) fail(escape_for_message(directory_), "exists and is not a directory");
+    fail(escape_for_message(directory_.substr(0, 200)), "cannot create the output directory (" +
+                                                              (error ? error : status_error).message() + ")");
   }
   if (::access(directory_.c_str(), W_OK | X_OK) != 0) fail(directory_, "the directory is not writable");
   const std::string lock = (fs::path(directory_) / kLockName).string();
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) fail(directory_, std::string("cannot open the lock file ") + kLockName + " (" + std::strerror(errno) + ")");
+  struct stat lock_info {};
+  if (::fstat(lock_fd_, &lock_info) != 0 || !S_ISREG(lock_info.st_mode)) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    fail(directory_, std::string("the lock file ") + kLockName + " is not a regular file (remove it)");
+  }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(lock_fd_);
     lock_fd_ = -1;
@@ -105,8 +139,7 @@ void OutputDirectory::commit() {
   const fs::path dir(directory_);
   std::error_code error;
   fs::remove(dir / "results.json", error);
-  std::ifstream old_manifest(dir / kManifestName);
-  for (std::string name; std::getline(old_manifest, name);)
+  for (const std::string& name : read_manifest(dir / kManifestName))
     if (is_plain_name(name) && std::find(names_.begin(), names_.end(), name) == names_.end())
       fs::remove(dir / name, error);
   std::ostringstream manifest;

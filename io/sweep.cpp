@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,13 +13,17 @@
 #include <thread>
 
 #include "fem/number_format.hpp"
+#include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
 #include "io/blas_info.hpp"
+#include "io/input_limits.hpp"
+#include "io/machine_resources.hpp"
 #include "io/matlab_export.hpp"
 #include "io/output_files.hpp"
 #include "io/pipeline.hpp"
 #include "io/report/format.hpp"
 #include "io/report/series.hpp"
+#include "io/results_json.hpp"
 
 namespace sloshfem {
 namespace {
@@ -90,16 +96,70 @@ std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const S
   return shapes;
 }
 
-SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock) {
+namespace {
+
+// Raises `flag` once `seconds` have passed, unless destroyed first.
+class Watchdog {
+ public:
+  Watchdog(double seconds, std::atomic<bool>& flag) {
+    if (!(seconds < 1e9)) return;
+    thread_ = std::thread([this, seconds, &flag] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!wake_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stop_; })) flag = true;
+    });
+  }
+  ~Watchdog() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+SweepLevel skipped_level(double fill, const std::string& why) {
+  SweepLevel level;
+  level.head = {fill, kNaN, kNaN};
+  level.tail.assign(9, kNaN);
+  level.skipped = why;
+  return level;
+}
+
+}  // namespace
+
+SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock,
+                           double budget_seconds, std::uint64_t memory_limit) {
   TankAnalysis a;
+  a.memory_limit = memory_limit;
   a.problem = base;
   a.problem.fill = {by_fraction, fill};
   a.estimate_errors = true;
   a.picture_mesh = false;
-  run_mesh_stage(a, {}, mesh_lock);
-  run_fe_stage(a, {});
-  if (a.has_free_surface) run_modes_stage(a, {});
-  run_coupling_stage(a, {});
+  a.time_limit = budget_seconds;
+  std::atomic<bool> out_of_time{false};
+  a.cancel = &out_of_time;
+  try {
+    const Watchdog watchdog(budget_seconds, out_of_time);
+    run_mesh_stage(a, {}, mesh_lock);
+    run_fe_stage(a, {});
+    if (a.has_free_surface) run_modes_stage(a, {});
+    run_coupling_stage(a, {});
+  } catch (const OverTimeLimit& e) {
+    return skipped_level(fill, e.what());
+  } catch (const Cancelled&) {
+    if (!out_of_time) throw;
+    return skipped_level(fill, "still running after the per-level time budget of " + format_number(budget_seconds) +
+                                   " s (--level-time)");
+  }
   return sweep_level_of(a, fill);
 }
 
@@ -185,14 +245,27 @@ std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::
 
 std::vector<double> parse_fill_range(const std::string& text) {
   const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
-  double a = 0, b = 0, step = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 || !std::isfinite(a) ||
-      !std::isfinite(b) || !(step > 0) || a > b)
-    throw InputError("command line: --fill: '" + text + "' is not a range" + expected);
+  // Each number in the tank file's grammar (parse_yaml_float: no hex, inf or nan), as for every
+  // other numeric option.
+  std::vector<double> parts;
+  std::size_t start = 0;
+  while (parts.size() < 4) {
+    const std::size_t colon = std::min(text.find(':', start), text.size());
+    double x = 0;
+    if (!parse_yaml_float(std::string_view(text).substr(start, colon - start), x)) parts.push_back(kNaN);
+    else parts.push_back(x);
+    if (colon == text.size()) break;
+    start = colon + 1;
+  }
+  const bool numbers = parts.size() == 3 && std::isfinite(parts[0]) && std::isfinite(parts[1]) && std::isfinite(parts[2]);
+  const double a = numbers ? parts[0] : 0, b = numbers ? parts[1] : 0, step = numbers ? parts[2] : 0;
+  if (!numbers || !(step > 0) || a > b)
+    throw InputError("command line: --fill: '" + escape_for_message(text) + "' is not a range" + expected);
   std::vector<double> fills;
-  const long count = std::lround(std::floor((b - a) / step + 1e-9)) + 1;
-  if (count > 1000) throw InputError("command line: --fill: more than 1000 levels" + expected);
+  // The count in floating point first: (b - a) / step overflows a long for a tiny step.
+  const double intervals = std::floor((b - a) / step + 1e-9);
+  if (!(intervals < 1000)) throw InputError("command line: --fill: more than 1000 levels" + expected);
+  const long count = long(intervals) + 1;
   for (long k = 0; k < count; ++k) fills.push_back(a + double(k) * step);
   return fills;
 }
@@ -241,7 +314,10 @@ SweepTable tabulate_sweep(const std::vector<SweepLevel>& levels, const TankProbl
         table.mode_shapes.push_back(shapes[i][columns[i][c]]);
         break;
       }
-  for (std::size_t i = 0; i < levels.size(); ++i) table.rows.push_back(table_row(levels[i], columns[i], base, options));
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    table.rows.push_back(table_row(levels[i], columns[i], base, options));
+    if (!levels[i].skipped.empty()) table.skipped.emplace_back(levels[i].head.at(0), levels[i].skipped);
+  }
   return table;
 }
 
@@ -253,7 +329,10 @@ SweepTable run_sweep(const TankProblem& base, const SweepOptions& options) {
   if (options.progress) report_levels(options, 0);
   run_in_parallel(
       all, options.threads,
-      [&](std::size_t i) { levels[i] = run_sweep_level(base, options.by_fraction, options.fills[i], &mesh_lock); },
+      [&](std::size_t i) {
+        levels[i] = run_sweep_level(base, options.by_fraction, options.fills[i], &mesh_lock, options.level_seconds,
+                                    options.memory_limit);
+      },
       options.progress ? std::function<void(std::size_t)>([&](std::size_t done) { report_levels(options, done); })
                        : std::function<void(std::size_t)>());
   return tabulate_sweep(levels, base, options);
@@ -288,7 +367,9 @@ nlohmann::json sweep_level_json(const SweepLevel& level) {
   nlohmann::json oscillators = nlohmann::json::array();
   for (const SweepOscillator& o : level.oscillators)
     oscillators.push_back({{"shape", o.shape}, {"values", numbers_json(o.values)}});
-  return {{"head", numbers_json(level.head)}, {"tail", numbers_json(level.tail)}, {"oscillators", oscillators}};
+  nlohmann::json j = {{"head", numbers_json(level.head)}, {"tail", numbers_json(level.tail)}, {"oscillators", oscillators}};
+  if (!level.skipped.empty()) j["skipped"] = level.skipped;
+  return j;
 }
 
 SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& what) {
@@ -296,12 +377,27 @@ SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& 
       !json["oscillators"].is_array())
     throw InputError(what + ": expected a level {head, tail, oscillators}");
   SweepLevel level;
-  level.head = numbers_from_json(json["head"], what + ": head");
-  level.tail = numbers_from_json(json["tail"], what + ": tail");
+  // The counts sweep_level_of writes: fill, depth, liquid mass; fixed mass, its height, two fixed
+  // inertias, three liquid inertias, the frozen one, the largest error estimate; eight per oscillator.
+  constexpr std::size_t kHead = 3, kTail = 9, kOscillatorValues = kOscillatorColumns;
+  const auto sized = [&](std::vector<double> values, std::size_t count, const std::string& field) {
+    if (values.size() != count)
+      throw InputError(what + ": " + field + ": " + std::to_string(values.size()) + " numbers (expected " +
+                       std::to_string(count) + ")");
+    return values;
+  };
+  level.head = sized(numbers_from_json(json["head"], what + ": head"), kHead, "head");
+  if (json.contains("skipped")) {
+    if (!json["skipped"].is_string()) throw InputError(what + ": skipped: expected the reason as a string");
+    level.skipped = json["skipped"].get<std::string>();
+  }
+  level.tail = sized(numbers_from_json(json["tail"], what + ": tail"), kTail, "tail");
   for (const auto& o : json["oscillators"]) {
     if (!o.is_object() || !o.contains("shape") || !o["shape"].is_string() || !o.contains("values"))
       throw InputError(what + ": oscillators: expected {shape, values}");
-    level.oscillators.push_back({o["shape"].get<std::string>(), numbers_from_json(o["values"], what + ": oscillators")});
+    level.oscillators.push_back({o["shape"].get<std::string>(),
+                                 sized(numbers_from_json(o["values"], what + ": oscillators"), kOscillatorValues,
+                                       "oscillators: values")});
   }
   return level;
 }
@@ -328,6 +424,10 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
     for (const auto& row : table.rows) values.push_back(std::isfinite(row[c]) ? nlohmann::json(row[c]) : nlohmann::json());
     columns[table.columns[c]] = {{"unit", table.units[c]}, {"values", values}};
   }
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& [fill, why] : table.skipped) skipped.push_back({{"fill", fill}, {"reason", why}});
+  nlohmann::json resources = resources_json(detect_resources());
+  resources["workers_used"] = options.threads;
   return {{"schema", "sloshfem.sweep/1"},
           {"tank", base.source_file},
           {"by", options.by_fraction ? "fraction" : "height"},
@@ -338,6 +438,8 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
                             "nodal circles in a tank of revolution, otherwise direction of motion and rank among "
                             "the oscillators of that direction; columns are the first shapes of the lowest level"},
           {"mode_shapes", shapes},
+          {"resources", resources},
+          {"skipped_levels", skipped},
           {"columns", columns}};
 }
 
@@ -352,18 +454,19 @@ std::string sweep_report_html(const SweepTable& table, const TankProblem& base, 
        << " Modes are matched by shape across fill levels (azimuthal number and nodal circles in a tank of"
           " revolution, direction of motion otherwise), not by their rank in frequency.</p>";
   html << report::series_plots_and_table(table.columns, table.units, table.rows, 5);
-  html << "<p>" << options.fills.size() << " fill levels.</p></body></html>\n";
+  html << "<p>" << options.fills.size() << " fill levels.";
+  for (const auto& [fill, why] : table.skipped)
+    html << " Level " << fmt(fill) << " was skipped: " << html_escape(why) << ".";
+  html << "</p></body></html>\n";
   return html.str();
 }
 
-void write_sweep_outputs(const std::string& directory, const SweepTable& table, const TankProblem& base,
+void write_sweep_outputs(OutputDirectory& out, const SweepTable& table, const TankProblem& base,
                          const SweepOptions& options) {
-  OutputDirectory out(directory);
   out.write("sweep.csv", sweep_csv(table));
   out.write("sweep_report.html", sweep_report_html(table, base, options));
-  out.write("sweep.json", sweep_json(table, base, options).dump(2) + "\n");
+  out.write("sweep.json", json_text(sweep_json(table, base, options)));
   out.write("sloshfem_model.m", matlab_sweep_script(table, base, options));
-  out.commit();
 }
 
 }  // namespace sloshfem

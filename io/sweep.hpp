@@ -15,11 +15,18 @@
 
 namespace sloshfem {
 
+inline constexpr double kDefaultLevelSeconds = 600.0;
+
 struct SweepOptions {
   std::vector<double> fills;          // fill values, ascending
   bool by_fraction = true;            // fills are volume fractions (true) or heights [m]
   std::vector<double> gravity_levels;  // extra apparent accelerations [m/s^2] for the frequency table
   int threads = 2;                    // worker threads (meshing itself is serialised)
+  // Wall-clock budget of one level (--level-time): a level predicted to need more before meshing, or
+  // still running when it runs out, is skipped and reported (SweepLevel::skipped) instead of hanging
+  // the sweep. Infinite: no budget.
+  double level_seconds = kDefaultLevelSeconds;
+  std::uint64_t memory_limit = 0;     // --max-memory of every level; 0: what is available
   ProgressFunction progress;          // called as fill levels complete ("k of n", k / n)
 };
 
@@ -32,6 +39,7 @@ struct SweepTable {
   std::vector<std::string> columns, units;
   std::vector<std::vector<double>> rows;  // NaN: not defined at that level
   std::vector<std::string> mode_shapes;   // shape key of lateral_mode1.. (see match_oscillators_by_shape)
+  std::vector<std::pair<double, std::string>> skipped;  // fill value and reason of each skipped level
 };
 
 // Mode matching across fill levels: shapes[i] are the shape keys of level i's oscillators (levels in
@@ -53,6 +61,7 @@ struct SweepOscillator {
 struct SweepLevel {
   std::vector<double> head, tail;
   std::vector<SweepOscillator> oscillators;  // ascending frequency
+  std::string skipped;  // non-empty: why the level was not computed (its values are NaN)
 };
 
 // Shape key of each oscillator of an equivalent model, equal for the same mode family at every
@@ -61,8 +70,10 @@ struct SweepLevel {
 std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const SloshModes& modes);
 
 // The chain (mesh, modes, Stokes-Zhukovsky, reduced model, equivalent models) at one fill.
-// `mesh_lock` (may be null) serialises CGAL between threads.
-SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock);
+// `mesh_lock` (may be null) serialises CGAL between threads. Over `budget_seconds` (predicted before
+// meshing, or elapsed) the level comes back skipped.
+SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock,
+                           double budget_seconds = kDefaultLevelSeconds, std::uint64_t memory_limit = 0);
 
 // Runs `run(i)` for every i in `indices` on `threads` worker threads; the first exception stops
 // the others and is rethrown. `done(k)` (under a lock, in order) after each of them.
@@ -84,8 +95,10 @@ nlohmann::json sweep_level_json(const SweepLevel& level);
 SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& what);
 
 std::string sweep_csv(const SweepTable& table);
-// sweep.csv, sweep.json and sweep_report.html in `directory`, all three at once (OutputDirectory).
-void write_sweep_outputs(const std::string& directory, const SweepTable& table, const TankProblem& base,
+// Stages sweep.csv, sweep.json, sweep_report.html and sloshfem_model.m in `out` (the caller, which
+// has held the directory's lock since before the first level, commits).
+class OutputDirectory;
+void write_sweep_outputs(OutputDirectory& out, const SweepTable& table, const TankProblem& base,
                          const SweepOptions& options);
 nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, const SweepOptions& options);
 // Self-contained HTML (inline SVG) with one plot per quantity versus fill level.

@@ -1,16 +1,23 @@
 #include "io/sweep_shards.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "fem/errors.hpp"
+#include "io/input_limits.hpp"
+#include "io/output_files.hpp"
+#include "io/results_json.hpp"
 #include "io/sweep.hpp"
 
 namespace sloshfem {
@@ -24,42 +31,105 @@ std::string level_path(const std::string& directory, std::size_t i) {
   return (fs::path(directory) / "levels" / name).string();
 }
 
-// Temporary beside the target, renamed over it: a reader never sees a partial file.
+// Temporary beside the target, renamed over it: a reader never sees a partial file. The temporary
+// is created exclusively and never through a link (a link planted under its name is removed, not
+// followed), and removed again when writing fails.
 void write_atomically(const std::string& path, const std::string& content) {
-  fs::create_directories(fs::path(path).parent_path());
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << content;
-    if (!out.flush()) throw InputError(path + ": cannot write (expected a writable output directory)");
+  int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == EEXIST && ::unlink(temporary.c_str()) == 0)
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(path + ": cannot create the file (" + std::strerror(errno) + ") (expected a writable output directory)");
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += std::size_t(n);
   }
-  fs::rename(temporary, path);
+  const int error = done == content.size() ? 0 : errno;
+  if (::close(fd) != 0 || done != content.size()) {
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": cannot write the file (" + std::strerror(error ? error : EIO) +
+                     ") (expected a writable output directory with free space)");
+  }
+  std::error_code renamed;
+  fs::rename(temporary, path, renamed);
+  if (renamed) {
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": cannot move the file into place (" + renamed.message() + ")");
+  }
 }
 
-std::optional<nlohmann::json> read_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-  if (j.is_discarded()) return std::nullopt;
-  return j;
+// What reading a file of a run's output directory found. Links, FIFOs and devices are never
+// opened through (O_NOFOLLOW | O_NONBLOCK, then fstat), and a file over the limit is not read.
+struct OutputRead {
+  std::optional<nlohmann::json> json;
+  std::string problem;  // empty with json; else "missing", "not a regular file", ...
+};
+
+constexpr std::uintmax_t kMaxLevelFileBytes = 64u << 20;
+
+OutputRead read_json(const std::string& path, std::uintmax_t max_bytes = kMaxLevelFileBytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return {std::nullopt, errno == ENOENT ? "missing" : errno == ELOOP ? "a symbolic link" : std::strerror(errno)};
+  struct stat info {};
+  std::string text, problem;
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    problem = "not a regular file";
+  } else if (std::uintmax_t(info.st_size) > max_bytes) {
+    problem = "over the limit of " + std::to_string(max_bytes) + " bytes";
+  } else {
+    text.resize(std::size_t(info.st_size));
+    std::size_t got = 0;
+    while (got < text.size()) {
+      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    text.resize(got);
+  }
+  ::close(fd);
+  if (!problem.empty()) return {std::nullopt, problem};
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) return {std::nullopt, "not JSON"};
+  return {std::move(j), ""};
 }
 
 // The payload of level i when its file is complete and belongs to this run.
 std::optional<nlohmann::json> read_level(const std::string& directory, const std::string& hash, std::size_t i) {
-  const auto j = read_json(level_path(directory, i));
-  if (!j || !j->is_object() || j->value("schema", "") != "sloshfem.level/1" || j->value("input_hash", "") != hash ||
-      !(*j)["index"].is_number_unsigned() || (*j)["index"].get<std::size_t>() != i || !j->contains("payload"))
+  const OutputRead read = read_json(level_path(directory, i));
+  if (!read.json || !read.json->is_object()) return std::nullopt;
+  const nlohmann::json& j = *read.json;
+  const auto string_is = [&](const char* key, const std::string& value) {
+    return j.contains(key) && j.at(key).is_string() && j.at(key).get<std::string>() == value;
+  };
+  if (!string_is("schema", "sloshfem.level/1") || !string_is("input_hash", hash) || !j.contains("index") ||
+      !j.at("index").is_number_unsigned() || j.at("index").get<std::size_t>() != i || !j.contains("payload"))
     return std::nullopt;
-  return (*j)["payload"];
+  return j.at("payload");
+}
+
+// DIR/levels as a real directory of this run: created when absent, refused when it is a link or
+// not a directory (a link would send the level files elsewhere).
+void check_levels_directory(const std::string& directory) {
+  const fs::path levels = fs::path(directory) / "levels";
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(levels, error);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw InputError(levels.string() + ": is a link or not a directory (expected the level directory this run "
+                                       "writes; remove it)");
+  if (!fs::exists(status) && !fs::create_directory(levels, error))
+    throw InputError(directory + ": cannot create the level directory (" + error.message() + ")");
 }
 
 ShardRun read_manifest(const std::string& directory) {
   const std::string path = (fs::path(directory) / "shard.json").string();
-  const auto j = read_json(path);
+  const OutputRead read = read_json(path, 1u << 20);
+  const auto& j = read.json;
   const std::string expected = " (expected the output directory of a finished sweep or schedule run)";
-  if (!j) throw InputError(path + ": missing or not JSON" + expected);
+  if (!j) throw InputError(path + ": " + read.problem + expected);
   try {
     if (j->at("schema").get<std::string>() != "sloshfem.shard/1") throw InputError(path + ": schema: not sloshfem.shard/1");
     ShardRun run;
@@ -68,12 +138,16 @@ ShardRun read_manifest(const std::string& directory) {
     run.shard = {j->at("shard").get<int>(), j->at("shards").get<int>()};
     run.levels = j->at("levels").get<std::size_t>();
     run.context = j->at("context");
-    if (run.shard.count < 1 || run.shard.index < 1 || run.shard.index > run.shard.count)
+    if (run.shard.count < 1 || run.shard.count > kMaxShards || run.shard.index < 1 || run.shard.index > run.shard.count)
       throw InputError(path + ": shard: " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count) +
-                       " is not K/N with 1 <= K <= N");
+                       " is not K/N with 1 <= K <= N <= " + std::to_string(kMaxShards));
+    if (run.levels < 1 || run.levels > kMaxShardLevels)
+      throw InputError(path + ": levels: " + std::to_string(run.levels) + " (expected 1 to " +
+                       std::to_string(kMaxShardLevels) + ")");
+    if (!run.context.is_object()) throw InputError(path + ": context: not an object" + expected);
     return run;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": " + e.what() + expected);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path + ": not a sloshfem.shard/1 manifest (a field is missing or of the wrong type)" + expected);
   }
 }
 
@@ -82,11 +156,20 @@ std::string shard_name(const Shard& s) { return std::to_string(s.index) + "/" + 
 }  // namespace
 
 Shard parse_shard(const std::string& text) {
-  int k = 0, n = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError("command line: --shard: '" + text + "' (expected K/N with 1 <= K <= N)");
-  return {k, n};
+  // Decimal digits only (no sign, blanks or hex), and no count a run could not have.
+  const auto slash = text.find('/');
+  const auto count_of = [](std::string_view digits, long long& value) {
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string_view::npos)
+      return false;
+    value = std::stoll(std::string(digits));
+    return true;
+  };
+  long long k = 0, n = 0;
+  if (slash == std::string::npos || !count_of(std::string_view(text).substr(0, slash), k) ||
+      !count_of(std::string_view(text).substr(slash + 1), n) || n < 1 || n > kMaxShards || k < 1 || k > n)
+    throw InputError("command line: --shard: '" + escape_for_message(text) + "' (expected K/N with 1 <= K <= N <= " +
+                     std::to_string(kMaxShards) + ")");
+  return {int(k), int(n)};
 }
 
 std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard) {
@@ -115,6 +198,7 @@ std::string content_hash(const std::vector<std::string>& parts) {
 std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const ShardRun& run, int threads,
                                              const std::function<nlohmann::json(std::size_t)>& compute,
                                              const std::function<void(std::size_t, std::size_t)>& progress) {
+  check_levels_directory(directory);
   const std::vector<std::size_t> mine = shard_levels(run.levels, run.shard);
   std::vector<nlohmann::json> payloads(mine.size());
   std::vector<std::size_t> pending;
@@ -124,9 +208,6 @@ std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const
     else
       pending.push_back(k);
   }
-  std::error_code error;
-  fs::create_directories(fs::path(directory) / "levels", error);
-  if (error) throw InputError(directory + ": cannot create the output directory (" + error.message() + ")");
   const std::size_t skipped = mine.size() - pending.size();
   if (progress) progress(skipped, mine.size());
   run_in_parallel(
@@ -138,19 +219,19 @@ std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const
                                      {"input_hash", run.input_hash},
                                      {"index", mine[k]},
                                      {"payload", payloads[k]}};
-        write_atomically(level_path(directory, mine[k]), file.dump() + "\n");
+        write_atomically(level_path(directory, mine[k]), json_text(file, -1));
       },
       progress ? std::function<void(std::size_t)>([&](std::size_t done) { progress(skipped + done, mine.size()); })
                : std::function<void(std::size_t)>());
   return payloads;
 }
 
-void write_shard_manifest(const std::string& directory, const ShardRun& run) {
+void write_shard_manifest(OutputDirectory& out, const ShardRun& run) {
   const nlohmann::json j = {{"schema", "sloshfem.shard/1"}, {"kind", run.kind},
                             {"input_hash", run.input_hash}, {"shard", run.shard.index},
                             {"shards", run.shard.count},    {"levels", run.levels},
                             {"context", run.context}};
-  write_atomically((fs::path(directory) / "shard.json").string(), j.dump(2) + "\n");
+  out.write("shard.json", json_text(j));
 }
 
 MergedRun merge_shard_directories(const std::vector<std::string>& directories) {
@@ -178,20 +259,30 @@ MergedRun merge_shard_directories(const std::vector<std::string>& directories) {
                        ") (expected each shard once)");
     by_index[run.shard.index] = dir;
   }
+  // Every missing shard and every shard with missing levels is named at once: they are what to rerun.
   const int count = merged.run.shard.count;
+  std::string missing;
   for (int k = 1; k <= count; ++k)
-    if (!by_index.count(k))
-      throw InputError("merge: shard " + std::to_string(k) + "/" + std::to_string(count) +
-                       " is missing (expected all " + std::to_string(count) + " shard directories)");
+    if (!by_index.count(k)) missing += (missing.empty() ? "" : ", ") + shard_name({k, count});
+  if (!missing.empty())
+    throw InputError("merge: shard" + std::string(missing.find(',') != std::string::npos ? "s " : " ") + missing +
+                     " missing (expected all " + std::to_string(count) + " shard directories; run the missing shards)");
   merged.levels.resize(merged.run.levels);
-  for (const auto& [k, dir] : by_index)
+  std::string incomplete;
+  for (const auto& [k, dir] : by_index) {
+    std::size_t absent = 0, first = 0;
     for (std::size_t i : shard_levels(merged.run.levels, {k, count})) {
       auto payload = read_level(dir, merged.run.input_hash, i);
-      if (!payload)
-        throw InputError(level_path(dir, i) + ": missing or incomplete (expected the level results of shard " +
-                         std::to_string(k) + "/" + std::to_string(count) + "; rerun that shard)");
-      merged.levels[i] = std::move(*payload);
+      if (!payload && absent++ == 0) first = i;
+      if (payload) merged.levels[i] = std::move(*payload);
     }
+    if (absent > 0)
+      incomplete += (incomplete.empty() ? "" : "; ") + shard_name({k, count}) + " in " + dir + ": " +
+                    std::to_string(absent) + " level files missing or incomplete, the first " + level_path(dir, first);
+  }
+  if (!incomplete.empty())
+    throw InputError("merge: incomplete shards: " + incomplete + " (expected every level of every shard; rerun those "
+                     "shards with the same command line, they resume)");
   merged.run.shard = {1, 1};
   return merged;
 }

@@ -1,7 +1,7 @@
 // Sweeps split across processes or cluster nodes (docs/vehicle.md, "Sweeps on a cluster"): a run
 // over L levels (fill levels of `sweep`, points of a burn schedule) is cut into N shards, shard K
 // takes the levels i with i mod N = K - 1 (round robin, so cheap and costly levels spread evenly);
-// each level's result goes to DIR/levels/level_<i>.json as soon as it is done, so a rerun skips the
+// each level's result goes to DIR/levels/level_<iiiii>.json (five digits) as soon as it is done, so a rerun skips the
 // levels already complete; DIR/shard.json, written last, says which run and shard DIR holds.
 // merge_shard_directories gathers the levels of all N shards after checking that they belong
 // together, and the caller tabulates them exactly as an unsharded run does.
@@ -14,12 +14,18 @@
 
 namespace sloshfem {
 
+class OutputDirectory;
+
+// Most shards of a run, and most levels of a sharded run (sweep --fill and schedules cap at 1000).
+inline constexpr int kMaxShards = 1000;
+inline constexpr std::size_t kMaxShardLevels = 1000;
+
 struct Shard {
   int index = 1;  // K, 1-based
   int count = 1;  // N
 };
 
-// Parses "K/N" (1 <= K <= N); InputError naming --shard otherwise.
+// Parses "K/N" (decimal, 1 <= K <= N <= kMaxShards); InputError naming --shard otherwise.
 Shard parse_shard(const std::string& text);
 
 // Indices i in [0, levels) with i mod N = K - 1, ascending.
@@ -46,9 +52,9 @@ std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const
                                              const std::function<nlohmann::json(std::size_t)>& compute,
                                              const std::function<void(std::size_t, std::size_t)>& progress);
 
-// Writes DIR/shard.json (atomically): schema sloshfem.shard/1, kind, input_hash, shard, shards,
-// levels, context.
-void write_shard_manifest(const std::string& directory, const ShardRun& run);
+// Stages shard.json in `out` (it appears with the run's other files at commit): schema
+// sloshfem.shard/1, kind, input_hash, shard, shards, levels, context.
+void write_shard_manifest(OutputDirectory& out, const ShardRun& run);
 
 struct MergedRun {
   ShardRun run;                       // shard = {1, 1}: the whole run

@@ -30,8 +30,9 @@ EquivalentModelFit placed_fit(const EquivalentModelFit& fit, const TankPlacement
 }
 
 void analyse_tank(VehicleTankAnalysis& t, const VehicleTank& tank, const FillSpec& fill,
-                  const Eigen::Vector3d& acceleration, std::mutex* mesh_lock) {
+                  const Eigen::Vector3d& acceleration, std::mutex* mesh_lock, std::uint64_t memory_limit) {
   TankAnalysis& a = t.analysis;
+  a.memory_limit = memory_limit;
   a.problem = tank.problem;
   a.problem.fill = fill;
   a.problem.body.reset();
@@ -131,7 +132,7 @@ VehicleAnalysis analyse_vehicle(const VehicleSpec& spec, const std::vector<FillS
       progress("tank " + spec.tanks[i].name + " (" + std::to_string(i + 1) + " of " + std::to_string(spec.tanks.size()) + ")",
                0.9 * double(i) / double(spec.tanks.size()));
     VehicleTankAnalysis& t = v.tanks[i];
-    analyse_tank(t, spec.tanks[i], fills.at(i), acceleration, mesh_lock);
+    analyse_tank(t, spec.tanks[i], fills.at(i), acceleration, mesh_lock, spec.memory_limit);
     t.at_reference = move_reference_point(t.placed, spec.body.cg);
     moved.push_back(t.at_reference);
     for (const auto& [stage, seconds] : t.analysis.timings) v.timings[spec.tanks[i].name + "." + stage] = seconds;
@@ -212,8 +213,7 @@ nlohmann::json vehicle_results_json(const VehicleSpec& spec, const VehicleAnalys
           {"timings", timings}};
 }
 
-void write_vehicle_outputs(const std::string& directory, const VehicleSpec& spec, const VehicleAnalysis& v) {
-  OutputDirectory out(directory);
+void write_vehicle_outputs(OutputDirectory& out, const VehicleSpec& spec, const VehicleAnalysis& v) {
   const nlohmann::json results = vehicle_results_json(spec, v);
   out.write("coupled_modes.csv", coupled_modes_csv(v.coupled_modes));
   if (v.dynamic_mass)
@@ -231,8 +231,7 @@ void write_vehicle_outputs(const std::string& directory, const VehicleSpec& spec
   }
   if (v.state_space) out.write("sloshfem_model.m", matlab_vehicle_script(*v.state_space, results));
   out.write("vehicle_report.html", vehicle_report_html(results));
-  out.write("results.json", results.dump(2) + "\n");
-  out.commit();
+  out.write("results.json", json_text(results));
 }
 
 nlohmann::json schedule_point_json(const VehicleSpec& spec, const VehicleAnalysis& v, const SchedulePoint& point) {

@@ -60,8 +60,9 @@ nlohmann::json vehicle_results_json(const VehicleSpec& spec, const VehicleAnalys
 
 // Writes results.json, vehicle_report.html, coupled_modes.csv, dynamic_mass.csv,
 // state_space_{A,B,C,D}.csv, equivalent_<tank>_{spring_mass,pendulum}.csv and sloshfem_model.m
-// (io/matlab_export.hpp), all at once.
-void write_vehicle_outputs(const std::string& directory, const VehicleSpec& spec, const VehicleAnalysis& analysis);
+// (io/matlab_export.hpp), staged in `out` for the caller's commit.
+class OutputDirectory;
+void write_vehicle_outputs(OutputDirectory& out, const VehicleSpec& spec, const VehicleAnalysis& analysis);
 
 // One schedule point as a level payload: per tank a sweep level (io/sweep.hpp) and the vehicle
 // values (first coupled oscillation frequencies, liquid mass and cg).
@@ -71,8 +72,8 @@ nlohmann::json schedule_point_json(const VehicleSpec& spec, const VehicleAnalysi
 nlohmann::json schedule_context(const VehicleSpec& spec);
 
 // schedule.csv, schedule.json, schedule_report.html and sloshfem_model.m (lookup tables) from the
-// payloads of all points.
-void write_schedule_outputs(const std::string& directory, const std::vector<nlohmann::json>& points,
+// payloads of all points, staged in `out` for the caller's commit.
+void write_schedule_outputs(OutputDirectory& out, const std::vector<nlohmann::json>& points,
                             const nlohmann::json& context);
 
 // Self-contained HTML: one section per tank and the vehicle level (vehicle_report.cpp).

@@ -12,6 +12,7 @@
 
 #include "fem/errors.hpp"
 #include "io/input_limits.hpp"
+#include "io/sweep_shards.hpp"
 #include "io/tank_file.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -30,9 +31,7 @@ class VehicleParser : private yaml::Reader {
  public:
   explicit VehicleParser(std::string file) : yaml::Reader(std::move(file)) {}
 
-  VehicleSpec parse() const {
-    const std::string text = read_input_file(file(), "vehicle file", limits::kMaxTankFileBytes,
-                                             "a readable YAML vehicle file of at most 1 MiB");
+  VehicleSpec parse(const std::string& text) const {
     const YAML::Node root = load(text, "a map with keys " + join(kTopKeys));
     check_map(root, "", kTopKeys);
     VehicleSpec v;
@@ -182,6 +181,9 @@ class VehicleParser : private yaml::Reader {
 
   std::vector<SchedulePoint> schedule(const YAML::Node& node, const VehicleSpec& v) const {
     if (!node.IsSequence() || node.size() == 0) fail("schedule", "not a non-empty list", "a list of {time, fill, acceleration}");
+    // As many rows as a sweep has levels at most (the cap of sharded runs), checked before any is read.
+    if (node.size() > kMaxShardLevels)
+      fail("schedule", std::to_string(node.size()) + " rows", "at most " + std::to_string(kMaxShardLevels) + " rows");
     std::vector<SchedulePoint> points;
     for (std::size_t i = 0; i < node.size(); ++i) {
       const std::string path = "schedule[" + std::to_string(i) + "]";
@@ -216,6 +218,11 @@ class VehicleParser : private yaml::Reader {
 
 }  // namespace
 
-VehicleSpec read_vehicle_file(const std::string& path) { return VehicleParser(path).parse(); }
+VehicleSpec read_vehicle_file(const std::string& path) {
+  return parse_vehicle_text(path, read_input_file(path, "vehicle file", limits::kMaxTankFileBytes,
+                                                  "a readable YAML vehicle file of at most 1 MiB"));
+}
+
+VehicleSpec parse_vehicle_text(const std::string& path, const std::string& text) { return VehicleParser(path).parse(text); }
 
 }  // namespace sloshfem

@@ -5,6 +5,7 @@
 // entry ("tanks[1] (fuel).position").
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct VehicleSpec {
   Eigen::Vector3d acceleration = Eigen::Vector3d(0, 0, -9.81);  // apparent, body frame
   std::vector<VehicleTank> tanks;
   std::vector<SchedulePoint> schedule;  // empty without a `schedule:` block
+  std::uint64_t memory_limit = 0;  // --max-memory for every tank's analysis; 0: what is available
 };
 
 // Reads and validates the vehicle file. Tank entries: {name, file | tank, position, axis |
@@ -45,5 +47,7 @@ struct VehicleSpec {
 // Schedule rows: {time, fill: {<tank name>: {height | fraction}, ...} for every tank,
 // acceleration (default: the vehicle's)}.
 VehicleSpec read_vehicle_file(const std::string& path);
+// The same on the file's text (`path` names it in messages and anchors relative tank files).
+VehicleSpec parse_vehicle_text(const std::string& path, const std::string& text);
 
 }  // namespace sloshfem

@@ -11,6 +11,7 @@
 #include "io/output_files.hpp"
 #include "io/report/report_html.hpp"
 #include "io/report/series.hpp"
+#include "io/results_json.hpp"
 #include "io/sweep.hpp"
 #include "io/vehicle.hpp"
 
@@ -97,22 +98,21 @@ nlohmann::json schedule_json(const ScheduleTable& s, const nlohmann::json& conte
 
 }  // namespace
 
-void write_schedule_outputs(const std::string& directory, const std::vector<nlohmann::json>& points,
+void write_schedule_outputs(OutputDirectory& out, const std::vector<nlohmann::json>& points,
                             const nlohmann::json& context) {
+  const std::string& directory = out.directory();
   ScheduleTable s;
   try {
     s = tabulate_schedule(points, context);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(directory + ": schedule levels: " + e.what() + " (expected the level files of a schedule run)");
   }
-  OutputDirectory out(directory);
   out.write("schedule.csv", sweep_csv(s.table));
-  out.write("schedule.json", schedule_json(s, context).dump(2) + "\n");
+  out.write("schedule.json", json_text(schedule_json(s, context)));
   out.write("sloshfem_model.m", matlab_schedule_script(s.table, context.at("vehicle_file").get<std::string>()));
   out.write("schedule_report.html",
             schedule_report_html("Burn schedule: " + context.at("name").get<std::string>(), s.table.columns,
                                  s.table.units, s.table.rows));
-  out.commit();
 }
 
 std::string schedule_report_html(const std::string& title, const std::vector<std::string>& columns,

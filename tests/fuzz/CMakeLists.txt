@@ -1,6 +1,6 @@
 # Fuzz targets and the sanitized parser tests (docs/hardening.md): a separate project built with
 # clang, because libFuzzer and the sanitizer runtimes come with clang (Debian libclang-rt-14-dev).
-# Only the parser layer is compiled here (tank file, surface reader, their checks), so the build
+# Only the parser layer is compiled here (tank, surface, profile and vehicle files, their checks), so the build
 # and the sanitized tests stay within a couple of minutes. tests/fuzz/run.sh drives it.
 cmake_minimum_required(VERSION 3.20)
 project(sloshfem_fuzz LANGUAGES CXX)
@@ -31,13 +31,13 @@ add_library(sloshfem_parsers STATIC
   ${SLOSHFEM_ROOT}/coupling/excitation.cpp ${SLOSHFEM_ROOT}/fem/surface_checks.cpp
   ${SLOSHFEM_ROOT}/io/surface_formats.cpp ${SLOSHFEM_ROOT}/io/liquid_table.cpp ${SLOSHFEM_ROOT}/io/profile_file.cpp
   ${SLOSHFEM_ROOT}/fem/geometry/closed_surface.cpp ${SLOSHFEM_ROOT}/fem/geometry/geometry_error.cpp
-  ${SLOSHFEM_ROOT}/io/internals_file.cpp ${SLOSHFEM_ROOT}/fem/number_format.cpp)
+  ${SLOSHFEM_ROOT}/io/internals_file.cpp ${SLOSHFEM_ROOT}/fem/number_format.cpp ${SLOSHFEM_ROOT}/io/vehicle_file.cpp)
 target_include_directories(sloshfem_parsers PUBLIC ${SLOSHFEM_ROOT})
 target_link_libraries(sloshfem_parsers PUBLIC Eigen3::Eigen CGAL::CGAL yaml-cpp)
 # Coverage instrumentation for libFuzzer's guidance, without its main (the tests link it too).
 target_compile_options(sloshfem_parsers PRIVATE -fsanitize=fuzzer-no-link)
 
-foreach(target fuzz_tank_file fuzz_surface_file)
+foreach(target fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
