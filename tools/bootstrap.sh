@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the missing Debian 12 packages (idempotent, non-interactive), then configures and
-# builds sloshfem in build/ (Release with assertions kept on). chromium (headless, for the report
+# builds sloshfem in build/ (Release with assertions kept on): the executable only, so that the main
+# job can start at once; `bash tools/bootstrap.sh tests` also builds every test binary (the
+# README's test command, .ci/run). chromium (headless, for the report
 # screenshot test) needs none of its recommends; fonts-liberation gives it the usual sans fonts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,5 +36,9 @@ for lib in libblas.so.3 liblapack.so.3; do
 done
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
-cmake --build build -j "$(nproc)" >> build.log 2>&1 || { tail -n 60 build.log; exit 1; }
+cmake --build build -j "$(nproc)" --target sloshfem >> build.log 2>&1 || { tail -n 60 build.log; exit 1; }
 echo "bootstrap: built build/bin/sloshfem" >&2
+if [ "${1:-}" = "tests" ]; then
+  cmake --build build -j "$(nproc)" >> build.log 2>&1 || { tail -n 60 build.log; exit 1; }
+  echo "bootstrap: built the test binaries" >&2
+fi
