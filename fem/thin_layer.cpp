@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <unordered_map>
@@ -200,6 +201,25 @@ std::optional<Surface> free_surface_triangulation(const TankGeometry& geometry, 
   return s;
 }
 
+// Smallest angle between the free surface and the wall over the outline points: 90 at a vertical
+// wall, towards 0 where a sloping bottom meets the free surface (acos of -n . up, n the wall's
+// outward normal by central differences).
+double rim_wedge_degrees(const TankGeometry& geometry, const SurfacePlane& plane, const Outline& outline) {
+  const double delta = 1e-7 * geometry.size_scale();
+  double smallest = 180.0;
+  for (const Vector3d& x : outline.points) {
+    Vector3d n;
+    for (int k = 0; k < 3; ++k) {
+      const Vector3d e = Vector3d::Unit(k) * delta;
+      n[k] = geometry.implicit(x + e) - geometry.implicit(x - e);
+    }
+    if (!(n.norm() > 0)) continue;
+    const double cosine = std::clamp(-n.normalized().dot(plane.up), -1.0, 1.0);
+    smallest = std::min(smallest, std::acos(cosine) * 180.0 / std::numbers::pi);
+  }
+  return smallest;
+}
+
 }  // namespace
 
 std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const SurfacePlane& plane,
@@ -215,18 +235,21 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
   plan.depth = depth;
   plan.area = free_surface_section(geometry, plane).area;
   plan.surface_size = options.size;
+  const Outline outline = outline_of(geometry, plane, std::max(0.5 * options.size, 0.01 * geometry.size_scale()));
   if (options.graded_modes > 0) {
     if (options.surface_size > 0) {
       plan.surface_size = std::min(options.surface_size, options.size);
     } else {
-      const double spacing = std::max(0.5 * options.size, 0.01 * geometry.size_scale());
-      const double perimeter = outline_of(geometry, plane, spacing).length;
-      if (!(plan.area > 0) || !(perimeter > 0)) return std::nullopt;
-      plan.surface_size =
-          depth_grading(options.graded_modes, plan.area, perimeter, options.size, 0.0, options.accuracy).surface_size;
+      if (!(plan.area > 0) || !(outline.length > 0)) return std::nullopt;
+      plan.surface_size = depth_grading(options.graded_modes, plan.area, outline.length, options.size, 0.0,
+                                        options.accuracy)
+                              .surface_size;
     }
   }
-  if (depth >= kThinLayerDepthRatio * plan.surface_size) return std::nullopt;
+  const double ratio = depth / plan.surface_size;
+  if (ratio >= kThinLayerDepthRatio || (ratio >= kIsotropicDepthRatio && !(rim_wedge_degrees(geometry, plane, outline) <
+                                                                             kShallowWedgeDegrees)))
+    return std::nullopt;
   plan.layers = std::max(1, int(std::ceil(depth / plan.surface_size - 1e-9)));
   return plan;
 }

@@ -189,7 +189,7 @@ row 2 "merge: shards 2, 3 and 4 of 4 missing (named together)" -- merge m9 --out
 row 2 "merge without --out" -- merge m8 --quiet
 python3 -c "open('m10.json', 'w').write('{\"pad\": \"' + 'x' * (2 << 20) + '\"}')"; mkdir -p m10; mv m10.json m10/shard.json
 row 2 "merge: shard.json of 2 MiB" -- merge m10 --out mout --quiet
-row 2 "merge: shard.json schema only" -- merge m3 m3 --out mout --quiet
+row 2 "merge: the same shard given twice" -- merge m3 m3 --out mout --quiet
 
 # --- output directories ---
 mkdir -p o1 elsewhere; ln -s "$work/elsewhere" o1/levels

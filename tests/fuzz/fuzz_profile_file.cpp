@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fem/errors.hpp"
-#include "io/input_limits.hpp"
-#include "io/profile_file.hpp"
+#include "io/formats/input_limits.hpp"
+#include "io/formats/profile_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

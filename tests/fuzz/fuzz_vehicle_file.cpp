@@ -6,14 +6,14 @@
 #include <string>
 
 #include "fem/errors.hpp"
-#include "io/sweep_shards.hpp"
-#include "io/vehicle_file.hpp"
+#include "io/formats/input_limits.hpp"
+#include "io/formats/vehicle_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const sloshfem::VehicleSpec spec = sloshfem::parse_vehicle_text(SLOSHFEM_FUZZ_FIXTURES "/fuzz_vehicle.yaml", text);
-    if (spec.tanks.empty() || spec.schedule.size() > sloshfem::kMaxShardLevels) std::abort();
+    if (spec.tanks.empty() || spec.schedule.size() > sloshfem::limits::kMaxLevels) std::abort();
     for (const auto& point : spec.schedule)
       if (point.fills.size() != spec.tanks.size()) std::abort();
   } catch (const sloshfem::InputError& e) {

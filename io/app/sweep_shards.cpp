@@ -1,0 +1,273 @@
+#include "io/app/sweep_shards.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+#include "fem/errors.hpp"
+#include "io/app/sweep.hpp"
+#include "io/formats/input_limits.hpp"
+#include "io/results/output_files.hpp"
+#include "io/results/results_json.hpp"
+
+namespace sloshfem {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string level_path(const std::string& directory, std::size_t i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "level_%05zu.json", i);
+  return (fs::path(directory) / "levels" / name).string();
+}
+
+// Temporary beside the target, renamed over it: a reader never sees a partial file. The temporary
+// is created exclusively and never through a link (a link planted under its name is removed, not
+// followed), and removed again when writing fails.
+void write_atomically(const std::string& path, const std::string& content) {
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == EEXIST && ::unlink(temporary.c_str()) == 0)
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(path + ": cannot create the file (" + std::strerror(errno) + ") (expected a writable output directory)");
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += std::size_t(n);
+  }
+  const int error = done == content.size() ? 0 : errno;
+  if (::close(fd) != 0 || done != content.size()) {
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": cannot write the file (" + std::strerror(error ? error : EIO) +
+                     ") (expected a writable output directory with free space)");
+  }
+  std::error_code renamed;
+  fs::rename(temporary, path, renamed);
+  if (renamed) {
+    ::unlink(temporary.c_str());
+    throw InputError(path + ": cannot move the file into place (" + renamed.message() + ")");
+  }
+}
+
+// What reading a file of a run's output directory found. Links, FIFOs and devices are never
+// opened through (O_NOFOLLOW | O_NONBLOCK, then fstat), and a file over the limit is not read.
+struct OutputRead {
+  std::optional<nlohmann::json> json;
+  std::string problem;  // empty with json; else "missing", "not a regular file", ...
+};
+
+constexpr std::uintmax_t kMaxLevelFileBytes = 64u << 20;
+
+OutputRead read_json(const std::string& path, std::uintmax_t max_bytes = kMaxLevelFileBytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return {std::nullopt, errno == ENOENT ? "missing" : errno == ELOOP ? "a symbolic link" : std::strerror(errno)};
+  struct stat info {};
+  std::string text, problem;
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    problem = "not a regular file";
+  } else if (std::uintmax_t(info.st_size) > max_bytes) {
+    problem = "over the limit of " + std::to_string(max_bytes) + " bytes";
+  } else {
+    text.resize(std::size_t(info.st_size));
+    std::size_t got = 0;
+    while (got < text.size()) {
+      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    text.resize(got);
+  }
+  ::close(fd);
+  if (!problem.empty()) return {std::nullopt, problem};
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) return {std::nullopt, "not JSON"};
+  return {std::move(j), ""};
+}
+
+// The payload of level i when its file is complete and belongs to this run.
+std::optional<nlohmann::json> read_level(const std::string& directory, const std::string& hash, std::size_t i) {
+  const OutputRead read = read_json(level_path(directory, i));
+  if (!read.json || !read.json->is_object()) return std::nullopt;
+  const nlohmann::json& j = *read.json;
+  const auto string_is = [&](const char* key, const std::string& value) {
+    return j.contains(key) && j.at(key).is_string() && j.at(key).get<std::string>() == value;
+  };
+  if (!string_is("schema", "sloshfem.level/1") || !string_is("input_hash", hash) || !j.contains("index") ||
+      !j.at("index").is_number_unsigned() || j.at("index").get<std::size_t>() != i || !j.contains("payload"))
+    return std::nullopt;
+  return j.at("payload");
+}
+
+// DIR/levels as a real directory of this run: created when absent, refused when it is a link or
+// not a directory (a link would send the level files elsewhere).
+void check_levels_directory(const std::string& directory) {
+  const fs::path levels = fs::path(directory) / "levels";
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(levels, error);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw InputError(levels.string() + ": is a link or not a directory (expected the level directory this run "
+                                       "writes; remove it)");
+  if (!fs::exists(status) && !fs::create_directory(levels, error))
+    throw InputError(directory + ": cannot create the level directory (" + error.message() + ")");
+}
+
+ShardRun read_manifest(const std::string& directory) {
+  const std::string path = (fs::path(directory) / "shard.json").string();
+  const OutputRead read = read_json(path, 1u << 20);
+  const auto& j = read.json;
+  const std::string expected = " (expected the output directory of a finished sweep or schedule run)";
+  if (!j) throw InputError(path + ": " + read.problem + expected);
+  try {
+    if (j->at("schema").get<std::string>() != "sloshfem.shard/1") throw InputError(path + ": schema: not sloshfem.shard/1");
+    ShardRun run;
+    run.kind = j->at("kind").get<std::string>();
+    run.input_hash = j->at("input_hash").get<std::string>();
+    run.shard = {j->at("shard").get<int>(), j->at("shards").get<int>()};
+    run.levels = j->at("levels").get<std::size_t>();
+    run.context = j->at("context");
+    if (run.shard.count < 1 || run.shard.count > kMaxShards || run.shard.index < 1 || run.shard.index > run.shard.count)
+      throw InputError(path + ": shard: " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count) +
+                       " is not K/N with 1 <= K <= N <= " + std::to_string(kMaxShards));
+    if (run.levels < 1 || run.levels > kMaxShardLevels)
+      throw InputError(path + ": levels: " + std::to_string(run.levels) + " (expected 1 to " +
+                       std::to_string(kMaxShardLevels) + ")");
+    if (!run.context.is_object()) throw InputError(path + ": context: not an object" + expected);
+    return run;
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path + ": not a sloshfem.shard/1 manifest (a field is missing or of the wrong type)" + expected);
+  }
+}
+
+std::string shard_name(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
+
+}  // namespace
+
+std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = std::size_t(shard.index - 1); i < levels; i += std::size_t(shard.count)) out.push_back(i);
+  return out;
+}
+
+std::string content_hash(const std::vector<std::string>& parts) {
+  std::uint64_t h = 14695981039346656037ull;
+  auto add = [&h](const std::string& bytes) {
+    for (unsigned char c : bytes) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  };
+  for (const std::string& part : parts) {
+    add(std::to_string(part.size()) + ":");
+    add(part);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const ShardRun& run, int threads,
+                                             const std::function<nlohmann::json(std::size_t)>& compute,
+                                             const std::function<void(std::size_t, std::size_t)>& progress) {
+  check_levels_directory(directory);
+  const std::vector<std::size_t> mine = shard_levels(run.levels, run.shard);
+  std::vector<nlohmann::json> payloads(mine.size());
+  std::vector<std::size_t> pending;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    if (auto done = read_level(directory, run.input_hash, mine[k]))
+      payloads[k] = std::move(*done);
+    else
+      pending.push_back(k);
+  }
+  const std::size_t skipped = mine.size() - pending.size();
+  if (progress) progress(skipped, mine.size());
+  run_in_parallel(
+      pending, threads,
+      [&](std::size_t k) {
+        payloads[k] = compute(mine[k]);
+        const nlohmann::json file = {{"schema", "sloshfem.level/1"},
+                                     {"kind", run.kind},
+                                     {"input_hash", run.input_hash},
+                                     {"index", mine[k]},
+                                     {"payload", payloads[k]}};
+        write_atomically(level_path(directory, mine[k]), json_text(file, -1));
+      },
+      progress ? std::function<void(std::size_t)>([&](std::size_t done) { progress(skipped + done, mine.size()); })
+               : std::function<void(std::size_t)>());
+  return payloads;
+}
+
+void write_shard_manifest(OutputDirectory& out, const ShardRun& run) {
+  const nlohmann::json j = {{"schema", "sloshfem.shard/1"}, {"kind", run.kind},
+                            {"input_hash", run.input_hash}, {"shard", run.shard.index},
+                            {"shards", run.shard.count},    {"levels", run.levels},
+                            {"context", run.context}};
+  out.write("shard.json", json_text(j));
+}
+
+MergedRun merge_shard_directories(const std::vector<std::string>& directories) {
+  if (directories.empty()) throw InputError("command line: merge expects one or more shard directories");
+  std::map<int, std::string> by_index;
+  MergedRun merged;
+  for (const std::string& dir : directories) {
+    const ShardRun run = read_manifest(dir);
+    if (by_index.empty()) {
+      merged.run = run;
+    } else {
+      const ShardRun& first = merged.run;
+      const std::string against = " (expected shards of the same run as " + directories.front() + ")";
+      if (run.kind != first.kind) throw InputError(dir + ": holds a " + run.kind + " run, not a " + first.kind + against);
+      if (run.input_hash != first.input_hash)
+        throw InputError(dir + ": input hash " + run.input_hash + ", not " + first.input_hash + against);
+      if (run.shard.count != first.shard.count)
+        throw InputError(dir + ": shard " + shard_name(run.shard) + ", not one of " + std::to_string(first.shard.count) +
+                         " shards" + against);
+      if (run.levels != first.levels)
+        throw InputError(dir + ": " + std::to_string(run.levels) + " levels, not " + std::to_string(first.levels) + against);
+    }
+    if (const auto it = by_index.find(run.shard.index); it != by_index.end())
+      throw InputError(dir + ": shard " + shard_name(run.shard) + " given twice (also " + it->second +
+                       ") (expected each shard once)");
+    by_index[run.shard.index] = dir;
+  }
+  // Every missing shard and every shard with missing levels is named at once: they are what to rerun.
+  const int count = merged.run.shard.count;
+  std::string missing;
+  for (int k = 1; k <= count; ++k)
+    if (!by_index.count(k)) missing += (missing.empty() ? "" : ", ") + shard_name({k, count});
+  if (!missing.empty())
+    throw InputError("merge: shard" + std::string(missing.find(',') != std::string::npos ? "s " : " ") + missing +
+                     " missing (expected all " + std::to_string(count) + " shard directories; run the missing shards)");
+  merged.levels.resize(merged.run.levels);
+  std::string incomplete;
+  for (const auto& [k, dir] : by_index) {
+    std::size_t absent = 0, first = 0;
+    for (std::size_t i : shard_levels(merged.run.levels, {k, count})) {
+      auto payload = read_level(dir, merged.run.input_hash, i);
+      if (!payload && absent++ == 0) first = i;
+      if (payload) merged.levels[i] = std::move(*payload);
+    }
+    if (absent > 0)
+      incomplete += (incomplete.empty() ? "" : "; ") + shard_name({k, count}) + " in " + dir + ": " +
+                    std::to_string(absent) + " level files missing or incomplete, the first " + level_path(dir, first);
+  }
+  if (!incomplete.empty())
+    throw InputError("merge: incomplete shards: " + incomplete + " (expected every level of every shard; rerun those "
+                     "shards with the same command line, they resume)");
+  merged.run.shard = {1, 1};
+  return merged;
+}
+
+}  // namespace sloshfem
