@@ -156,7 +156,7 @@ row 2 "--level-time 0" -- sweep sphere.yaml --fill 0.2:0.4:0.1 --level-time 0 --
 row 2 "--level-time abc" -- sweep sphere.yaml --fill 0.2:0.4:0.1 --level-time abc --quiet --out sdir
 row 2 "sweep --max-memory 1M (every level checked first)" -- sweep sphere.yaml --fill 0.2:0.4:0.1 --max-memory 1M --quiet --out sdir
 row 2 "sweep --max-memory garbage" -- sweep sphere.yaml --fill 0.2:0.4:0.1 --max-memory lots --quiet --out sdir
-row 2 "sweep whose last level is refused (mode count)" -- sweep sphere.yaml --fill 0.2:0.9:0.35 --modes 900 --quiet --out sdir
+row 2 "sweep whose last level is refused (mode count, 3-D path)" -- sweep sphere.yaml --fill 0.2:0.9:0.35 --modes 900 --method 3d --quiet --out sdir
 
 # --- merge ---
 shard() {  # dir, json text of shard.json

@@ -135,15 +135,15 @@ TEST(ThinLayers, ShallowBoxIsMeshedInLayersAndSloshesAsKTanhKh) {
 }
 
 // A sloping wall meets the free surface at the rim of a shallow sphere: those columns collapse, and
-// the layered mesh still holds the exact liquid volume to its straight facets' sagitta.
-TEST(ThinLayers, ShallowSphereColumnsCollapseAtTheRim) {
-  const TankAnalysis a = solved("tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.01}\nliquid: {density: 1000}\n"
-                                "mesh: {order: 2, curved: true}\nanalysis: {modes: 4, method: 3d}\n");
+// the layered 3-D mesh's first eigenvalue (a degenerate pair) agrees with the meridian path's.
+TEST(ThinLayers, ShallowSphereColumnsCollapseAtTheRimAndMatchTheMeridianPath) {
+  const std::string sphere = "tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.01}\nliquid: {density: 1000}\n"
+                             "mesh: {size: 0.1, order: 2, curved: true}\n";
+  const TankAnalysis a = solved(sphere + "analysis: {modes: 4, method: 3d}\n");
   EXPECT_GT(a.mesh_summary.thin_layer_layers, 0);
-  const double exact = a.geometry->clipped_moments(a.plane).volume;
-  EXPECT_NEAR(mesh_moments(a.mesh).volume / exact, 1.0, 0.01);
-  // Axisymmetric liquid: the first two modes are a degenerate pair.
-  EXPECT_NEAR(a.modes.lambda(1) / a.modes.lambda(0), 1.0, 1e-3);
+  const TankAnalysis meridian = solved(sphere + "analysis: {modes: 4, method: axisymmetric}\n");
+  EXPECT_NEAR(a.modes.lambda(0) / meridian.modes.lambda(0), 1.0, 2e-3);
+  EXPECT_NEAR(a.modes.lambda(1) / meridian.modes.lambda(0), 1.0, 2e-3);
 }
 
 // A liquid that is not a vertical graph over its free surface (a wall overhanging it) keeps the
