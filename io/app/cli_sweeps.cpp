@@ -57,6 +57,7 @@ int run_sweep_command(const CommandLine& cl) {
   run.input_hash = run_input_hash(cl);
   run.shard = cl.shard.value_or(Shard{});
   run.levels = options.fills.size();
+  run.workers_used = options.threads;
   run.context = {{"tank", a.problem.source_file},
                  {"gravity", {a.problem.gravity.x(), a.problem.gravity.y(), a.problem.gravity.z()}},
                  {"by_fraction", options.by_fraction},
@@ -147,6 +148,7 @@ int run_vehicle(const CommandLine& cl) {
   run.input_hash = run_input_hash(cl);
   run.shard = cl.shard.value_or(Shard{});
   run.levels = spec.schedule.size();
+  run.workers_used = available_workers();
   run.context = schedule_context(spec);
   const auto bar = display.span(0, kWritingStart);
   std::mutex mesh_lock;

@@ -17,6 +17,7 @@
 #include "fem/errors.hpp"
 #include "io/app/sweep.hpp"
 #include "io/formats/input_limits.hpp"
+#include "io/pipeline/machine_resources.hpp"
 #include "io/results/output_files.hpp"
 #include "io/results/results_json.hpp"
 
@@ -210,10 +211,14 @@ std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const
 }
 
 void write_shard_manifest(OutputDirectory& out, const ShardRun& run) {
-  const nlohmann::json j = {{"schema", "sloshfem.shard/1"}, {"kind", run.kind},
-                            {"input_hash", run.input_hash}, {"shard", run.shard.index},
-                            {"shards", run.shard.count},    {"levels", run.levels},
-                            {"context", run.context}};
+  nlohmann::json j = {{"schema", "sloshfem.shard/1"}, {"kind", run.kind},
+                      {"input_hash", run.input_hash}, {"shard", run.shard.index},
+                      {"shards", run.shard.count},    {"levels", run.levels},
+                      {"context", run.context}};
+  if (run.workers_used > 0) {
+    j["resources"] = resources_json(detect_resources());
+    j["resources"]["workers_used"] = run.workers_used;
+  }
   out.write("shard.json", json_text(j));
 }
 

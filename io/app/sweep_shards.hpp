@@ -36,6 +36,7 @@ struct ShardRun {
   Shard shard;
   std::size_t levels = 0;  // levels of the whole run, all shards together
   nlohmann::json context;  // what tabulating needs besides the levels (file names, level values, ...)
+  int workers_used = 0;    // > 0: the run's worker threads, recorded in shard.json with what was detected
 };
 
 // Computes, on `threads` threads, the levels of run.shard whose file in DIR/levels is missing or
@@ -47,7 +48,9 @@ std::vector<nlohmann::json> run_shard_levels(const std::string& directory, const
                                              const std::function<void(std::size_t, std::size_t)>& progress);
 
 // Stages shard.json in `out` (it appears with the run's other files at commit): schema
-// sloshfem.shard/1, kind, input_hash, shard, shards, levels, context.
+// sloshfem.shard/1, kind, input_hash, shard, shards, levels, context, and for a computing run the
+// resources it found (io/pipeline/machine_resources.hpp) with workers_used. The tables stay free
+// of them, so that a merged sweep's tables equal an unsharded one's byte for byte.
 void write_shard_manifest(OutputDirectory& out, const ShardRun& run);
 
 struct MergedRun {

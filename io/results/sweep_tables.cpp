@@ -4,8 +4,6 @@
 #include <sstream>
 
 #include "fem/number_format.hpp"
-#include "io/pipeline/machine_resources.hpp"
-#include "io/results/results_json.hpp"
 
 namespace sloshfem {
 
@@ -38,8 +36,6 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
   }
   nlohmann::json skipped = nlohmann::json::array();
   for (const auto& [fill, why] : table.skipped) skipped.push_back({{"fill", fill}, {"reason", why}});
-  nlohmann::json resources = resources_json(detect_resources());
-  resources["workers_used"] = options.threads;
   return {{"schema", "sloshfem.sweep/1"},
           {"tank", base.source_file},
           {"by", options.by_fraction ? "fraction" : "height"},
@@ -50,7 +46,6 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
                             "nodal circles in a tank of revolution, otherwise direction of motion and rank among "
                             "the oscillators of that direction; columns are the first shapes of the lowest level"},
           {"mode_shapes", shapes},
-          {"resources", resources},
           {"skipped_levels", skipped},
           {"columns", columns}};
 }

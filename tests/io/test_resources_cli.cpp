@@ -1,5 +1,6 @@
-// Under `taskset -c 0` a sweep runs one worker and says so (issue 29): sweep.json resources and
-// results.json software.resources record the workers and memory the run found, and their sources.
+// Under `taskset -c 0` a sweep runs one worker and says so (issue 29): the sweep's shard.json
+// `resources` and results.json software.resources record the workers and memory the run found, and
+// their sources.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -21,7 +22,7 @@ TEST(ResourcesCli, OneCpuInTheAffinityMaskIsOneWorker) {
   const std::string sweep = "taskset -c 0 " + shell_quote(binary()) + " sweep " + shell_quote(tank) +
                             " --fill 0.4:0.5:0.1 --quiet --out " + shell_quote(dir.file("sweep"));
   ASSERT_EQ(run_shell(sweep), 0);
-  const auto s = nlohmann::json::parse(slurp(dir.file("sweep/sweep.json")));
+  const auto s = nlohmann::json::parse(slurp(dir.file("sweep/shard.json")));
   EXPECT_EQ(s["resources"]["workers"], 1);
   EXPECT_EQ(s["resources"]["workers_used"], 1);
   EXPECT_EQ(s["resources"]["workers_source"], "affinity mask");
