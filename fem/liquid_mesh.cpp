@@ -450,10 +450,12 @@ LiquidMesh mesh_liquid(const TankGeometry& geometry, const SurfacePlane& plane, 
   const auto plan = thin_layer_plan(geometry, plane, has_free_surface, options);
   if (!plan) return mesh_with_mesh3(geometry, plane, has_free_surface, options, summary);
   if (auto layered = mesh_thin_layer(geometry, plane, *plan, options, summary)) return std::move(*layered);
-  // Not a vertical graph over its free surface: Mesh_3 needs a size the layer holds several cells deep.
+  // Not a vertical graph over its free surface: Mesh_3 meshes it. An automatic graded mesh (whose bulk
+  // size was left uncapped for the layered mesher, automatic_liquid_size) gets back the size the
+  // layer holds several cells deep; a size the user gave is kept.
   MeshingOptions isotropic = options;
-  isotropic.size = std::min(options.size, std::max(automatic_bulk_size(geometry.size_scale(), plan->depth),
-                                                   options.surface_size));
+  if (options.graded_modes > 0 && options.surface_size == 0)
+    isotropic.size = std::min(options.size, automatic_bulk_size(geometry.size_scale(), plan->depth));
   return mesh_with_mesh3(geometry, plane, has_free_surface, isotropic, summary);
 }
 

@@ -247,6 +247,9 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
     }
   }
   const double ratio = depth / plan.surface_size;
+  // A uniform mesh of the user's size is left to Mesh_3 wherever Mesh_3 can hold the layer at that
+  // size (depth >= mesh.size); thinner layers were refused before the layered mesher existed.
+  if (options.graded_modes == 0 && ratio >= 1.0) return std::nullopt;
   if (ratio >= kThinLayerDepthRatio || (ratio >= kIsotropicDepthRatio && !(rim_wedge_degrees(geometry, plane, outline) <
                                                                              kShallowWedgeDegrees)))
     return std::nullopt;

@@ -91,8 +91,9 @@ TEST_F(Hardening, BadOutputDirectoryIsRefusedBeforeComputing) {
 }
 
 TEST_F(Hardening, InputsDecidedBeforeMeshing) {
-  expect_refused({"mesh", kCylinder, "--size", "0.25", "--fill-height", "0.1", "--out", tmp.file("o"), "--quiet"},
-                 {"command line: --fill-height: 0.1 gives a liquid depth of 0.1 m", "minimum depth for this mesh is 0.25 m"});
+  // A layer thinner than the uniform mesh size is meshed in layers of prisms (fem/thin_layer.hpp,
+  // issue 29) instead of being refused; a depth below the smallest supported length still is.
+  EXPECT_EQ(run({"mesh", kCylinder, "--size", "0.25", "--fill-height", "0.1", "--out", tmp.file("o"), "--quiet"}, tmp).code, 0);
   expect_refused({"mesh", kCylinder, "--fill-fraction", "1e-12", "--out", tmp.file("o"), "--quiet"},
                  {"command line: --fill-fraction: 1e-12 gives a liquid depth of"});
   expect_refused({"mesh", kCylinder, "--fill-height", "3", "--out", tmp.file("o"), "--quiet"}, {"--fill-height"});
@@ -313,6 +314,7 @@ TEST_F(Hardening, SameInputTwiceGivesIdenticalModalResults) {
   json ja = json::parse(slurp(a / "results.json")), jb = json::parse(slurp(b / "results.json"));
   for (json* j : {&ja, &jb}) {
     j->erase("timings");
+    j->at("software").erase("resources");  // the memory available at the time, like the timings
     for (const char* seconds : {"eigen_seconds", "factor_seconds", "post_seconds"}) j->at("modal_solver").erase(seconds);
   }
   EXPECT_EQ(ja.dump(), jb.dump());
