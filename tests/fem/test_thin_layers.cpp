@@ -138,7 +138,7 @@ TEST(ThinLayers, ShallowBoxIsMeshedInLayersAndSloshesAsKTanhKh) {
 // the layered 3-D mesh's first eigenvalue (a degenerate pair) agrees with the meridian path's.
 TEST(ThinLayers, ShallowSphereColumnsCollapseAtTheRimAndMatchTheMeridianPath) {
   const std::string sphere = "tank: {shape: sphere, radius: 1}\nfill: {fraction: 0.01}\nliquid: {density: 1000}\n"
-                             "mesh: {size: 0.1, order: 2, curved: true}\n";
+                             "mesh: {surface_size: 0.05, order: 2, curved: true}\n";
   const TankAnalysis a = solved(sphere + "analysis: {modes: 4, method: 3d}\n");
   EXPECT_GT(a.mesh_summary.thin_layer_layers, 0);
   const TankAnalysis meridian = solved(sphere + "analysis: {modes: 4, method: axisymmetric}\n");
@@ -152,7 +152,8 @@ TEST(ThinLayers, OverhangingWallKeepsTheIsotropicMesher) {
   const auto tank = TankGeometry::create(test_support::sphere(1.0));
   const SurfacePlane plane = free_surface_plane(*tank, Vector3d(0, 0, -9.81), FillSpec{true, 0.9});
   MeshingOptions options;
-  options.size = 0.5;  // the 1.7 m deep liquid is "thin" for a uniform 0.5 m mesh
+  options.size = options.surface_size = 0.5;  // the 1.7 m deep liquid is "thin" for a 0.5 m graded mesh
+  options.graded_modes = kAccuracyModes;
   const auto plan = thin_layer_plan(*tank, plane, true, options);
   ASSERT_TRUE(plan);
   MeshingSummary summary;
