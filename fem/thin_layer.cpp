@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <numeric>
 #include <optional>
 #include <unordered_map>
@@ -201,25 +200,6 @@ std::optional<Surface> free_surface_triangulation(const TankGeometry& geometry, 
   return s;
 }
 
-// Smallest angle between the free surface and the wall over the outline points: 90 at a vertical
-// wall, towards 0 where a sloping bottom meets the free surface (acos of -n . up, n the wall's
-// outward normal by central differences).
-double rim_wedge_degrees(const TankGeometry& geometry, const SurfacePlane& plane, const Outline& outline) {
-  const double delta = 1e-7 * geometry.size_scale();
-  double smallest = 180.0;
-  for (const Vector3d& x : outline.points) {
-    Vector3d n;
-    for (int k = 0; k < 3; ++k) {
-      const Vector3d e = Vector3d::Unit(k) * delta;
-      n[k] = geometry.implicit(x + e) - geometry.implicit(x - e);
-    }
-    if (!(n.norm() > 0)) continue;
-    const double cosine = std::clamp(-n.normalized().dot(plane.up), -1.0, 1.0);
-    smallest = std::min(smallest, std::acos(cosine) * 180.0 / std::numbers::pi);
-  }
-  return smallest;
-}
-
 }  // namespace
 
 std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const SurfacePlane& plane,
@@ -250,9 +230,7 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
   // A uniform mesh of the user's size is left to Mesh_3 wherever Mesh_3 can hold the layer at that
   // size (depth >= mesh.size); thinner layers were refused before the layered mesher existed.
   if (options.graded_modes == 0 && ratio >= 1.0) return std::nullopt;
-  if (ratio >= kThinLayerDepthRatio || (ratio >= kIsotropicDepthRatio && !(rim_wedge_degrees(geometry, plane, outline) <
-                                                                             kShallowWedgeDegrees)))
-    return std::nullopt;
+  if (ratio >= kThinLayerDepthRatio) return std::nullopt;
   plan.layers = std::max(1, int(std::ceil(depth / plan.surface_size - 1e-9)));
   return plan;
 }

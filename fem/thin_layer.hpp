@@ -20,15 +20,13 @@
 
 namespace sloshfem {
 
-// The layered mesher takes a layer thinner than kIsotropicDepthRatio free-surface edge lengths h_s:
-// there the isotropic mesher's depth-bounded size (automatic_bulk_size: a quarter of the depth) is
-// finer than the free surface needs. Up to kThinLayerDepthRatio h_s it also takes a layer whose wall
-// meets the free surface at less than kShallowWedgeDegrees: Mesh_3 failed on the 28-degree wedge at
-// the rim of a sphere filled to 0.01 (depth 5.3 h_s: "a non-manifold vertex"), which the columns
-// mesh; at a vertical wall (a box) Mesh_3 is the cheaper mesh there (fewer cells than N layers).
-inline constexpr double kIsotropicDepthRatio = 4.0;
+// The layered mesher takes a layer thinner than this many free-surface edge lengths h_s. Below 4 the
+// isotropic mesher's depth-bounded size (automatic_bulk_size: a quarter of the depth) is finer than
+// the free surface needs; up to 8 Mesh_3 still failed on the shallow wedge at the rim of a sphere
+// filled to 0.01 (depth 5.3 h_s: "a non-manifold vertex"), which the columns mesh. (Taking Mesh_3
+// between 4 and 8 h_s at steep walls, where it is cheaper, made a box sweep level fail in CGAL's
+// edge protection: not pursued.)
 inline constexpr double kThinLayerDepthRatio = 8.0;
-inline constexpr double kShallowWedgeDegrees = 45.0;
 
 struct ThinLayerPlan {
   double depth = 0.0;         // largest depth D along gravity
