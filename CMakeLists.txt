@@ -121,8 +121,10 @@ if(SLOSHFEM_TESTS)
   add_test(NAME sanitized_parser_tests COMMAND bash ${FUZZ_RUN} tests ${CMAKE_BINARY_DIR}/fuzz)
   add_test(NAME fuzz_tank_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 tank_file)
   add_test(NAME fuzz_surface_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 surface_file)
+  add_test(NAME fuzz_profile_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 profile_file)
+  add_test(NAME fuzz_vehicle_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 vehicle_file)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz_binaries TIMEOUT 900)
-  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file PROPERTIES
+  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file PROPERTIES
     FIXTURES_REQUIRED fuzz_binaries TIMEOUT 300)
 endif()
 

@@ -27,6 +27,7 @@
 #include "io/pipeline/pipeline.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
 #include "io/pipeline/progress.hpp"
+#include "io/pipeline/machine_resources.hpp"
 #include "io/report/report_html.hpp"
 #include "io/results/results_json.hpp"
 #include "io/pipeline/stage_guard.hpp"
@@ -97,7 +98,7 @@ void finish(const CommandLine& cl, ProgressDisplay& display, OutputDirectory& ou
             const TankAnalysis& a, const std::string& what) {
   results["timings"] = timings_json(a);
   add_meridian_blocks(results, a);
-  out.write("results.json", results.dump(2) + "\n");
+  out.write("results.json", json_text(results));
   out.commit();
   display.finish();
   if (!cl.quiet) std::cerr << "sloshfem " << cl.command << ": " << what << " -> " << out.directory() << "\n";
@@ -124,7 +125,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   a.mesh_only = cl.command == "mesh";
   // Internals dominate the coarse estimate's meshing as much as the fine one's, so that solve
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
-  if (a.problem.internals.empty()) a.factor_blas_threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  if (a.problem.internals.empty()) a.factor_blas_threads = available_workers();
   if (cl.max_memory) a.memory_limit = *cl.max_memory;
   a.coupled_only_state_space = cl.coupled_state_space;
   return a;

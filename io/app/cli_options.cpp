@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "fem/errors.hpp"
@@ -83,8 +83,12 @@ const std::vector<OptionSpec> kOptions = {
          throw InputError("command line: --accuracy: expected a relative eigenvalue error in [1e-12, 0.1]");
      }},
     {"--max-memory", "", "M", "refuse runs predicted to need more than M (e.g. 4G) [available memory]",
-     "mesh modes analyze simulate", true,
+     "mesh modes analyze simulate sweep vehicle", true,
      [](OptionValues& v, const std::string& t) { v.max_memory = parse_memory_size("--max-memory", t); }},
+    {"--level-time", "", "S", "skip (and report) a level predicted or still running after S s [600]", "sweep", true,
+     [](OptionValues& v, const std::string& t) {
+       v.level_seconds = parse_quantity("--level-time", t, limits::kTime, "a time budget per level in s");
+     }},
     {"--order", "", "auto|1..4", "finite-element order (3, 4: meridian path only; auto: 2 on the 3-D path)",
      kTankCommands, true,
      [](OptionValues& v, const std::string& t) { v.order = t == "auto" ? 0 : parse_integer("--order", t, 1, 4); }},
@@ -146,12 +150,6 @@ void check_option_combinations(const OptionValues& v) {
   }
 }
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
@@ -185,24 +183,46 @@ double parse_quantity(const std::string& option, const std::string& text, const 
 
 std::vector<double> parse_fill_range(const std::string& text) {
   const std::string expected = " (expected --fill A:B:STEP with A <= B and STEP > 0)";
-  double a = 0, b = 0, step = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &step, &tail) != 3 || !std::isfinite(a) ||
-      !std::isfinite(b) || !(step > 0) || a > b)
-    throw InputError("command line: --fill: '" + text + "' is not a range" + expected);
+  // Each number in the tank file's grammar (parse_yaml_float: no hex, inf or nan), as for every
+  // other numeric option.
+  std::vector<double> parts;
+  std::size_t start = 0;
+  while (parts.size() < 4) {
+    const std::size_t colon = std::min(text.find(':', start), text.size());
+    double x = 0;
+    parts.push_back(parse_yaml_float(std::string_view(text).substr(start, colon - start), x) && std::isfinite(x)
+                        ? x
+                        : std::numeric_limits<double>::quiet_NaN());
+    if (colon == text.size()) break;
+    start = colon + 1;
+  }
+  const bool numbers = parts.size() == 3 && std::isfinite(parts[0]) && std::isfinite(parts[1]) && std::isfinite(parts[2]);
+  if (!numbers || !(parts[2] > 0) || parts[0] > parts[1])
+    throw InputError("command line: --fill: '" + escape_for_message(text) + "' is not a range" + expected);
+  const double a = parts[0], b = parts[1], step = parts[2];
+  // The count in floating point first: (b - a) / step overflows a long for a tiny step.
+  const double intervals = std::floor((b - a) / step + 1e-9);
+  if (!(intervals < 1000)) throw InputError("command line: --fill: more than 1000 levels" + expected);
   std::vector<double> fills;
-  const long count = std::lround(std::floor((b - a) / step + 1e-9)) + 1;
-  if (count > 1000) throw InputError("command line: --fill: more than 1000 levels" + expected);
-  for (long k = 0; k < count; ++k) fills.push_back(a + double(k) * step);
+  for (long k = 0; k <= long(intervals); ++k) fills.push_back(a + double(k) * step);
   return fills;
 }
 
 Shard parse_shard(const std::string& text) {
-  int k = 0, n = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError("command line: --shard: '" + text + "' (expected K/N with 1 <= K <= N)");
-  return {k, n};
+  // Decimal digits only (no sign, blanks or hex), and no count a run could not have.
+  const auto slash = text.find('/');
+  const auto count_of = [](std::string_view digits, long long& value) {
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string_view::npos)
+      return false;
+    value = std::stoll(std::string(digits));
+    return true;
+  };
+  long long k = 0, n = 0;
+  if (slash == std::string::npos || !count_of(std::string_view(text).substr(0, slash), k) ||
+      !count_of(std::string_view(text).substr(slash + 1), n) || n < 1 || n > kMaxShards || k < 1 || k > n)
+    throw InputError("command line: --shard: '" + escape_for_message(text) + "' (expected K/N with 1 <= K <= N <= " +
+                     std::to_string(kMaxShards) + ")");
+  return {int(k), int(n)};
 }
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -215,6 +235,11 @@ CommandLine parse_command_line(int argc, char** argv) {
         if (i + 1 >= argc) throw InputError("command line: " + arg + " needs a value");
         text = argv[++i];
       }
+      // The same option twice is refused, not decided by its last value.
+      if (const auto it = cl.given.find(std::string(option->name)); it != cl.given.end())
+        throw InputError("command line: " + std::string(option->name) + " is given twice ('" +
+                         escape_for_message(it->second) + "' and '" + escape_for_message(text) +
+                         "') (expected each option once)");
       option->set(cl, text);
       cl.given[std::string(option->name)] = text;
     } else if (arg.rfind("--", 0) == 0) {
@@ -226,6 +251,17 @@ CommandLine parse_command_line(int argc, char** argv) {
     }
   }
   check_option_combinations(cl);
+  // An option the command does not read is refused rather than ignored (--schedule on analyze).
+  for (const auto& [name, text] : cl.given) {
+    const OptionSpec& o = *find_option(name);
+    if (o.commands.empty() || cl.command.empty()) continue;
+    std::istringstream commands{std::string(o.commands)};
+    bool read = false;
+    for (std::string c; commands >> c;) read = read || c == cl.command;
+    if (!read)
+      throw InputError("command line: " + name + " is not an option of " + escape_for_message(cl.command) +
+                       " (expected it with " + std::string(o.commands) + ")");
+  }
   return cl;
 }
 
@@ -270,9 +306,9 @@ std::string output_directory(const CommandLine& cl, const std::string& input_fil
   return (std::filesystem::path("out") / std::filesystem::path(input_file).stem()).string();
 }
 
-std::string run_input_hash(const CommandLine& cl, const std::vector<std::string>& files) {
+std::string run_input_hash(const CommandLine& cl) {
   std::vector<std::string> parts = {cl.command, SLOSHFEM_VERSION};
-  for (const std::string& f : files) parts.push_back(file_bytes(f));
+  for (const std::string& digest : input_file_digests()) parts.push_back(digest);
   for (const auto& [option, value] : cl.given)
     if (find_option(option)->hashed) parts.push_back(option + "=" + value);
   return content_hash(parts);

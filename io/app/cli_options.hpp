@@ -40,6 +40,7 @@ struct OptionValues {
   bool by_fraction = true;                             // --by fraction (default) | height
   std::vector<double> gravity_levels;                  // --gravity-levels g1,g2 [m/s^2]
   std::optional<Shard> shard;                          // --shard K/N
+  std::optional<double> level_seconds;                 // --level-time S [s]
   bool quick = false;                                  // --quick
   bool schedule = false;                               // --schedule
   bool quiet = false;                                  // --quiet, -q
@@ -88,18 +89,20 @@ void apply_overrides(const CommandLine& cl, TankProblem& problem);
 // the supported range of q; InputError naming the option and `what` otherwise.
 double parse_quantity(const std::string& option, const std::string& text, const Quantity& q, const std::string& what);
 
-// "A:B:STEP" (inclusive, STEP > 0, at most 1000 levels) as fill values; InputError naming --fill
-// otherwise.
+// "A:B:STEP" (inclusive, STEP > 0, at most 1000 levels, each number in the tank file's grammar) as
+// fill values; InputError naming --fill otherwise.
 std::vector<double> parse_fill_range(const std::string& text);
 
-// "K/N" (1 <= K <= N); InputError naming --shard otherwise.
+// "K/N" in decimal digits (1 <= K <= N <= kMaxShards); InputError naming --shard otherwise.
 Shard parse_shard(const std::string& text);
 
 // --out, or out/<stem of the input file>.
 std::string output_directory(const CommandLine& cl, const std::string& input_file);
 
-// Identity of a run for sharding and restarts: the input files' bytes and every option whose table
-// entry is `hashed` (all but --out, --shard, --quiet, --help, --version).
-std::string run_input_hash(const CommandLine& cl, const std::vector<std::string>& files);
+// Identity of a run for sharding and restarts: the bytes of every input file read so far
+// (input_file_digests: the tank or vehicle file and every profile, surface, internals and table
+// file they name) and every option whose table entry is `hashed` (all but --out, --shard, --quiet,
+// --help, --version).
+std::string run_input_hash(const CommandLine& cl);
 
 }  // namespace sloshfem

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,12 +14,14 @@
 #include <thread>
 
 #include "fem/number_format.hpp"
+#include "fem/cancellation.hpp"
 #include "fem/errors.hpp"
 #include "io/pipeline/blas_info.hpp"
 #include "io/results/matlab_export.hpp"
 #include "io/results/output_files.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "io/report/pages.hpp"
+#include "io/results/results_json.hpp"
 
 namespace sloshfem {
 namespace {
@@ -85,16 +89,70 @@ std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const S
   return shapes;
 }
 
-SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock) {
+namespace {
+
+// Raises `flag` once `seconds` have passed, unless destroyed first.
+class Watchdog {
+ public:
+  Watchdog(double seconds, std::atomic<bool>& flag) {
+    if (!(seconds < 1e9)) return;
+    thread_ = std::thread([this, seconds, &flag] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!wake_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stop_; })) flag = true;
+    });
+  }
+  ~Watchdog() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+SweepLevel skipped_level(double fill, const std::string& why) {
+  SweepLevel level;
+  level.head = {fill, kNaN, kNaN};
+  level.tail.assign(9, kNaN);
+  level.skipped = why;
+  return level;
+}
+
+}  // namespace
+
+SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock,
+                           double budget_seconds, std::uint64_t memory_limit) {
   TankAnalysis a;
+  a.memory_limit = memory_limit;
   a.problem = base;
   a.problem.fill = {by_fraction, fill};
   a.estimate_errors = true;
   a.picture_mesh = false;
   a.complete_coupling_modes = true;
-  AnalysisRun run;
-  run.mesh_lock = mesh_lock;
-  run_analysis(a, Stage::coupling, run);
+  a.time_limit = budget_seconds;
+  std::atomic<bool> out_of_time{false};
+  a.cancel = &out_of_time;
+  try {
+    const Watchdog watchdog(budget_seconds, out_of_time);
+    AnalysisRun run;
+    run.mesh_lock = mesh_lock;
+    run_analysis(a, Stage::coupling, run);
+  } catch (const OverTimeLimit& e) {
+    return skipped_level(fill, e.what());
+  } catch (const Cancelled&) {
+    if (!out_of_time) throw;
+    return skipped_level(fill, "still running after the per-level time budget of " + format_number(budget_seconds) +
+                                   " s (--level-time)");
+  }
   return sweep_level_of(a, fill);
 }
 
@@ -232,7 +290,10 @@ SweepTable tabulate_sweep(const std::vector<SweepLevel>& levels, const TankProbl
         table.mode_shapes.push_back(shapes[i][columns[i][c]]);
         break;
       }
-  for (std::size_t i = 0; i < levels.size(); ++i) table.rows.push_back(table_row(levels[i], columns[i], base, options));
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    table.rows.push_back(table_row(levels[i], columns[i], base, options));
+    if (!levels[i].skipped.empty()) table.skipped.emplace_back(levels[i].head.at(0), levels[i].skipped);
+  }
   return table;
 }
 
@@ -244,7 +305,10 @@ SweepTable run_sweep(const TankProblem& base, const SweepOptions& options) {
   if (options.progress) report_levels(options, 0);
   run_in_parallel(
       all, options.threads,
-      [&](std::size_t i) { levels[i] = run_sweep_level(base, options.by_fraction, options.fills[i], &mesh_lock); },
+      [&](std::size_t i) {
+        levels[i] = run_sweep_level(base, options.by_fraction, options.fills[i], &mesh_lock, options.level_seconds,
+                                    options.memory_limit);
+      },
       options.progress ? std::function<void(std::size_t)>([&](std::size_t done) { report_levels(options, done); })
                        : std::function<void(std::size_t)>());
   return tabulate_sweep(levels, base, options);
@@ -279,7 +343,9 @@ nlohmann::json sweep_level_json(const SweepLevel& level) {
   nlohmann::json oscillators = nlohmann::json::array();
   for (const SweepOscillator& o : level.oscillators)
     oscillators.push_back({{"shape", o.shape}, {"values", numbers_json(o.values)}});
-  return {{"head", numbers_json(level.head)}, {"tail", numbers_json(level.tail)}, {"oscillators", oscillators}};
+  nlohmann::json j = {{"head", numbers_json(level.head)}, {"tail", numbers_json(level.tail)}, {"oscillators", oscillators}};
+  if (!level.skipped.empty()) j["skipped"] = level.skipped;
+  return j;
 }
 
 SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& what) {
@@ -287,24 +353,37 @@ SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& 
       !json["oscillators"].is_array())
     throw InputError(what + ": expected a level {head, tail, oscillators}");
   SweepLevel level;
-  level.head = numbers_from_json(json["head"], what + ": head");
-  level.tail = numbers_from_json(json["tail"], what + ": tail");
+  // The counts sweep_level_of writes: fill, depth, liquid mass; fixed mass, its height, two fixed
+  // inertias, three liquid inertias, the frozen one, the largest error estimate; eight per oscillator.
+  constexpr std::size_t kHead = 3, kTail = 9, kOscillatorValues = kOscillatorColumns;
+  const auto sized = [&](std::vector<double> values, std::size_t count, const std::string& field) {
+    if (values.size() != count)
+      throw InputError(what + ": " + field + ": " + std::to_string(values.size()) + " numbers (expected " +
+                       std::to_string(count) + ")");
+    return values;
+  };
+  level.head = sized(numbers_from_json(json["head"], what + ": head"), kHead, "head");
+  if (json.contains("skipped")) {
+    if (!json["skipped"].is_string()) throw InputError(what + ": skipped: expected the reason as a string");
+    level.skipped = json["skipped"].get<std::string>();
+  }
+  level.tail = sized(numbers_from_json(json["tail"], what + ": tail"), kTail, "tail");
   for (const auto& o : json["oscillators"]) {
     if (!o.is_object() || !o.contains("shape") || !o["shape"].is_string() || !o.contains("values"))
       throw InputError(what + ": oscillators: expected {shape, values}");
-    level.oscillators.push_back({o["shape"].get<std::string>(), numbers_from_json(o["values"], what + ": oscillators")});
+    level.oscillators.push_back({o["shape"].get<std::string>(),
+                                 sized(numbers_from_json(o["values"], what + ": oscillators"), kOscillatorValues,
+                                       "oscillators: values")});
   }
   return level;
 }
 
-void write_sweep_outputs(const std::string& directory, const SweepTable& table, const TankProblem& base,
+void write_sweep_outputs(OutputDirectory& out, const SweepTable& table, const TankProblem& base,
                          const SweepOptions& options) {
-  OutputDirectory out(directory);
   out.write("sweep.csv", sweep_csv(table));
   out.write("sweep_report.html", sweep_report_html(table, base, options));
-  out.write("sweep.json", sweep_json(table, base, options).dump(2) + "\n");
+  out.write("sweep.json", json_text(sweep_json(table, base, options)));
   out.write("sloshfem_model.m", matlab_sweep_script(table, base, options));
-  out.commit();
 }
 
 }  // namespace sloshfem

@@ -35,6 +35,7 @@ struct SweepOscillator {
 struct SweepLevel {
   std::vector<double> head, tail;
   std::vector<SweepOscillator> oscillators;  // ascending frequency
+  std::string skipped;  // non-empty: why the level was not computed (its values are NaN)
 };
 
 // Shape key of each oscillator of an equivalent model, equal for the same mode family at every
@@ -43,8 +44,10 @@ struct SweepLevel {
 std::vector<std::string> oscillator_shapes(const EquivalentModel& model, const SloshModes& modes);
 
 // The chain (mesh, modes, Stokes-Zhukovsky, reduced model, equivalent models) at one fill.
-// `mesh_lock` (may be null) serialises CGAL between threads.
-SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock);
+// `mesh_lock` (may be null) serialises CGAL between threads. Over `budget_seconds` (predicted before
+// meshing, or elapsed) the level comes back skipped.
+SweepLevel run_sweep_level(const TankProblem& base, bool by_fraction, double fill, std::mutex* mesh_lock,
+                           double budget_seconds = kDefaultLevelSeconds, std::uint64_t memory_limit = 0);
 
 // Runs `run(i)` for every i in `indices` on `threads` worker threads; the first exception stops
 // the others and is rethrown. `done(k)` (under a lock, in order) after each of them.
@@ -65,8 +68,10 @@ SweepLevel sweep_level_of(const TankAnalysis& analysis, double fill);
 nlohmann::json sweep_level_json(const SweepLevel& level);
 SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& what);
 
-// sweep.csv, sweep.json and sweep_report.html in `directory`, all three at once (OutputDirectory).
-void write_sweep_outputs(const std::string& directory, const SweepTable& table, const TankProblem& base,
+// Stages sweep.csv, sweep.json, sweep_report.html and sloshfem_model.m in `out` (the caller, which
+// has held the directory's lock since before the first level, commits).
+class OutputDirectory;
+void write_sweep_outputs(OutputDirectory& out, const SweepTable& table, const TankProblem& base,
                          const SweepOptions& options);
 
 }  // namespace sloshfem

@@ -44,6 +44,12 @@ class AnalysisRoute;      // io/pipeline/analysis_route.hpp
 // The stages of an analysis, in the order run_analysis runs them.
 enum class Stage { none, mesh, fe, modes, coupling };
 
+// A run refused before meshing because its predicted time exceeds TankAnalysis::time_limit (the
+// message gives the prediction); a sweep skips such a level instead of failing.
+struct OverTimeLimit : InputError {
+  using InputError::InputError;
+};
+
 // The coarser analysis of the error estimate, run on a second thread. Destroying or replacing it
 // before its result is taken (a later stage of the fine analysis failed) raises its cancel flag
 // first, so that the coarse solve stops at its next check point instead of holding the error back.
@@ -131,6 +137,9 @@ struct TankAnalysis {
   std::map<std::string, double> timings;  // stage -> seconds
   // Memory a run may use [bytes]; 0: what the machine has available (io/pipeline/memory_guard.hpp).
   std::uint64_t memory_limit = 0;
+  // Wall-clock seconds a run may take; > 0: refused before meshing (OverTimeLimit) when the
+  // prediction from the mesh estimate is larger (predicted_run_seconds).
+  double time_limit = 0.0;
   // The mesh stage starts the coarse analysis and the modes stage fills lambda_error_estimate; set by
   // the commands that report modes (it costs a second, coarser solve).
   bool estimate_errors = false;
@@ -173,6 +182,10 @@ struct AnalysisRun {
 //             run.retained_modes), coupled modes, D(omega), the state-space and equivalent models.
 // Calling it again with a later `last` continues from where it stopped.
 void run_analysis(TankAnalysis& analysis, Stage last, const AnalysisRun& run = {});
+// The checks the 3-D route makes from the mesh estimate before meshing (memory, time budget, mode
+// count, free-surface width), on their own: a sweep or schedule checks every level with them before
+// its first level runs. No-op on the meridian path.
+void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, bool solves_modes = true);
 
 // Sloshing eigenvalues of `problem` (sizes resolved by the mesh stage; fine_surface_size the
 // free-surface edge length of the analysis mesh) on a mesh twice as coarse, or 1.5 times when that

@@ -18,7 +18,10 @@ std::string sweep_report_html(const SweepTable& table, const TankProblem& base, 
        << " Modes are matched by shape across fill levels (azimuthal number and nodal circles in a tank of"
           " revolution, direction of motion otherwise), not by their rank in frequency.</p>";
   html << report::series_plots_and_table(table.columns, table.units, table.rows, 5);
-  html << "<p>" << options.fills.size() << " fill levels.</p></body></html>\n";
+  html << "<p>" << options.fills.size() << " fill levels.";
+  for (const auto& [fill, why] : table.skipped)
+    html << " Level " << fmt(fill) << " was skipped: " << html_escape(why) << ".";
+  html << "</p></body></html>\n";
   return html.str();
 }
 

@@ -12,6 +12,7 @@
 #include "io/pipeline/blas_info.hpp"
 #include "io/results/state_space_export.hpp"
 #include "io/formats/tank_file.hpp"
+#include "io/pipeline/machine_resources.hpp"
 
 namespace sloshfem {
 namespace {
@@ -39,6 +40,15 @@ std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
 }
 
 }  // namespace
+
+std::string json_text(const nlohmann::json& json, int indent) {
+  return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+nlohmann::json resources_json(const DetectedResources& r) {
+  return {{"workers", r.workers}, {"workers_source", r.workers_source}, {"memory_bytes", r.memory_bytes},
+          {"memory_source", r.memory_source}};
+}
 
 nlohmann::json results_header(const TankProblem& problem) {
   nlohmann::json input = {{"file", problem.source_file},
@@ -83,7 +93,8 @@ nlohmann::json results_header(const TankProblem& problem) {
   const BlasInfo blas = loaded_blas();
   const nlohmann::json software = {{"name", "sloshfem"},
                                    {"version", SLOSHFEM_VERSION},
-                                   {"blas", {{"vendor", blas.vendor}, {"library", blas.library}, {"threads", blas.threads}}}};
+                                   {"blas", {{"vendor", blas.vendor}, {"library", blas.library}, {"threads", blas.threads}}},
+                                   {"resources", resources_json(detect_resources())}};
   return {{"schema", "sloshfem.results/1"}, {"software", software}, {"input", input}};
 }
 
@@ -142,6 +153,8 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
                      {"first_betti_number", summary.first_betti_number},
                      {"simply_connected", summary.simply_connected},
                      {"partially_snapped_wall_vertices", summary.partially_snapped_wall_vertices},
+                     {"strategy", summary.thin_layer_layers > 0 ? "thin layer" : "isotropic"},
+                     {"thin_layer_layers", summary.thin_layer_layers},
                      {"volume_relative_error", relative_error(discrete.volume, exact.volume)}};
 }
 

@@ -34,6 +34,8 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
     for (const auto& row : table.rows) values.push_back(std::isfinite(row[c]) ? nlohmann::json(row[c]) : nlohmann::json());
     columns[table.columns[c]] = {{"unit", table.units[c]}, {"values", values}};
   }
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& [fill, why] : table.skipped) skipped.push_back({{"fill", fill}, {"reason", why}});
   return {{"schema", "sloshfem.sweep/1"},
           {"tank", base.source_file},
           {"by", options.by_fraction ? "fraction" : "height"},
@@ -44,6 +46,7 @@ nlohmann::json sweep_json(const SweepTable& table, const TankProblem& base, cons
                             "nodal circles in a tank of revolution, otherwise direction of motion and rank among "
                             "the oscillators of that direction; columns are the first shapes of the lowest level"},
           {"mode_shapes", shapes},
+          {"skipped_levels", skipped},
           {"columns", columns}};
 }
 

@@ -1,8 +1,10 @@
 // The parameter tables of `sloshfem sweep` and of a burn schedule (io/app/sweep.hpp): the table,
 // the sweep's options, and the table as CSV and as sweep.json.
 #pragma once
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fem/tank.hpp"
@@ -10,11 +12,18 @@
 
 namespace sloshfem {
 
+inline constexpr double kDefaultLevelSeconds = 600.0;
+
 struct SweepOptions {
   std::vector<double> fills;          // fill values, ascending
   bool by_fraction = true;            // fills are volume fractions (true) or heights [m]
   std::vector<double> gravity_levels;  // extra apparent accelerations [m/s^2] for the frequency table
   int threads = 2;                    // worker threads (meshing itself is serialised)
+  // Wall-clock budget of one level (--level-time): a level predicted to need more before meshing, or
+  // still running when it runs out, is skipped and reported (SweepLevel::skipped) instead of hanging
+  // the sweep. Infinite: no budget.
+  double level_seconds = kDefaultLevelSeconds;
+  std::uint64_t memory_limit = 0;     // --max-memory of every level; 0: what is available
   ProgressFunction progress;          // called as fill levels complete ("k of n", k / n)
 };
 
@@ -24,6 +33,7 @@ struct SweepTable {
   std::vector<std::string> columns, units;
   std::vector<std::vector<double>> rows;  // NaN: not defined at that level
   std::vector<std::string> mode_shapes;   // shape key of lateral_mode1.. (see match_oscillators_by_shape)
+  std::vector<std::pair<double, std::string>> skipped;  // fill value and reason of each skipped level
 };
 
 // A table cell: 10 significant digits, empty when not defined (NaN).

@@ -37,7 +37,7 @@ target_link_libraries(sloshfem_parsers PUBLIC Eigen3::Eigen CGAL::CGAL yaml-cpp)
 # Coverage instrumentation for libFuzzer's guidance, without its main (the tests link it too).
 target_compile_options(sloshfem_parsers PRIVATE -fsanitize=fuzzer-no-link)
 
-foreach(target fuzz_tank_file fuzz_surface_file)
+foreach(target fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
