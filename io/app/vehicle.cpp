@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "coupling/reduced_truncation.hpp"
+#include "io/results/eigen_json.hpp"
 #include "io/results/equivalent_export.hpp"
 #include "fem/number_format.hpp"
 #include "fem/errors.hpp"
@@ -281,7 +282,7 @@ nlohmann::json schedule_context(const VehicleSpec& spec) {
   nlohmann::json times = nlohmann::json::array();
   for (const SchedulePoint& p : spec.schedule) times.push_back(p.time);
   const nlohmann::json body = {{"mass", spec.body.mass},
-                               {"cg", vec(spec.body.cg)},
+                               {"cg", to_json(spec.body.cg)},
                                {"inertia", to_json(spec.body.inertia)}};
   return {{"vehicle_file", spec.source_file}, {"name", spec.name}, {"tanks", tanks}, {"times", times}, {"body", body}};
 }

@@ -92,12 +92,10 @@ TEST(OptionTable, ChecksBetweenOptionsRunAtParseTime) {
 }
 
 TEST(OptionTable, TheInputHashIgnoresOutShardAndQuiet) {
-  const std::vector<std::string> none;
-  const std::string base = sloshfem::run_input_hash(parse({"sweep", "--fill", "0.2:0.4:0.2"}), none);
-  EXPECT_EQ(base, sloshfem::run_input_hash(parse({"sweep", "--fill", "0.2:0.4:0.2", "--out", "x", "--shard", "1/2",
-                                                  "--quiet"}),
-                                           none));
-  EXPECT_NE(base, sloshfem::run_input_hash(parse({"sweep", "--fill", "0.2:0.4:0.2", "--size", "0.5"}), none));
+  const std::string base = sloshfem::run_input_hash(parse({"sweep", "--fill", "0.2:0.4:0.2"}));
+  EXPECT_EQ(base, sloshfem::run_input_hash(
+                      parse({"sweep", "--fill", "0.2:0.4:0.2", "--out", "x", "--shard", "1/2", "--quiet"})));
+  EXPECT_NE(base, sloshfem::run_input_hash(parse({"sweep", "--fill", "0.2:0.4:0.2", "--size", "0.5"})));
 }
 
 }  // namespace
