@@ -148,7 +148,9 @@ std::optional<double> column_depth(const TankGeometry& geometry, const SurfacePl
   if (out < 0) return std::nullopt;
   for (int i = out / step + 1; i <= kSamples; ++i)
     if (geometry.implicit(p - i * step * plane.up) < -tol) return std::nullopt;
-  for (int i = 0; i < 60; ++i) (inside(0.5 * (in + out)) ? in : out) = 0.5 * (in + out);
+  // The march's tolerance would leave the wall node tol off the wall: the bisection refines against
+  // the wall itself.
+  for (int i = 0; i < 60; ++i) (geometry.implicit(p - 0.5 * (in + out) * plane.up) <= 0.0 ? in : out) = 0.5 * (in + out);
   return in;
 }
 
