@@ -44,6 +44,9 @@ struct MeshingOptions {
   int order = 2;
   // Multiplies the edge-length bound near internals (internals_size_field) [1].
   double internal_size_scale = 1.0;
+  // layered: the layered mesher whenever the liquid is a thin-layer candidate at any depth ratio
+  // (a vertical graph without internals); isotropic: never (fem/tank.hpp).
+  MeshStrategy strategy = MeshStrategy::automatic;
   std::function<void(const std::string&)> progress;  // stage messages (may be empty)
   // Raised by another thread to stop meshing at its next check point (between the steps, inside
   // Mesh_3's refinement) with Cancelled (fem/cancellation.hpp); null: never.

@@ -78,6 +78,12 @@ struct RigidBody {
 
 // Tank files without mesh.size get the automatic graded sizing (graded, size 0, surface_size 0);
 // mesh.size alone means a uniform mesh, as before grading existed (io/formats/tank_file.cpp).
+// Which 3-D mesher takes a liquid: automatic (the layered mesher for thin layers, fem/thin_layer.hpp,
+// Mesh_3 otherwise), or forced. The error estimate's second mesh is forced to the first one's kind:
+// a layered and an isotropic mesh of one liquid have unrelated errors, and their difference
+// under-read the error 12 to 20 times on a cylinder at h/R = 0.5.
+enum class MeshStrategy { automatic, isotropic, layered };
+
 struct MeshOptions {
   double size = 0.1;          // target edge length, the largest one when graded [m]; 0: automatic
   int order = 2;              // 1 or 2 (3-D path), 2..4 (meridian path); 0: auto, the tank-file default (P2 on the 3-D path)
@@ -88,6 +94,7 @@ struct MeshOptions {
   // Graded: singular-edge grading from this many surface sizes (fem/singular_edges.hpp), 0 none.
   double singular_edge_ratio = 0.0;
   double internal_size_scale = 1.0;  // multiplies the size bound near internals (fem/liquid_domain.hpp)
+  MeshStrategy strategy = MeshStrategy::automatic;  // not a tank-file key: set for the estimate's second mesh
 };
 
 // Which FE path runs: the 3-D volume mesh, or the meridian (azimuthal Fourier) problems of a

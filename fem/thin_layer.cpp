@@ -208,7 +208,9 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
                                              bool has_free_surface, const MeshingOptions& options) {
   const double depth = plane.offset - geometry.support_min(plane.up);
   // h_s <= mesh.size: a layer that deep is never thin, and costs no tessellation here.
-  if (!has_free_surface || !(depth > 0) || !(options.size > 0) || depth >= kThinLayerDepthRatio * options.size)
+  const bool forced = options.strategy == MeshStrategy::layered;
+  if (options.strategy == MeshStrategy::isotropic || !has_free_surface || !(depth > 0) || !(options.size > 0) ||
+      (!forced && depth >= kThinLayerDepthRatio * options.size))
     return std::nullopt;
   // Internals can sit in the layer as thin as it (a plate the columns would pass through): those
   // liquids keep the isotropic mesher, refined at the internals.
@@ -231,8 +233,8 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
   const double ratio = depth / plan.surface_size;
   // A uniform mesh of the user's size is left to Mesh_3 wherever Mesh_3 can hold the layer at that
   // size (depth >= mesh.size); thinner layers were refused before the layered mesher existed.
-  if (options.graded_modes == 0 && ratio >= 1.0) return std::nullopt;
-  if (ratio >= kThinLayerDepthRatio) return std::nullopt;
+  if (!forced && options.graded_modes == 0 && ratio >= 1.0) return std::nullopt;
+  if (!forced && ratio >= kThinLayerDepthRatio) return std::nullopt;
   plan.layers = std::max(1, int(std::ceil(depth / plan.surface_size - 1e-9)));
   return plan;
 }

@@ -113,6 +113,7 @@ MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) 
   options.order = mesh.order;
   options.singular_edge_ratio = mesh.graded ? mesh.singular_edge_ratio : 0.0;
   options.internal_size_scale = mesh.internal_size_scale;
+  options.strategy = mesh.strategy;
   estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
   check_memory(a, estimate.tetrahedra, estimate.dofs, estimate.surface_dofs, "meshing");
   check_time(a, estimate);
@@ -124,14 +125,17 @@ MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) 
 // Starts solve_coarse_modes for the analysis whose sizes run_mesh_stage has just resolved; the
 // analysis mesh's surface size is the estimate's (the mesher's own differs by the perimeter of
 // its tessellation, and the ratio actually used is measured afterwards).
-void start_coarse_modes(TankAnalysis& a, double surface_size) {
+void start_coarse_modes(TankAnalysis& a, const MeshEstimate& estimate) {
+  const double surface_size = estimate.surface_size;
+  TankProblem problem = a.problem;
+  problem.mesh.strategy = estimate.thin_layer ? MeshStrategy::layered : MeshStrategy::isotropic;
   // Group completion adds at most two modes; four more keep the coarse set ahead of the fine one.
   const int modes = a.problem.modes + 6;
   CoarseLimits limits;
   limits.largest_size = 0.5 * a.geometry->size_scale();
   limits.liquid_depth = a.plane.offset - a.geometry->support_min(a.plane.up);
   limits.memory = a.memory_limit;
-  a.coarse_modes = CoarseSolve([problem = a.problem, surface_size, modes, limits](const std::atomic<bool>* cancel) {
+  a.coarse_modes = CoarseSolve([problem = std::move(problem), surface_size, modes, limits](const std::atomic<bool>* cancel) {
     return solve_coarse_modes(problem, surface_size, modes, limits, cancel);
   });
 }
@@ -190,7 +194,7 @@ class ThreeDRoute final : public AnalysisRoute {
     MeshEstimate estimate;
     MeshingOptions options = checked_meshing_options(a, estimate);
     MeshOptions& mesh = a.problem.mesh;
-    if (a.estimate_errors && a.has_free_surface) start_coarse_modes(a, estimate.surface_size);
+    if (a.estimate_errors && a.has_free_surface) start_coarse_modes(a, estimate);
     options.cancel = a.cancel;
     if (progress)
       options.progress = [&progress](const std::string& message) {

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "coupling/equivalent_model.hpp"
@@ -39,6 +41,14 @@ double frequency_error(const EquivalentModel& m, const ReducedModel& r, int n) {
         return std::abs(w - r.omega(n)) / r.omega(n);
       }
   return INFINITY;
+}
+
+// The fit the pipeline made: of the liquid alone about its cg, on the plain truncation (the static
+// residual of the omitted modes stays in a.reduced's D(omega), which N oscillators cannot carry).
+const EquivalentModelFit& pipeline_fit(const TankAnalysis& a, EquivalentModelType type) {
+  const std::optional<EquivalentModelFit>& fit = type == EquivalentModelType::pendulum ? a.pendulum : a.spring_mass;
+  if (!fit) throw std::logic_error("the pipeline made no equivalent-model fit");
+  return *fit;
 }
 
 const EquivalentOscillator* oscillator_of(const EquivalentModel& m, int n) {
@@ -93,9 +103,7 @@ void check_cylinder(double H) {
   const double k1 = bessel_prime_zero(1, 1);
   const double dodge = 2.0 * std::tanh(k1 * H) / (k1 * (k1 * k1 - 1.0) * H);
   for (EquivalentModelType type : {EquivalentModelType::spring_mass, EquivalentModelType::pendulum}) {
-    EquivalentModelOptions o;
-    o.type = type;
-    const EquivalentModelFit fit = fit_equivalent_model(a.reduced, o);
+    const EquivalentModelFit& fit = pipeline_fit(a, type);
     char name[64];
     std::snprintf(name, sizeof name, "cylinder h/R=%g", H);
     expect_faithful(a, fit, name);
@@ -132,9 +140,7 @@ TEST(EquivalentModelFE, BoxHasTwoDirectionsWithTheirOwnFrequencies) {
       "mesh: {size: 0.1, order: 2}\n",
       12);
   for (EquivalentModelType type : {EquivalentModelType::spring_mass, EquivalentModelType::pendulum}) {
-    EquivalentModelOptions o;
-    o.type = type;
-    const EquivalentModelFit fit = fit_equivalent_model(a.reduced, o);
+    const EquivalentModelFit& fit = pipeline_fit(a, type);
     expect_faithful(a, fit, "box 1.2 x 0.8, depth 0.5");
     // The heaviest x and y oscillators are the (1,0) and (0,1) modes: k = pi/1.2 and pi/0.8.
     const EquivalentOscillator *x = nullptr, *y = nullptr;
@@ -159,9 +165,7 @@ TEST(EquivalentModelFE, CapsuleWithDomes) {
       "mesh: {size: 0.15, order: 2, curved: true}\n",
       12);
   for (EquivalentModelType type : {EquivalentModelType::spring_mass, EquivalentModelType::pendulum}) {
-    EquivalentModelOptions o;
-    o.type = type;
-    expect_faithful(a, fit_equivalent_model(a.reduced, o), "capsule, 0.7 domes, 60 %");
+    expect_faithful(a, pipeline_fit(a, type), "capsule, 0.7 domes, 60 %");
   }
 }
 

@@ -53,7 +53,7 @@ const SharedAnalysis& shared() {
     a.problem.mesh.order = 2;
     a.problem.modes = 6;
     a.problem.method = AnalysisMethod::three_d;  // the 3-D engine
-    run_analysis(a, Stage::coupling, AnalysisRun{.retained_modes = a.problem.modes});
+    run_analysis(a, Stage::coupling, AnalysisRun{.progress = {}, .retained_modes = a.problem.modes});
     r.free_coupling = a.coupling;
     r.modes = int(a.coupling.lambda.size());
     r.body.mass = 300.0;
@@ -61,7 +61,7 @@ const SharedAnalysis& shared() {
     r.body.inertia << 80.0, 2.0, -1.0, 2.0, 95.0, 0.5, -1.0, 0.5, 40.0;
     a.problem.body = r.body;
     a.done = Stage::modes;  // the coupling stage again, now with the body
-    run_analysis(a, Stage::coupling, AnalysisRun{.retained_modes = a.problem.modes});
+    run_analysis(a, Stage::coupling, AnalysisRun{.progress = {}, .retained_modes = a.problem.modes});
     r.body_coupling = a.coupling;
     r.body_reduced = a.reduced;
     r.body_modes = *a.coupled_modes;

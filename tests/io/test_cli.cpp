@@ -183,10 +183,13 @@ TEST_F(Cli, TwoRunsGiveByteIdenticalMesh) {
   const std::string va = slurp((a / "mesh.vtu").string()), vb = slurp((b / "mesh.vtu").string());
   EXPECT_GT(va.size(), 1000u);
   EXPECT_TRUE(va == vb) << "mesh.vtu differs between two runs";
-  // results.json too, except the timings.
+  // results.json too, except what the run reads off the machine: the timings and the resources
+  // (the memory available changes between two runs).
   json ja = json::parse(slurp((a / "results.json").string())), jb = json::parse(slurp((b / "results.json").string()));
-  ja.erase("timings");
-  jb.erase("timings");
+  for (json* j : {&ja, &jb}) {
+    j->erase("timings");
+    j->at("software").erase("resources");
+  }
   EXPECT_EQ(ja, jb);
 }
 
