@@ -51,9 +51,7 @@ Run analyse(TankProblem p) {
   if (p.source_file.empty()) p.source_file = "benchmark";
   r.a.problem = p;
   r.a.picture_mesh = false;
-  run_mesh_stage(r.a, {});
-  run_fe_stage(r.a, {});
-  run_modes_stage(r.a, {});
+  run_analysis(r.a, Stage::modes);
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.cpu = cpu_seconds() - cpu0;
   return r;

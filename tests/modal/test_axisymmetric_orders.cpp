@@ -31,9 +31,7 @@ TankAnalysis modes_of(TankProblem p) {
   p.source_file = "test";
   a.problem = p;
   a.picture_mesh = false;
-  run_mesh_stage(a, {});
-  run_fe_stage(a, {});
-  run_modes_stage(a, {});
+  run_analysis(a, Stage::modes);
   return a;
 }
 
