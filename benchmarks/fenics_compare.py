@@ -1,15 +1,21 @@
 #!/usr/bin/python3
 """sloshfem against FEniCSx on the same problem, side by side in one run.
 
-Upright cylinder R = h = 1, water, 10 modes. FEniCSx (benchmarks/fenics_peer.py: gmsh curved P2
-mesh of size lc, P2, SLEPc shift-invert with MUMPS) and `sloshfem modes --accuracy A` run one
-after the other as fresh processes; each row gives dofs, wall time, peak memory (wait4) and the
-worst relative error of the first five distinct eigenvalues against (k/R) tanh(k h/R). The last
-columns are the wall-time and CPU-time (user + sys, wait4) ratios to the FEniCSx row, the numbers
-to compare between machines; on a loaded machine the CPU ratio is the steadier one.
+Upright cylinder R = h = 1, water, 10 modes. FEniCSx (benchmarks/fenics_peer.py) runs in the
+configurations a careful user would try: a uniform curved P2 mesh, and gmsh meshes graded from
+the free surface with curved P2 and P3 elements, each on 1 and 2 MPI ranks, over a range of
+surface sizes lc. sloshfem runs `modes --method 3d --accuracy A`. All runs are fresh processes,
+one after the other; each row gives dofs, wall time, CPU time (user + sys of the process tree,
+wait4), peak memory and the worst relative error of the first five distinct eigenvalues against
+(k/R) tanh(k h/R).
 
-Usage: /usr/bin/python3 benchmarks/fenics_compare.py [--bin build/bin/sloshfem] [--lc 0.05]
-       [--accuracy 1e-4 5e-5]
+The comparison per sloshfem row is with the FASTEST peer row at equal or better accuracy (worst
+error at most sloshfem's): the ratio of its wall time to sloshfem's, and the same for CPU time.
+Absolute times on a shared machine move by tens of percent; the ratios within one run are the
+numbers to compare. --repeat N repeats the whole table N times.
+
+Usage: /usr/bin/python3 benchmarks/fenics_compare.py [--bin build/bin/sloshfem]
+       [--accuracy 1e-5 1e-6] [--repeat 1] [--quick]
 The FEniCSx rows need python3-dolfinx-real, python3-slepc4py-real and python3-gmsh; without
 them only the sloshfem rows are printed.
 """
@@ -55,52 +61,99 @@ def distinct_worst(values, reference, count=5):
     return max(abs(m - r) / r for m, r in zip(means[:count], reference[:count]))
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "sloshfem"))
-    parser.add_argument("--lc", type=float, nargs="*", default=[0.05])
-    parser.add_argument("--accuracy", nargs="*", default=["1e-4", "5e-5"])
-    args = parser.parse_args()
-    reference = cylinder_reference(1.0, 1.0, 6)
-    load = os.getloadavg()[0]
+# (label, element order, grade, surface sizes lc); grade 1 is uniform. The graded sizes reach
+# from about 1e-4 to below 1e-6 on this cylinder.
+PEER_CONFIGS = [
+    ("uniform curved P2", 2, 1.0, [0.05]),
+    ("graded curved P2", 2, 4.0, [0.06, 0.04, 0.028]),
+    ("graded curved P3", 3, 4.0, [0.15, 0.1, 0.07, 0.05]),
+]
+
+
+def peer_rows(ranks_list, quick):
     rows = []
-    # Warm FFCx's form cache (~/.cache/fenics) so that no row pays the one-time JIT compilation.
-    timed(["/usr/bin/python3", os.path.join(ROOT, "benchmarks", "fenics_peer.py"), "0.3", "4"])
-    for lc in args.lc:
-        code, out, err, wall, peak, cpu = timed(["/usr/bin/python3", os.path.join(ROOT, "benchmarks", "fenics_peer.py"),
-                                            str(lc), "10"])
-        if code != 0:
-            print(f"FEniCSx lc {lc}: not run ({err.strip().splitlines()[-1] if err.strip() else code})")
-            continue
-        result = json.loads(out.strip().splitlines()[-1])
-        rows.append(("FEniCSx (curved P2, MUMPS)", f"lc {lc}", result["dofs"], wall, cpu, peak,
-                     distinct_worst(result["lambda"], reference)))
+    peer = os.path.join(ROOT, "benchmarks", "fenics_peer.py")
+    for label, order, grade, sizes in PEER_CONFIGS:
+        for ranks in ranks_list:
+            if grade == 1.0 and ranks > 1:
+                continue
+            for lc in sizes[:2] if quick else sizes:
+                command = ["/usr/bin/python3", peer, str(lc), "10", str(order), str(grade)]
+                if ranks > 1:
+                    command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + command
+                code, out, err, wall, peak, cpu = timed(command)
+                name = f"FEniCSx {label}, {ranks} rank{'s' if ranks > 1 else ''}"
+                if code != 0 or not out.strip():
+                    print(f"{name} lc {lc}: not run ({err.strip().splitlines()[-1] if err.strip() else code})")
+                    continue
+                result = json.loads(out.strip().splitlines()[-1])
+                rows.append((name, f"lc {lc}", result["dofs"], wall, cpu, peak,
+                             distinct_worst(result["lambda"], reference_values())))
+    return rows
+
+
+def reference_values():
+    return cylinder_reference(1.0, 1.0, 6)
+
+
+def sloshfem_rows(binary, accuracies):
+    rows = []
     with tempfile.TemporaryDirectory() as work:
         tank = os.path.join(work, "cylinder.yaml")
         with open(tank, "w") as f:
             f.write(TANK)
-        for accuracy in args.accuracy:
+        for accuracy in accuracies:
             out_dir = os.path.join(work, "out_" + accuracy)
-            code, _, err, wall, peak, cpu = timed([args.bin, "modes", tank, "--method", "3d", "--accuracy", accuracy,
-                                               "--out", out_dir,
-                                              "--quiet"])
+            code, _, err, wall, peak, cpu = timed([binary, "modes", tank, "--method", "3d", "--accuracy", accuracy,
+                                                   "--out", out_dir, "--quiet"])
             if code != 0:
                 print(f"sloshfem --accuracy {accuracy}: exit {code}: {err.strip()}")
                 continue
             with open(os.path.join(out_dir, "results.json")) as f:
                 results = json.load(f)
-            worst, _, _ = distinct_errors(results["modes"], reference, 5)
-            rows.append(("sloshfem (curved P2, CHOLMOD)", f"--accuracy {accuracy}", results["mesh"]["dofs"], wall,
-                         cpu, peak, worst))
-    peer = next((r for r in rows if r[0].startswith("FEniCSx")), None)
+            worst, _, _ = distinct_errors(results["modes"], reference_values(), 5)
+            rows.append((f"sloshfem (curved P{results['mesh']['order']}, CHOLMOD)", f"--accuracy {accuracy}",
+                         results["mesh"]["dofs"], wall, cpu, peak, worst))
+    return rows
+
+
+def print_table(rows, load):
     print(f"load average before the runs: {load:.1f} on {os.cpu_count()} cores")
     print("| code | run | dofs | wall s | CPU s (user+sys) | peak MB | worst error, first 5 distinct | "
-          "FEniCSx wall / this wall | FEniCSx CPU / this CPU |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "fastest peer at equal or better accuracy | its wall / this wall | its CPU / this CPU |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    peers = [r for r in rows if r[0].startswith("FEniCSx")]
     for code, run, dofs, wall, cpu, peak, worst in rows:
-        ratio = f"{peer[3] / wall:.1f}" if peer else "-"
-        cpu_ratio = f"{peer[4] / cpu:.1f}" if peer else "-"
-        print(f"| {code} | {run} | {dofs} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {worst:.2g} | {ratio} | {cpu_ratio} |")
+        match, ratio, cpu_ratio = "-", "-", "-"
+        if not code.startswith("FEniCSx") and peers:
+            better = [p for p in peers if p[6] <= worst]
+            if better:
+                best = min(better, key=lambda p: p[3])
+                match = f"{best[0]} {best[1]} ({best[6]:.2g})"
+                ratio, cpu_ratio = f"{best[3] / wall:.1f}", f"{best[4] / cpu:.1f}"
+            else:
+                match = "none reaches this accuracy"
+        print(f"| {code} | {run} | {dofs} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {worst:.2g} | {match} | "
+              f"{ratio} | {cpu_ratio} |")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "sloshfem"))
+    parser.add_argument("--accuracy", nargs="*", default=["1e-5", "1e-6"])
+    parser.add_argument("--ranks", type=int, nargs="*", default=[1, 2])
+    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--quick", action="store_true", help="the two coarsest peer sizes only")
+    args = parser.parse_args()
+    # Warm FFCx's form cache (~/.cache/fenics) so that no row pays the one-time JIT compilation.
+    for order in (2, 3):
+        timed(["/usr/bin/python3", os.path.join(ROOT, "benchmarks", "fenics_peer.py"), "0.3", "4", str(order), "4"])
+    for run in range(args.repeat):
+        if args.repeat > 1:
+            print(f"\nrun {run + 1} of {args.repeat}")
+        load = os.getloadavg()[0]
+        rows = peer_rows(args.ranks, args.quick) + sloshfem_rows(args.bin, args.accuracy)
+        print_table(rows, load)
 
 
 if __name__ == "__main__":

@@ -1,11 +1,15 @@
 #!/usr/bin/python3
 """Peer computation for benchmarks/fenics_compare.py: the sloshing eigenvalues of an upright
 cylinder (radius R, depth h) with FEniCSx (dolfinx, Debian's python3-dolfinx-real), the way a
-careful user would write it: a gmsh volume mesh with second-order (curved) tetrahedra of size lc,
-Lagrange P2, the Steklov pencil a(u, v) = lambda int_Gamma0 u v solved by SLEPc shift-invert
-with MUMPS. Prints one JSON line: dofs, the eigenvalues, and the wall time of each stage.
+careful user would write it: a gmsh volume mesh with curved tetrahedra (geometry of the element
+order), either uniform of size LC or graded from the free surface (gmsh's Distance + Threshold
+size field: LC on Gamma0, growing linearly to GRADE x LC at the bottom), Lagrange P2 or P3, the
+Steklov pencil a(u, v) = lambda int_Gamma0 u v solved by SLEPc shift-invert with MUMPS. Runs
+under mpirun (rank 0 prints). Prints one JSON line: dofs, the eigenvalues, and the wall time of
+each stage.
 
-Usage: /usr/bin/python3 benchmarks/fenics_peer.py LC [MODES]
+Usage: [mpirun -n RANKS] /usr/bin/python3 benchmarks/fenics_peer.py LC [MODES] [ORDER] [GRADE]
+       ORDER 2 (default) or 3; GRADE 1 (default): uniform, > 1: graded.
 """
 import json
 import sys
@@ -29,6 +33,9 @@ SURFACE_TAG = 2
 def main():
     lc = float(sys.argv[1])
     count = int(sys.argv[2]) if len(sys.argv) > 2 else 10
+    order = int(sys.argv[3]) if len(sys.argv) > 3 else 2
+    grade = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
+    comm = MPI.COMM_WORLD
     timings = {"imports": time.monotonic() - start}
 
     t = time.monotonic()
@@ -41,16 +48,32 @@ def main():
     top = [s[1] for s in gmsh.model.getBoundary([(3, volume)], oriented=False)
            if abs(gmsh.model.occ.getCenterOfMass(2, s[1])[2] - DEPTH) < 1e-9]
     gmsh.model.addPhysicalGroup(2, top, SURFACE_TAG)
-    gmsh.option.setNumber("Mesh.CharacteristicLengthMin", lc)
-    gmsh.option.setNumber("Mesh.CharacteristicLengthMax", lc)
-    gmsh.option.setNumber("Mesh.ElementOrder", 2)
-    gmsh.model.mesh.generate(3)
-    mesh, _, facet_tags = gmshio.model_to_mesh(gmsh.model, MPI.COMM_WORLD, 0, gdim=3)
+    if grade > 1.0:
+        # Fine where the modes live (they decay like exp(-k z) below the surface).
+        distance = gmsh.model.mesh.field.add("Distance")
+        gmsh.model.mesh.field.setNumbers(distance, "SurfacesList", top)
+        threshold = gmsh.model.mesh.field.add("Threshold")
+        gmsh.model.mesh.field.setNumber(threshold, "InField", distance)
+        gmsh.model.mesh.field.setNumber(threshold, "SizeMin", lc)
+        gmsh.model.mesh.field.setNumber(threshold, "SizeMax", grade * lc)
+        gmsh.model.mesh.field.setNumber(threshold, "DistMin", 0.0)
+        gmsh.model.mesh.field.setNumber(threshold, "DistMax", DEPTH)
+        gmsh.model.mesh.field.setAsBackgroundMesh(threshold)
+        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
+    else:
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMin", lc)
+        gmsh.option.setNumber("Mesh.CharacteristicLengthMax", lc)
+    gmsh.option.setNumber("Mesh.ElementOrder", order)
+    if comm.rank == 0:
+        gmsh.model.mesh.generate(3)
+    mesh, _, facet_tags = gmshio.model_to_mesh(gmsh.model, comm, 0, gdim=3)
     gmsh.finalize()
     timings["mesh"] = time.monotonic() - t
 
     t = time.monotonic()
-    V = fem.FunctionSpace(mesh, ("Lagrange", 2))
+    V = fem.FunctionSpace(mesh, ("Lagrange", order))
     u, v = ufl.TrialFunction(V), ufl.TestFunction(V)
     ds = ufl.Measure("ds", domain=mesh, subdomain_data=facet_tags)
     # Shift sigma < 0 makes a - sigma b definite (a alone has the constants as kernel).
@@ -63,7 +86,7 @@ def main():
     timings["assembly"] = time.monotonic() - t
 
     t = time.monotonic()
-    eps = SLEPc.EPS().create(MPI.COMM_WORLD)
+    eps = SLEPc.EPS().create(comm)
     eps.setOperators(K, B)
     eps.setProblemType(SLEPc.EPS.ProblemType.GHEP)
     st = eps.getST()
@@ -81,7 +104,8 @@ def main():
     values = sorted(eps.getEigenvalue(i).real + sigma for i in range(eps.getConverged()))
     timings["eigen"] = time.monotonic() - t
     values = [x for x in values if x > 1e-8][:count]
-    print(json.dumps({"dofs": V.dofmap.index_map.size_global, "lambda": values, "timings": timings}))
+    if comm.rank == 0:
+        print(json.dumps({"dofs": V.dofmap.index_map.size_global, "lambda": values, "timings": timings}))
 
 
 if __name__ == "__main__":

@@ -47,6 +47,7 @@ struct MeshingOptions {
   // layered: the layered mesher whenever the liquid is a thin-layer candidate at any depth ratio
   // (a vertical graph without internals); isotropic: never (fem/tank.hpp).
   MeshStrategy strategy = MeshStrategy::automatic;
+  int thin_layer_layers = 0;  // > 0: the layered mesher's layer count (fem/thin_layer.hpp); 0: its own
   std::function<void(const std::string&)> progress;  // stage messages (may be empty)
   // Raised by another thread to stop meshing at its next check point (between the steps, inside
   // Mesh_3's refinement) with Cancelled (fem/cancellation.hpp); null: never.
@@ -96,6 +97,7 @@ struct MeshEstimate {
   double surface_dofs = 0.0;  // of them on Gamma0
   double surface_size = 0.0, bulk_size = 0.0;
   bool thin_layer = false;  // the layered mesher of fem/thin_layer.hpp will mesh it
+  int thin_layer_layers = 0;  // and with this many layers
 };
 MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, int order);

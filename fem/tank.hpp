@@ -95,6 +95,7 @@ struct MeshOptions {
   double singular_edge_ratio = 0.0;
   double internal_size_scale = 1.0;  // multiplies the size bound near internals (fem/liquid_domain.hpp)
   MeshStrategy strategy = MeshStrategy::automatic;  // not a tank-file key: set for the estimate's second mesh
+  int thin_layer_layers = 0;  // not a tank-file key: the second mesh's layer count, 0 the mesher's own
 };
 
 // Which FE path runs: the 3-D volume mesh, or the meridian (azimuthal Fourier) problems of a

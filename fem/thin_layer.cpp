@@ -235,7 +235,10 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
   // size (depth >= mesh.size); thinner layers were refused before the layered mesher existed.
   if (!forced && options.graded_modes == 0 && ratio >= 1.0) return std::nullopt;
   if (!forced && ratio >= kThinLayerDepthRatio) return std::nullopt;
-  plan.layers = std::max(1, int(std::ceil(depth / plan.surface_size - 1e-9)));
+  // An even count: the error estimate's second mesh, at twice the edge length, then gets half the
+  // layers, so the layer thickness scales with the edge length as Richardson extrapolation assumes.
+  plan.layers = options.thin_layer_layers > 0 ? options.thin_layer_layers
+                                              : 2 * std::max(1, int(std::ceil(0.5 * depth / plan.surface_size - 1e-9)));
   return plan;
 }
 
@@ -420,6 +423,7 @@ MeshEstimate estimate_thin_layer(const ThinLayerPlan& plan, int order) {
   MeshEstimate e;
   e.surface_size = e.bulk_size = plan.surface_size;
   e.thin_layer = true;
+  e.thin_layer_layers = plan.layers;
   e.tetrahedra = 3.0 * n * triangles;
   e.dofs = order == 2 ? (10.0 * n + 4.0) * vertices : (n + 1.0) * vertices;
   e.surface_dofs = order == 2 ? 4.0 * vertices : vertices;

@@ -5,7 +5,8 @@
 //
 // When the liquid is a vertical graph over its free surface (every vertical line from the free
 // surface meets the wall once below it) and D < kThinLayerDepthRatio h_s, the free surface is
-// triangulated at h_s and extruded down to the wall in N = ceil(D / h_s) layers of prisms, each
+// triangulated at h_s and extruded down to the wall in N = 2 ceil(D / (2 h_s)) layers (even, so that
+// the error estimate's twice coarser mesh has N / 2 of twice the thickness) of prisms, each
 // split into three tetrahedra (columns of zero depth, where a sloping wall meets the free surface,
 // collapse). Bottom and rim vertices lie on the exact wall; curved P2 then works as elsewhere.
 // Vertical resolution: P2 layers of thickness t resolve the modes' vertical profile cosh(k (z + d))

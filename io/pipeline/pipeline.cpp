@@ -271,6 +271,10 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
       mesh.size = std::min(mesh.size, std::max(fine.size, limits.liquid_depth / 3));
       mesh.surface_size = std::min(fine_surface_size * ratio, mesh.size);
     }
+    // A layered fine mesh of N layers: the coarse one gets N / ratio, so that the layer thickness
+    // scales with the edge length (fem/thin_layer.cpp makes N even for ratio 2).
+    if (fine.thin_layer_layers > 0)
+      mesh.thin_layer_layers = std::max(1, int(std::lround(fine.thin_layer_layers / ratio)));
     coarse.problem.modes = modes;
     try {
       run_analysis(coarse, Stage::fe);

@@ -114,6 +114,7 @@ MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) 
   options.singular_edge_ratio = mesh.graded ? mesh.singular_edge_ratio : 0.0;
   options.internal_size_scale = mesh.internal_size_scale;
   options.strategy = mesh.strategy;
+  options.thin_layer_layers = mesh.thin_layer_layers;
   estimate = estimate_mesh(*a.geometry, a.plane, a.has_free_surface, options, mesh.order);
   check_memory(a, estimate.tetrahedra, estimate.dofs, estimate.surface_dofs, "meshing");
   check_time(a, estimate);
@@ -129,6 +130,7 @@ void start_coarse_modes(TankAnalysis& a, const MeshEstimate& estimate) {
   const double surface_size = estimate.surface_size;
   TankProblem problem = a.problem;
   problem.mesh.strategy = estimate.thin_layer ? MeshStrategy::layered : MeshStrategy::isotropic;
+  problem.mesh.thin_layer_layers = estimate.thin_layer_layers;  // solve_coarse_modes scales it
   // Group completion adds at most two modes; four more keep the coarse set ahead of the fine one.
   const int modes = a.problem.modes + 6;
   CoarseLimits limits;

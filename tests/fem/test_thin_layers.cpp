@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -128,6 +129,37 @@ TEST(ThinLayers, ShallowBoxIsMeshedInLayersAndSloshesAsKTanhKh) {
   std::sort(k.begin(), k.end());
   for (int n = 0; n < 4; ++n)
     EXPECT_NEAR(a.modes.lambda(n) / (k[n] * std::tanh(k[n] * h)) - 1.0, 0.0, 1e-4) << "mode " << n + 1;
+}
+
+// The error estimate on a layered mesh: its second mesh has half the layers at twice the edge length
+// (fem/thin_layer.cpp keeps the count even), so the layer thickness scales as Richardson assumes.
+// With one layer on both meshes (the count as it was) the box at fill 0.06 got estimates of 0.14
+// of the true error.
+TEST(ThinLayers, ErrorEstimateOfALayeredBoxIsWithinAFactorThree) {
+  const double h = 0.06;
+  TankAnalysis a;
+  a.problem = parse_tank_text("shallow.yaml", "tank: {shape: box, size: [2, 1, 1]}\nfill: {fraction: 0.06}\n"
+                                              "liquid: {density: 1000}\nmesh: {order: 2, accuracy: 1e-3}\n"
+                                              "analysis: {modes: 6, method: 3d}\n");
+  a.estimate_errors = true;
+  run_analysis(a, Stage::modes);
+  ASSERT_GT(a.mesh_summary.thin_layer_layers, 0);
+  EXPECT_EQ(a.mesh_summary.thin_layer_layers % 2, 0);
+  std::vector<double> k;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (i + j > 0) k.push_back(std::numbers::pi * std::hypot(i / 2.0, double(j)));
+  std::sort(k.begin(), k.end());
+  ASSERT_EQ(a.lambda_error_estimate.size(), a.modes.lambda.size());
+  for (int n = 0; n < 6; ++n) {
+    const double exact = k[n] * std::tanh(k[n] * h);
+    const double error = std::abs(a.modes.lambda(n) - exact) / exact;
+    const double effectivity = a.lambda_error_estimate(n) / error;
+    std::printf("mode %d: error %.2e estimate %.2e effectivity %.2f\n", n + 1, error, a.lambda_error_estimate(n),
+                effectivity);
+    EXPECT_GE(effectivity, 1.0 / 3.0) << "mode " << n + 1;
+    EXPECT_LE(effectivity, 3.0) << "mode " << n + 1;
+  }
 }
 
 // A sloping wall meets the free surface at the rim of a shallow sphere: those columns collapse, and
