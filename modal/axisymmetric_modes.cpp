@@ -189,12 +189,16 @@ MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianMo
   out.lambda = Eigen::VectorXd::Constant(like.m.size(), std::numeric_limits<double>::quiet_NaN());
   out.m = like.m;
   out.radial_index = like.radial_index;
+  out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), like.m.size());
   for (int m = 0; m <= max_m; ++m) {
     if (wanted[std::size_t(m)] == 0) continue;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], false);
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], true);
     out.operator_applications += s.applications;
     for (Eigen::Index k = 0; k < like.m.size(); ++k)
-      if (like.m[k] == m && like.radial_index[k] < s.lambda.size()) out.lambda[k] = s.lambda[like.radial_index[k]];
+      if (like.m[k] == m && like.radial_index[k] < s.lambda.size()) {
+        out.lambda[k] = s.lambda[like.radial_index[k]];
+        out.u.col(k) = s.u.col(like.radial_index[k]);
+      }
   }
   return out;
 }

@@ -32,8 +32,8 @@ struct MeridianModes {
 MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeOptions& options);
 
 // The eigenvalues of `mesh` for the (m, radial index) families of `like`, column for column (NaN
-// where the mesh holds fewer modes of that m); u is left empty. The partner solve of the error
-// estimate (modal/meridian_estimate.hpp).
+// where the mesh holds fewer modes of that m) and their potentials u (zero columns there). The
+// partner solve of the error estimate, whose shapes also give the shape-dependent bars (modal/meridian_estimate.hpp).
 MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like);
 
 // Number of 3-D modes of the meridian modes: 1 per m = 0 mode, 2 per m >= 1 mode.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace sloshfem {
 
@@ -18,6 +20,20 @@ double eigenvalue_error_order(int order, bool exact_geometry, double singular_ex
   return std::min(smooth, 2.0 * std::min(double(order), singular_exponent));
 }
 
+Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse) {
+  const Eigen::Index N = fine.size();
+  if (group.size() != N || coarse.size() < N)
+    throw std::invalid_argument("richardson_clusters: need N groups and >= N other eigenvalues");
+  const Eigen::VectorXd shift = (coarse.head(N) - fine).cwiseAbs();
+  Eigen::VectorXi cluster(N);
+  int id = -1;
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const bool joins = n > 0 && (group(n) == group(n - 1) || fine(n) - fine(n - 1) < 2.0 * std::max(shift(n), shift(n - 1)));
+    cluster(n) = joins ? id : ++id;
+  }
+  return cluster;
+}
+
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,
                                            const Eigen::VectorXd& coarse, double ratio, double error_order) {
   const Eigen::Index N = fine.size();
@@ -25,13 +41,11 @@ Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Ei
     throw std::invalid_argument("richardson_error_estimates: need N groups, >= N other eigenvalues, ratio > 0, != 1");
   // lambda_H - lambda_h = (ratio^p - 1) C h^p for either a coarser (ratio > 1) or a finer mesh.
   const double factor = std::abs(std::pow(ratio, error_order) - 1.0);
-  const Eigen::VectorXd shift = (coarse.head(N) - fine).cwiseAbs();
+  const Eigen::VectorXi cluster = richardson_clusters(fine, group, coarse);
   Eigen::VectorXd estimate(N);
   for (Eigen::Index begin = 0; begin < N;) {
     Eigen::Index end = begin + 1;
-    while (end < N && (group(end) == group(end - 1) ||
-                       fine(end) - fine(end - 1) < 2.0 * std::max(shift(end), shift(end - 1))))
-      ++end;
+    while (end < N && cluster(end) == cluster(begin)) ++end;
     const Eigen::Index k = end - begin;
     const double fine_mean = fine.segment(begin, k).mean();
     const double coarse_mean = coarse.segment(begin, k).mean();
@@ -39,6 +53,40 @@ Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Ei
     begin = end;
   }
   return estimate;
+}
+
+std::vector<int> match_modes_by_rank(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                     const Eigen::VectorXi& fine_m, const Eigen::VectorXi& coarse_m, std::string* reason) {
+  const Eigen::Index N = fine.size();
+  const Eigen::VectorXi cluster = richardson_clusters(fine, group, coarse);
+  const bool azimuthal = fine_m.size() == N && coarse_m.size() >= N;
+  std::vector<int> map(std::size_t(N), -1);
+  for (Eigen::Index begin = 0; begin < N;) {
+    Eigen::Index end = begin + 1;
+    while (end < N && cluster(end) == cluster(begin)) ++end;
+    const bool one_group = (group.segment(begin, end - begin).array() == group(begin)).all();
+    if (one_group) {
+      for (Eigen::Index n = begin; n < end; ++n) map[std::size_t(n)] = int(n);
+    } else if (azimuthal) {
+      // Members of one azimuthal number keep their order on both meshes.
+      for (Eigen::Index n = begin; n < end; ++n) {
+        const int rank = int((fine_m.segment(begin, n - begin).array() == fine_m(n)).count());
+        int seen = 0;
+        for (Eigen::Index k = begin; k < end; ++k)
+          if (coarse_m(k) == fine_m(n) && seen++ == rank) map[std::size_t(n)] = int(k);
+      }
+      for (Eigen::Index n = begin; n < end; ++n)
+        if ((fine_m.segment(begin, end - begin).array() == fine_m(n)).count() !=
+            (coarse_m.segment(begin, end - begin).array() == fine_m(n)).count())
+          map[std::size_t(n)] = -1;
+    }
+    if (reason && reason->empty() && std::any_of(map.begin() + begin, map.begin() + end, [](int k) { return k < 0; }))
+      *reason = "mode matching ambiguous: modes " + std::to_string(begin + 1) + ".." + std::to_string(end) +
+                " are closer than their coarse-fine shifts and of more than one group, so the two meshes may order them "
+                "differently";
+    begin = end;
+  }
+  return map;
 }
 
 }  // namespace sloshfem

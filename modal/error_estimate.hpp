@@ -3,6 +3,8 @@
 // lambda_H - lambda_h = (ratio^p - 1) C h^p, so e_h = |lambda_H - lambda_h| / (ratio^p - 1).
 #pragma once
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 namespace sloshfem {
 
@@ -25,5 +27,14 @@ double eigenvalue_error_order(int order, bool exact_geometry, double singular_ex
 // when there are fewer other than fine eigenvalues, ratio <= 0 or ratio == 1.
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,
                                            const Eigen::VectorXd& coarse, double ratio, double error_order);
+// The clusters of that estimate: per fine mode a 0-based cluster index (consecutive modes share it).
+Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
+// Per fine mode the matching mode of the other mesh, for comparing mode-shape quantities: by rank
+// inside a cluster that is one degenerate group (or a single mode); in a cluster of several groups
+// by rank among the modes of the same azimuthal number when both meshes classify them (fine_m, N,
+// and coarse_m, at least N; empty otherwise) and the cluster holds as many of that number on both;
+// else -1, and *reason (when not null and still empty) says which modes could not be matched.
+std::vector<int> match_modes_by_rank(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                     const Eigen::VectorXi& fine_m, const Eigen::VectorXi& coarse_m, std::string* reason);
 
 }  // namespace sloshfem

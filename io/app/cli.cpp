@@ -170,8 +170,8 @@ int run_analyze(const CommandLine& cl) {
             render_report_html(results, a.has_free_surface
                                             ? make_report_geometry(*a.geometry, a.mesh, a.space.surface_nodes, a.modes.zeta)
                                             : ReportGeometry{}));
-  if (a.spring_mass) out.write("equivalent_spring_mass.csv", equivalent_model_csv(a.spring_mass->model));
-  if (a.pendulum) out.write("equivalent_pendulum.csv", equivalent_model_csv(a.pendulum->model));
+  if (a.spring_mass) out.write("equivalent_spring_mass.csv", equivalent_model_csv(a.spring_mass->model, a.equivalent_errors ? &*a.equivalent_errors : nullptr));
+  if (a.pendulum) out.write("equivalent_pendulum.csv", equivalent_model_csv(a.pendulum->model, a.equivalent_errors ? &*a.equivalent_errors : nullptr));
   finish(cl, display, out, results, a,
          "I_l / frozen inertia " + format_number(a.stokes_zhukovsky.inertia_ratio()) + ", reduced model N = " +
              std::to_string(a.reduced.num_modes));

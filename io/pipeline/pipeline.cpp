@@ -19,6 +19,35 @@
 namespace sloshfem {
 namespace {
 
+// Per mode whether its eigenvalue error estimate exists and is trusted.
+std::vector<bool> trusted_estimates(const TankAnalysis& a) {
+  std::vector<bool> trusted(std::size_t(a.lambda_error_estimate.size()));
+  for (std::size_t n = 0; n < trusted.size(); ++n)
+    trusted[n] = std::isfinite(a.lambda_error_estimate(Eigen::Index(n))) &&
+                 (a.lambda_error_trusted.empty() || a.lambda_error_trusted[n]);
+  return trusted;
+}
+
+// The bars of the fits' shape-dependent parameters (coupling/equivalent_error.hpp), null with the
+// reason where the route has no second discretisation or the fit's oscillators are not the closed form's.
+void shape_error_bars(TankAnalysis& a, const EquivalentModelOptions& options, int N) {
+  const std::size_t oscillators = a.spring_mass->model.oscillators.size();
+  if (!a.shape_reference) {
+    a.equivalent_errors = missing_error_bars(
+        oscillators, a.shape_reference_note.empty() ? "no error estimate in this run" : a.shape_reference_note);
+    return;
+  }
+  a.equivalent_errors = equivalent_error_bars(liquid_about_cg(a.coupling), N, options, *a.shape_reference,
+                                              trusted_estimates(a));
+  bool same = a.equivalent_errors->oscillators.size() == oscillators;
+  const EquivalentModel closed = closed_form_equivalent_model(
+      build_reduced_model(liquid_about_cg(truncate_coupling(a.coupling, N)), N, true, false), options);
+  for (std::size_t k = 0; same && k < oscillators; ++k)
+    same = closed.oscillators[k].modes == a.spring_mass->model.oscillators[k].modes;
+  if (!same)
+    a.equivalent_errors = missing_error_bars(oscillators, "the fitted oscillators differ from the closed-form ones");
+}
+
 // Share of each stage in the progress of a run (their typical shares of the time of `analyze`).
 double stage_weight(Stage stage) {
   switch (stage) {
@@ -71,13 +100,6 @@ void modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
   run_damping_stage(a);
 }
 
-// The liquid of `c` without the body, about its own cg x_F.
-LiquidCoupling liquid_about_cg(LiquidCoupling c) {
-  c.body_mass = 0.0;
-  c.body_inertia.setZero();
-  return move_reference_point(c, c.frozen_cg);
-}
-
 // The exported state space: all N retained modes, or with coupled_only_state_space only those
 // that couple (TruncationStudyOptions::coupling_fraction), the others' residues moved to D_inf.
 void export_state_space(TankAnalysis& a) {
@@ -104,7 +126,7 @@ void fit_equivalent_models(TankAnalysis& a, const ProgressFunction& progress, in
   EquivalentModelOptions options;
   // Heights above the bottom are measured from the lowest wetted point below the liquid cg.
   const Eigen::Vector3d cg = a.stokes_zhukovsky.frozen_cg;
-  options.bottom = cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
+  options.bottom = bottom_below(a, cg);
   options.mode_error_estimate = a.lambda_error_estimate;
   // The fits see the liquid alone about its cg, whatever the body and reference point: the same
   // tank at the same fill then gets the same oscillators in analyze, sweep and vehicle (the fit's
@@ -118,6 +140,9 @@ void fit_equivalent_models(TankAnalysis& a, const ProgressFunction& progress, in
   a.spring_mass = fit_equivalent_model(liquid, options);
   options.type = EquivalentModelType::pendulum;
   a.pendulum = fit_equivalent_model(liquid, options);
+  options.type = EquivalentModelType::spring_mass;
+  options.fit = false;
+  shape_error_bars(a, options, N);
   if (a.damping) {
     attach_oscillator_damping(a.spring_mass->model, a.damping->zeta().head(N));
     attach_oscillator_damping(a.pendulum->model, a.damping->zeta().head(N));
@@ -249,6 +274,16 @@ CoarseSolve& CoarseSolve::operator=(CoarseSolve&& other) noexcept {
   return *this;
 }
 
+LiquidCoupling liquid_about_cg(LiquidCoupling c) {
+  c.body_mass = 0.0;
+  c.body_inertia.setZero();
+  return move_reference_point(c, c.frozen_cg);
+}
+
+Eigen::Vector3d bottom_below(const TankAnalysis& a, const Eigen::Vector3d& cg) {
+  return cg - (a.plane.up.dot(cg) - a.geometry->support_min(a.plane.up)) * a.plane.up;
+}
+
 std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
                                               const CoarseLimits& limits, const std::atomic<bool>* cancel) {
   // Ratio 2 keeps the coarse solve at about a sixth of the fine one and the two errors a factor 16
@@ -281,7 +316,19 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     } catch (const std::exception&) {
       continue;
     }
-    return CoarseModes{coarse.modes.lambda, coarse.mesh_summary.surface_size};
+    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {}};
+    if (coarse.modes.azimuthal) out.azimuthal = coarse.modes.azimuthal->m;
+    // Its coupling for the shape-dependent bars; without it the eigenvalue estimate still stands.
+    try {
+      coarse.route->liquid_coupling(coarse, {});
+      out.liquid = liquid_about_cg(coarse.coupling);
+      out.bottom = bottom_below(coarse, coarse.stokes_zhukovsky.frozen_cg);
+    } catch (const Cancelled&) {
+      return std::nullopt;
+    } catch (const std::exception&) {
+      out.liquid.reset();
+    }
+    return out;
   }
   return std::nullopt;
 }

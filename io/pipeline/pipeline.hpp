@@ -23,6 +23,7 @@
 #include "coupling/damping.hpp"
 #include "coupling/flow_regime.hpp"
 #include "coupling/dynamic_mass.hpp"
+#include "coupling/equivalent_error.hpp"
 #include "coupling/equivalent_model.hpp"
 #include "coupling/liquid_coupling.hpp"
 #include "coupling/reduced_model.hpp"
@@ -34,9 +35,15 @@
 namespace sloshfem {
 
 // Eigenvalues of the coarser mesh behind TankAnalysis::lambda_error_estimate.
+// With its groups, azimuthal numbers and liquid coupling, the coarse mesh also gives the
+// shape-dependent error bars (coupling/equivalent_error.hpp).
 struct CoarseModes {
   Eigen::VectorXd lambda;     // ascending, at least as many as the analysis computes
   double surface_size = 0.0;  // its edge length on the free surface (the uniform size without grading)
+  Eigen::VectorXi group;      // its degenerate groups
+  Eigen::VectorXi azimuthal;  // its azimuthal numbers (empty when the tank is not of revolution about up)
+  std::optional<LiquidCoupling> liquid;   // its liquid alone about its cg; empty when that stage failed
+  std::optional<Eigen::Vector3d> bottom;  // lowest wetted point below its liquid cg
 };
 struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
 class AnalysisRoute;      // io/pipeline/analysis_route.hpp
@@ -134,6 +141,12 @@ struct TankAnalysis {
   bool complete_coupling_modes = false;
   std::vector<int> state_space_modes;  // 1-based mode numbers of the exported states' modes
   std::optional<EquivalentModelFit> spring_mass, pendulum;  // Ceres fits to D(omega)
+  // The second discretisation behind the shape-dependent error bars (the 3-D coarse mesh, or the
+  // meridian order-raised solve), set by the route when it has one; shape_reference_note says why not.
+  std::optional<ShapeReference> shape_reference;
+  std::string shape_reference_note;
+  // Bars of m_n, h_n, the hinge heights and the planar fixed parts of the fits (coupling stage).
+  std::optional<EquivalentErrorBars> equivalent_errors;
   std::map<std::string, double> timings;  // stage -> seconds
   // Memory a run may use [bytes]; 0: what the machine has available (io/pipeline/memory_guard.hpp).
   std::uint64_t memory_limit = 0;
@@ -198,6 +211,11 @@ struct CoarseLimits {
 // Returns empty at once when `cancel` is raised (null: never).
 std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,
                                               const CoarseLimits& limits, const std::atomic<bool>* cancel = nullptr);
+
+// The liquid of `c` without the body, about its own cg x_F (the fits and the error bars see it).
+LiquidCoupling liquid_about_cg(LiquidCoupling c);
+// The lowest wetted point of the analysis' tank straight below `cg` along up (heights above the bottom).
+Eigen::Vector3d bottom_below(const TankAnalysis& a, const Eigen::Vector3d& cg);
 
 // Axis of revolution when the tank is axisymmetric about the gravity direction (modes then have
 // an azimuthal number), otherwise empty.

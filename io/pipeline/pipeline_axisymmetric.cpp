@@ -338,6 +338,42 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   a.timings["modes"] = seconds_since(start);
 }
 
+// The order-raised solve of the error estimate as the second discretisation of the shape-dependent
+// bars: its modes are those of the fine solve family for family, so the 3-D modes match one to one
+// (families it lacks stay unmatched); the difference itself is the bar (divisor 1), as for lambda.
+void set_meridian_shape_reference(TankAnalysis& a, const Eigen::Vector3d& xi) {
+  const MeridianAnalysis& m = *a.meridian;
+  const MeridianModes& raised = m.estimate.raised_modes;
+  std::vector<Eigen::Index> kept;  // raised columns with a partner
+  for (Eigen::Index k = 0; k < raised.lambda.size(); ++k)
+    if (std::isfinite(raised.lambda[k])) kept.push_back(k);
+  MeridianModes partner;
+  partner.lambda = raised.lambda(kept);
+  partner.m = raised.m(kept);
+  partner.radial_index = raised.radial_index(kept);
+  partner.u = raised.u(Eigen::all, kept);
+  const double rho = a.problem.density, g = a.problem.gravity.norm();
+  const MeridianModeExpansion expansion = expand_meridian_modes(partner, m.estimate.raised, rho, g);
+  const MeridianStokesZhukovsky sz = meridian_stokes_zhukovsky(m.estimate.raised, rho, xi);
+  ShapeReference ref;
+  ref.liquid = liquid_about_cg(meridian_liquid_coupling(sz, partner, expansion, m.estimate.raised, g, a.problem.body));
+  ref.bottom = bottom_below(a, sz.sz.frozen_cg);
+  // Fine 3-D mode n is (column k, sine s); the partner's 3-D modes are in the order of its columns.
+  const MeridianModeExpansion& fine = m.expansion;
+  ref.mode_map.assign(std::size_t(fine.meridian_index.size()), -1);
+  for (Eigen::Index n = 0; n < fine.meridian_index.size(); ++n) {
+    const auto at = std::find(kept.begin(), kept.end(), Eigen::Index(fine.meridian_index[n]));
+    if (at == kept.end()) continue;
+    for (Eigen::Index r = 0; r < expansion.meridian_index.size(); ++r)
+      if (expansion.meridian_index[r] == int(at - kept.begin()) && expansion.sine[r] == fine.sine[n]) ref.mode_map[std::size_t(n)] = int(r);
+  }
+  ref.unmatched_reason = "the order-raised solve has no partner for this mode";
+  ref.divisor = 1.0;
+  ref.method = std::string("difference to the ") + MeridianErrorEstimate::method;
+  a.shape_reference = std::move(ref);
+  a.shape_reference_note.clear();
+}
+
 void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
   MeridianAnalysis& m = *a.meridian;
@@ -348,6 +384,7 @@ void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progre
   a.stokes_zhukovsky = m.stokes_zhukovsky.sz;
   a.coupling = meridian_liquid_coupling(m.stokes_zhukovsky, m.modes, m.expansion, m.mesh, a.problem.gravity.norm(),
                                         a.problem.body);
+  set_meridian_shape_reference(a, xi);
   a.timings["stokes_zhukovsky"] = seconds_since(start);
 }
 

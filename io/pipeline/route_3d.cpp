@@ -160,6 +160,32 @@ std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a, int& t
   return factorise();
 }
 
+// The coarse mesh as the second discretisation of the shape-dependent bars: Richardson with half the
+// eigenvalue order, since an eigenvalue error is the square of the energy-norm error of its shape
+// (docs/gnc_summary.md says why this is an upper estimate for the smooth functionals m_n, h_n).
+void set_shape_reference(TankAnalysis& a, const CoarseModes& coarse, double ratio) {
+  a.shape_reference.reset();
+  if (!coarse.liquid) {
+    a.shape_reference_note = "the coarse mesh's coupling could not be computed";
+    return;
+  }
+  ShapeReference ref;
+  ref.liquid = *coarse.liquid;
+  ref.bottom = coarse.bottom;
+  const Eigen::VectorXi fine_m = a.modes.azimuthal ? a.modes.azimuthal->m : Eigen::VectorXi();
+  ref.mode_map = match_modes_by_rank(a.modes.lambda, a.modes.group, coarse.lambda, fine_m, coarse.azimuthal,
+                                     &ref.unmatched_reason);
+  const double order = 0.5 * a.lambda_error_order;
+  ref.divisor = std::abs(std::pow(ratio, order) - 1.0);
+  char method[200];
+  std::snprintf(method, sizeof method,
+                "Richardson against a mesh %.3g times coarser, order %.3g (half the eigenvalue order %.3g)", ratio, order,
+                a.lambda_error_order);
+  ref.method = method;
+  a.shape_reference = std::move(ref);
+  a.shape_reference_note.clear();
+}
+
 void estimate_mode_errors(TankAnalysis& a) {
   std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
   if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
@@ -174,6 +200,7 @@ void estimate_mode_errors(TankAnalysis& a) {
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
+  set_shape_reference(a, *coarse, ratio);
   if (m.singular_edges == 0) return;
   char exponent[160];
   std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f): extrapolated with order %.2f",

@@ -172,13 +172,14 @@ nlohmann::json equivalent_models_json(const EquivalentModelFit& spring_mass, con
   return {{"spring_mass", equivalent_model_json(spring_mass)}, {"pendulum", equivalent_model_json(pendulum)}};
 }
 
-std::string equivalent_model_csv(const EquivalentModel& m) {
+std::string equivalent_model_csv(const EquivalentModel& m, const EquivalentErrorBars* bars) {
   std::string out =
       "index [-],type [-],direction [-],modes [-],mass [kg],mass_fraction [-],omega [rad/s],frequency [Hz],"
       "stiffness [N/m],length [m],mass_height_above_cg [m],hinge_height_above_cg [m],mass_height_above_bottom [m],"
       "hinge_height_above_bottom [m],lateral_offset [m],axis_x [-],axis_y [-],axis_z [-],omega_y [rad/s],"
       "stiffness_y [N/m],length_y [m],hinge_height_y_above_cg [m],zeta_estimate [-],damper_c_estimate [N s/m],"
-      "zeta_y_estimate [-],damper_c_y_estimate [N s/m],pitch_inertia [kg m^2]\n";
+      "zeta_y_estimate [-],damper_c_y_estimate [N s/m],pitch_inertia [kg m^2]";
+  out += bars ? ",mass_error [kg],mass_height_error [m],hinge_height_error [m],pitch_inertia_error [kg m^2]\n" : "\n";
   auto num = [&](double v) {
     out += ',';
     append_round_trip_number(out, v);
@@ -215,7 +216,16 @@ std::string equivalent_model_csv(const EquivalentModel& m) {
     optnum(o.zeta ? std::optional<double>(2.0 * *o.zeta * o.mass * o.omega) : std::nullopt);
     optnum(o.zeta_y);
     optnum(o.zeta_y ? std::optional<double>(2.0 * *o.zeta_y * o.mass * o.omega_y) : std::nullopt);
-    out += ",\n";
+    out += ',';
+    if (bars) {
+      const OscillatorErrorBars none;
+      const OscillatorErrorBars& b = i < bars->oscillators.size() ? bars->oscillators[i] : none;
+      optnum(b.mass);
+      optnum(b.mass_height);
+      optnum(b.hinge_height);
+      out += ',';
+    }
+    out += '\n';
   }
   // Dodge's planar fixed parts (one row per lateral plane, type "fixed"): m_0 in mass, z_0 in
   // mass_height_above_cg (and above the bottom), the plane's axis, I_0 in pitch_inertia; the
@@ -235,9 +245,35 @@ std::string equivalent_model_csv(const EquivalentModel& m) {
     num(f.axis.z());
     out += ",,,,,,,,";  // omega_y .. damper_c_y_estimate
     num(f.pitch_inertia);
+    if (bars) {
+      const PlaneErrorBars& b = bars->planes[std::size_t(k)];
+      optnum(b.mass);
+      optnum(b.height);
+      out += ',';
+      optnum(b.pitch_inertia);
+    }
     out += '\n';
   }
   return out;
+}
+
+nlohmann::json equivalent_error_bars_json(const EquivalentErrorBars& bars) {
+  auto reason = [](const std::string& r) { return r.empty() ? nlohmann::json(nullptr) : nlohmann::json(r); };
+  nlohmann::json j = {{"method", bars.method}, {"oscillators", nlohmann::json::array()}, {"planes", nlohmann::json::array()}};
+  for (const OscillatorErrorBars& o : bars.oscillators)
+    j["oscillators"].push_back({{"mass_error", opt(o.mass)},
+                                {"mass_height_error", opt(o.mass_height)},
+                                {"hinge_height_error", opt(o.hinge_height)},
+                                {"reason", reason(o.reason)}});
+  for (std::size_t k = 0; k < bars.planes.size(); ++k) {
+    const PlaneErrorBars& p = bars.planes[k];
+    j["planes"].push_back({{"plane", k == 0 ? "x" : "y"},
+                           {"m_0_error", opt(p.mass)},
+                           {"z_0_error", opt(p.height)},
+                           {"I_0_error", opt(p.pitch_inertia)},
+                           {"reason", reason(p.reason)}});
+  }
+  return j;
 }
 
 std::string equivalent_model_table(const EquivalentModel& m) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "coupling/equivalent_error.hpp"
 #include "coupling/equivalent_model.hpp"
 
 namespace sloshfem {
@@ -28,7 +29,14 @@ nlohmann::json equivalent_models_json(const EquivalentModelFit& spring_mass, con
 // mass_height_above_cg [m], hinge_height_above_cg [m], mass_height_above_bottom [m],
 // hinge_height_above_bottom [m] (empty when the bottom is unknown), lateral_offset [m], axis_x..z,
 // the y-motion columns, then the damping ESTIMATES zeta, c, zeta_y, c_y (empty without a viscosity).
-std::string equivalent_model_csv(const EquivalentModel& model);
+// With `bars` (the fits' shape-dependent error bars, coupling/equivalent_error.hpp), four more
+// columns: mass_error [kg], mass_height_error [m], hinge_height_error [m] on the oscillator rows and
+// m_0, z_0 and I_0 bars (mass_error, mass_height_error, pitch_inertia_error [kg m^2]) on the fixed
+// rows; empty cells where a bar is null.
+std::string equivalent_model_csv(const EquivalentModel& model, const EquivalentErrorBars* bars = nullptr);
+// The results.json `equivalent_model.shape_error_bars` block: method, per oscillator and plane the
+// bars ([kg], [m], [kg m^2]; null with a reason where none can be given).
+nlohmann::json equivalent_error_bars_json(const EquivalentErrorBars& bars);
 
 // Human-readable tables: fixed part and oscillators (heights above the cg and the bottom).
 std::string equivalent_model_table(const EquivalentModel& model);

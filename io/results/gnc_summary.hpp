@@ -18,9 +18,11 @@ namespace sloshfem {
 //   bond_number, flags (the flow-regime warnings), error_bars (what the bars are and which are missing).
 // Error bars: e = the largest relative eigenvalue error estimate of the oscillator's modes; f =
 // sqrt(g lambda) / 2 pi and L = g / omega^2 = 1 / lambda give |df| = f e / 2 and |dL| = L e to first
-// order. The slosh masses, heights and the fixed part also depend on the mode shapes, whose error
-// is not estimated: their bars are null, and error_bars.missing says so. Without an estimate
-// (e.g. `sweep` levels), the bars are null too.
+// order. The slosh masses, heights, hinge heights and the fixed part depend on the mode shapes:
+// their bars (mass_error, mass_height_error, hinge_height_error; per plane m_0_error, z_0_error,
+// I_0_error) are those of equivalent_model.shape_error_bars (coupling/equivalent_error.hpp), null
+// with shape_error_reason where none could be given. Without an estimate (e.g. `sweep` levels on
+// the 3-D path), the bars are null too.
 nlohmann::json gnc_summary_json(const nlohmann::json& results);
 
 // gnc_summary.csv: one row per oscillator (kind "oscillator") and per plane (kind "fixed"), header

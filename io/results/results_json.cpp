@@ -286,6 +286,7 @@ void add_coupling_blocks(nlohmann::json& results, const TankAnalysis& a) {
   }
   if (a.spring_mass && a.pendulum) {
     results["equivalent_model"] = equivalent_models_json(*a.spring_mass, *a.pendulum);
+    if (a.equivalent_errors) results["equivalent_model"]["shape_error_bars"] = equivalent_error_bars_json(*a.equivalent_errors);
   } else {
     results["equivalent_model"] = {{"computed", false}, {"reason", "no sloshing modes (completely filled cavity)"}};
   }
