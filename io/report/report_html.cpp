@@ -59,7 +59,16 @@ std::string summary_line(const json& r) {
   if (const json* modes = at(r, "modes"); modes && modes->is_array() && !modes->empty())
     if (const auto f = num(at(&(*modes)[0], "frequency_hz")))
       parts.push_back("first sloshing frequency " + fmt(*f) + " Hz (" + fmt_int(long(modes->size())) + " modes)");
-  if (const auto t = num(at_path(&r, {"mesh", "tetrahedra"}))) parts.push_back(fmt(*t, 8) + " tetrahedra");
+  // The mesh that was solved: a meridian run's section, never its revolved picture mesh.
+  if (const json* m = at(r, "meridian"); m && m->is_object()) {
+    std::string mesh = "solved on the meridian section";
+    if (const auto t = num(at(m, "triangles"))) mesh += " (" + fmt(*t, 8) + " triangles";
+    if (const auto p = num(at(m, "order"))) mesh += ", P" + fmt_int(long(*p));
+    if (num(at(m, "triangles"))) mesh += ")";
+    parts.push_back(mesh);
+  } else if (const auto t = num(at_path(&r, {"mesh", "tetrahedra"}))) {
+    parts.push_back("solved on the 3-D mesh (" + fmt(*t, 8) + " tetrahedra)");
+  }
   std::string s;
   for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? " &middot; " : "") + parts[i];
   return s;

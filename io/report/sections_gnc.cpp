@@ -1,6 +1,8 @@
 // The report's first section, the GNC summary (results.json gnc_summary, io/results/gnc_summary.hpp),
 // and the Damping section (results.json damping: ESTIMATES, docs/damping.md).
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "io/report/format.hpp"
 #include "io/report/html.hpp"
@@ -26,6 +28,17 @@ std::string cell(const json* value) {
 
 std::string th(const std::string& name, const std::string& unit) {
   return "<th>" + name + (unit.empty() ? "" : " [" + unit + "]") + "</th>";
+}
+
+// The distinct reasons of the null shape bars, oscillators first, each once.
+std::vector<std::string> missing_bar_reasons(const json& g) {
+  std::vector<std::string> out;
+  for (const char* list : {"oscillators", "planes"})
+    if (const json* rows = at(g, list); rows && rows->is_array())
+      for (const json& row : *rows)
+        if (const auto r = str(at(row, "shape_error_reason")); r && std::find(out.begin(), out.end(), *r) == out.end())
+          out.push_back(*r);
+  return out;
 }
 
 }  // namespace
@@ -56,8 +69,9 @@ std::string section_gnc(const json& r) {
   if (const json* planes = at(g, "planes"); planes && planes->is_array())
     for (const json& p : *planes)
       s += "<tr><td>" + html_escape(str(at(p, "plane")).value_or("?")) + "</td><td>" +
-           with_bar(at(p, "m_0"), at(p, "error")) + "</td><td>" + with_bar(at(p, "z_0_above_bottom"), at(p, "error")) +
-           "</td><td>" + with_bar(at(p, "I_0"), at(p, "error")) + "</td></tr>\n";
+           with_bar(at(p, "m_0"), at(p, "m_0_error")) + "</td><td>" +
+           with_bar(at(p, "z_0_above_bottom"), at(p, "z_0_error")) + "</td><td>" + with_bar(at(p, "I_0"), at(p, "I_0_error")) +
+           "</td></tr>\n";
   s += "</table>\n";
   std::vector<Row> rows;
   if (const auto bo = num(at(g, "bond_number"))) rows.push_back({"Bond number Bo = &rho; g L<sup>2</sup> / &sigma;", fmt(*bo), "-"});
@@ -66,7 +80,11 @@ std::string section_gnc(const json& r) {
     for (const json& w : *f) flags += (flags.empty() ? "" : "; ") + html_escape(w.is_string() ? w.get<std::string>() : w.dump());
   rows.push_back({"validity flags", flags.empty() ? "none (capillarity negligible, inviscid modes valid)" : flags, ""});
   if (const auto d = str(at_path(g, {"error_bars", "definition"}))) rows.push_back({"error bars", html_escape(*d), ""});
+  if (const auto m = str(at_path(g, {"error_bars", "shape_method"})))
+    rows.push_back({"shape-dependent bars (m<sub>n</sub>, h<sub>n</sub>, hinge, m<sub>0</sub>, z<sub>0</sub>, I<sub>0</sub>)",
+                    html_escape(*m), ""});
   if (const auto m = str(at_path(g, {"error_bars", "missing"}))) rows.push_back({"&dagger; no error bar", html_escape(*m), ""});
+  for (const std::string& reason : missing_bar_reasons(*g)) rows.push_back({"&dagger; reason", html_escape(reason), ""});
   return s + kv_table(rows) + "</section>\n";
 }
 

@@ -48,7 +48,8 @@ TEST(GncSummary, BarsFromTheEigenvalueEstimateAndNullWhereNotEstimated) {
   EXPECT_TRUE(o["zeta_mikishev"].is_null());
   ASSERT_EQ(s["planes"].size(), 2u);
   EXPECT_DOUBLE_EQ(s["planes"][1]["I_0"].get<double>(), 7.0);
-  EXPECT_TRUE(s["planes"][1]["error"].is_null());
+  EXPECT_TRUE(s["planes"][1]["m_0_error"].is_null());  // no shape_error_bars block: null, with the reason
+  EXPECT_TRUE(s["planes"][1]["shape_error_reason"].is_string());
 
   json no_estimate = results();
   no_estimate["modes"][1].erase("relative_error_estimate");
@@ -58,6 +59,37 @@ TEST(GncSummary, BarsFromTheEigenvalueEstimateAndNullWhereNotEstimated) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   EXPECT_EQ(csv.rfind("kind [-],name [-],frequency [Hz]", 0), 0u);
   EXPECT_NE(csv.find("\nfixed,plane_y,"), std::string::npos);
+}
+
+TEST(GncSummary, ShapeBarsComeFromTheEquivalentModelsBlockAndNullOnesKeepTheirReason) {
+  json r = results();
+  r["equivalent_model"]["shape_error_bars"] = {
+      {"method", "difference to the order-raised solve"},
+      {"oscillators", json::array({{{"mass_error", 0.01}, {"mass_height_error", 2e-6}, {"hinge_height_error", 1e-6},
+                                    {"reason", nullptr}}})},
+      {"planes", json::array({{{"plane", "x"}, {"m_0_error", 0.02}, {"z_0_error", 3e-6}, {"I_0_error", 0.5}, {"reason", nullptr}},
+                              {{"plane", "y"}, {"m_0_error", nullptr}, {"z_0_error", nullptr}, {"I_0_error", nullptr},
+                               {"reason", "mode matching ambiguous"}}})}};
+  const json s = gnc_summary_json(r);
+  const json& o = s["oscillators"][0];
+  EXPECT_DOUBLE_EQ(o["mass_error"].get<double>(), 0.01);
+  EXPECT_DOUBLE_EQ(o["mass_height_error"].get<double>(), 2e-6);
+  EXPECT_DOUBLE_EQ(o["hinge_height_error"].get<double>(), 1e-6);
+  EXPECT_TRUE(o["shape_error_reason"].is_null());
+  EXPECT_DOUBLE_EQ(s["planes"][0]["I_0_error"].get<double>(), 0.5);
+  EXPECT_TRUE(s["planes"][1]["m_0_error"].is_null());
+  EXPECT_EQ(s["planes"][1]["shape_error_reason"], "mode matching ambiguous");
+  EXPECT_EQ(s["error_bars"]["shape_method"], "difference to the order-raised solve");
+  const std::string csv = gnc_summary_csv(s);
+  EXPECT_NE(csv.find(",I_0 [kg m^2],mass_error [kg],mass_height_error [m],hinge_height_error [m],I_0_error [kg m^2]\n"),
+            std::string::npos);
+  EXPECT_NE(csv.find(",0.01,2e-06,1e-06,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",7,0.02,3e-06,,0.5\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("fixed,plane_y,,,,,,50,0.4,,,,7,,,,\n"), std::string::npos) << csv;
+  r["gnc_summary"] = s;
+  const std::string html = render_report_html(r, ReportGeometry{});
+  EXPECT_NE(html.find("100 &plusmn; 0.01"), std::string::npos);
+  EXPECT_NE(html.find("50<sup>&dagger;</sup>"), std::string::npos);  // plane y: no bar, marked
 }
 
 TEST(GncSummary, TheReportLeadsWithIt) {

@@ -270,6 +270,18 @@ TEST(ReportHtml, FullDocumentHasEverySection) {
   EXPECT_NE(html.find("Other results"), std::string::npos);  // the `simulation` block
 }
 
+// Issue 28: the summary line names the mesh that was solved; a meridian run's is its section, not
+// the revolved picture mesh whose tetrahedra mesh.tetrahedra counts.
+TEST(ReportHtml, SummaryLineStatesTheSolvedMesh) {
+  json d = full_document();
+  const std::string three_d = render_report_html(d, disc_geometry());
+  EXPECT_NE(three_d.find("solved on the 3-D mesh (8668 tetrahedra)"), std::string::npos);
+  d["meridian"] = {{"triangles", 1234}, {"order", 3}};
+  const std::string meridian = render_report_html(d, disc_geometry());
+  EXPECT_NE(meridian.find("solved on the meridian section (1234 triangles, P3)"), std::string::npos);
+  EXPECT_EQ(meridian.find("8668 tetrahedra"), meridian.find("8668 tetrahedra", meridian.find("id=\"mesh\"")));
+}
+
 TEST(ReportHtml, MinimalDocumentSaysNotComputed) {
   const std::string html = render_report_html(minimal_document(), ReportGeometry());
   EXPECT_TRUE(well_formed(html));
