@@ -28,7 +28,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kOscillators = 3;  // equivalent-model oscillators tabulated per level
-constexpr int kOscillatorColumns = 8;  // SweepOscillator::values
+constexpr int kOscillatorColumns = 11;  // SweepOscillator::values
 
 SweepTable empty_table(const SweepOptions& options) {
   SweepTable t;
@@ -49,11 +49,17 @@ SweepTable empty_table(const SweepOptions& options) {
     add("pendulum" + n + "_hinge_above_bottom", "m");
     add("lateral_mode" + n + "_zeta_estimate", "-");  // damping ESTIMATES (docs/damping.md)
     add("damper" + n + "_c_estimate", "N s/m");
+    // Shape-dependent error bars (coupling/equivalent_error.hpp); empty where none could be given.
+    add("slosh_mass" + n + "_error", "kg");
+    add("slosh_mass" + n + "_height_error", "m");
+    add("pendulum" + n + "_hinge_error", "m");
   }
   add("fixed_mass", "kg");
   add("fixed_mass_height_above_bottom", "m");
   add("fixed_inertia_xx", "kg m^2");
   add("fixed_inertia_yy", "kg m^2");
+  add("fixed_mass_error", "kg");
+  add("fixed_mass_height_error", "m");
   add("I_l_xx", "kg m^2");
   add("I_l_yy", "kg m^2");
   add("I_l_zz", "kg m^2");
@@ -122,7 +128,7 @@ class Watchdog {
 SweepLevel skipped_level(double fill, const std::string& why) {
   SweepLevel level;
   level.head = {fill, kNaN, kNaN};
-  level.tail.assign(9, kNaN);
+  level.tail.assign(11, kNaN);
   level.skipped = why;
   return level;
 }
@@ -173,14 +179,25 @@ SweepLevel sweep_level_of(const TankAnalysis& a, double fill) {
         estimate = std::isnan(e) ? kNaN : std::max(estimate, e);
       }
       const double zeta = s.zeta.value_or(kNaN);
+      const OscillatorErrorBars none;
+      const OscillatorErrorBars& bar =
+          a.equivalent_errors && k < a.equivalent_errors->oscillators.size() ? a.equivalent_errors->oscillators[k] : none;
       level.oscillators.push_back({shapes[k],
                                    {s.omega / (2 * M_PI), estimate, s.mass, cg_height + s.mass_height, p.length,
-                                    cg_height + p.hinge_height, zeta, 2.0 * zeta * s.mass * s.omega}});
+                                    cg_height + p.hinge_height, zeta, 2.0 * zeta * s.mass * s.omega,
+                                    bar.mass.value_or(kNaN), bar.mass_height.value_or(kNaN), bar.hinge_height.value_or(kNaN)}});
     }
     const EquivalentModel& m = a.spring_mass->model;
     level.tail = {m.fixed_mass, cg_height + m.fixed_height, m.fixed_inertia(0, 0), m.fixed_inertia(1, 1)};
+    // The bars are the planar m_0's and z_0's: the 3-D fixed mass is that one when every oscillator
+    // is an "xy" pair (a tank of revolution), otherwise the columns stay empty.
+    const bool planar = std::all_of(m.oscillators.begin(), m.oscillators.end(),
+                                    [](const EquivalentOscillator& o) { return o.direction == "xy"; });
+    const PlaneErrorBars* plane = a.equivalent_errors && planar ? &a.equivalent_errors->planes[0] : nullptr;
+    level.tail.push_back(plane ? plane->mass.value_or(kNaN) : kNaN);
+    level.tail.push_back(plane ? plane->height.value_or(kNaN) : kNaN);
   } else {
-    level.tail.assign(4, kNaN);
+    level.tail.assign(6, kNaN);
   }
   // About the liquid cg whatever the reference point (the body cg when the tank file has a body), so
   // that a sweep and a vehicle schedule of the same tank agree: I(x_F) = I(xi) + m_L [ell0 x]^2.

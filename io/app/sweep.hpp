@@ -27,7 +27,8 @@ std::vector<std::vector<int>> match_oscillators_by_shape(const std::vector<std::
 struct SweepOscillator {
   std::string shape;           // see oscillator_shapes; empty: never takes a column
   // frequency, its eigenvalue's error estimate, slosh mass, its height, pendulum length, hinge height,
-  // damping-ratio estimate and its dashpot c = 2 zeta m omega (NaN without a viscosity)
+  // damping-ratio estimate and its dashpot c = 2 zeta m omega (NaN without a viscosity), and the
+  // error bars of the slosh mass, its height and the hinge height (NaN where none could be given)
   std::vector<double> values;
 };
 
