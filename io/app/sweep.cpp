@@ -371,8 +371,9 @@ SweepLevel sweep_level_from_json(const nlohmann::json& json, const std::string& 
     throw InputError(what + ": expected a level {head, tail, oscillators}");
   SweepLevel level;
   // The counts sweep_level_of writes: fill, depth, liquid mass; fixed mass, its height, two fixed
-  // inertias, three liquid inertias, the frozen one, the largest error estimate; eight per oscillator.
-  constexpr std::size_t kHead = 3, kTail = 9, kOscillatorValues = kOscillatorColumns;
+  // inertias, the bars of the fixed mass and its height, three liquid inertias, the frozen one, the
+  // largest error estimate; eleven per oscillator.
+  constexpr std::size_t kHead = 3, kTail = 11, kOscillatorValues = kOscillatorColumns;
   const auto sized = [&](std::vector<double> values, std::size_t count, const std::string& field) {
     if (values.size() != count)
       throw InputError(what + ": " + field + ": " + std::to_string(values.size()) + " numbers (expected " +
