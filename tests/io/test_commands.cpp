@@ -131,6 +131,20 @@ TEST(Commands, SweepTabulatesEveryFillLevel) {
   const double f50 = s["columns"]["lateral_mode1_frequency_at_g=50"]["values"][0];
   const double f981 = s["columns"]["lateral_mode1_frequency_at_g=9.81"]["values"][0];
   EXPECT_NEAR(f50 / f981, std::sqrt(50 / 9.81), 1e-12);
+  // Issue 28: the shape-dependent bars beside their values (the meridian order-raised comparison),
+  // positive and far below the values they qualify.
+  for (const char* column : {"slosh_mass1", "slosh_mass1_height_above_bottom", "pendulum1_hinge_above_bottom", "fixed_mass"}) {
+    const std::string bar = std::string(column) == "slosh_mass1_height_above_bottom" ? "slosh_mass1_height_error"
+                            : std::string(column) == "pendulum1_hinge_above_bottom"  ? "pendulum1_hinge_error"
+                                                                                      : std::string(column) + "_error";
+    ASSERT_TRUE(s["columns"].contains(bar)) << bar;
+    EXPECT_EQ(s["columns"][bar]["unit"], s["columns"][column]["unit"]) << bar;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double value = s["columns"][column]["values"][k], error = s["columns"][bar]["values"][k];
+      EXPECT_GT(error, 0.0) << bar;
+      EXPECT_LT(error, 1e-3 * std::abs(value)) << bar;
+    }
+  }
   EXPECT_TRUE(fs::exists(out / "sweep.csv"));
   EXPECT_TRUE(fs::exists(out / "sweep_report.html"));
   fs::remove_all(out);
