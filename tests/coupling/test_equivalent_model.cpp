@@ -612,6 +612,22 @@ TEST(EquivalentModel, JsonAndCsvExports) {
   EXPECT_NEAR(std::stod(m0.substr(0, m0.find(','))), spring.model.planar_fixed[0].mass, 1e-9 * spring.model.liquid_mass);
   const std::string pcsv = equivalent_model_csv(pendulum.model);
   EXPECT_NE(pcsv.find(",,"), std::string::npos);  // heights above an unknown bottom are empty
+  // With the shape error bars: four more columns, set cells where a bar is given, empty where null.
+  EquivalentErrorBars bars = missing_error_bars(3, "test");
+  bars.oscillators[0] = {0.25, 1e-3, 2e-3, ""};
+  bars.planes[1] = {0.5, 3e-3, 0.125, ""};
+  std::istringstream with_bars(equivalent_model_csv(spring.model, &bars));
+  std::vector<std::string> rows;
+  while (std::getline(with_bars, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_NE(rows[0].find(",pitch_inertia [kg m^2],mass_error [kg],mass_height_error [m],hinge_height_error [m],"
+                         "pitch_inertia_error [kg m^2]"),
+            std::string::npos);
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), std::count(rows[0].begin(), rows[0].end(), ',')) << i;
+  EXPECT_EQ(rows[1].substr(rows[1].size() - std::string(",0.25,0.001,0.002,").size()), ",0.25,0.001,0.002,");
+  EXPECT_EQ(rows[2].substr(rows[2].size() - 4), ",,,,");
+  EXPECT_EQ(rows[5].substr(rows[5].size() - std::string(",0.5,0.003,,0.125").size()), ",0.5,0.003,,0.125");
   const std::string text = equivalent_full_report(spring);
   EXPECT_NE(text.find("Fixed mass m_0"), std::string::npos);
   std::printf("%s", text.c_str());
