@@ -30,6 +30,15 @@ std::string th(const std::string& name, const std::string& unit) {
   return "<th>" + name + (unit.empty() ? "" : " [" + unit + "]") + "</th>";
 }
 
+// " (modes 1, 2)": the 1-based sloshing modes an oscillator stands for (its row number is not a mode number).
+std::string modes_of(const json& oscillator) {
+  const json* modes = at(oscillator, "modes");
+  if (!modes || !modes->is_array() || modes->empty()) return "";
+  std::string list;
+  for (const json& n : *modes) list += (list.empty() ? "" : ", ") + (n.is_number_integer() ? std::to_string(n.get<long>()) : "?");
+  return " (mode" + std::string(modes->size() > 1 ? "s " : " ") + list + ")";
+}
+
 // The distinct reasons of the null shape bars, oscillators first, each once.
 std::vector<std::string> missing_bar_reasons(const json& g) {
   std::vector<std::string> out;
@@ -51,13 +60,13 @@ std::string section_gnc(const json& r) {
   s += "<p>Solved on the <b>" + std::string(path && *path == "meridian" ? "meridian" : "3-D") +
        "</b> path. Heights above the tank's lowest wetted point along up; damping ratios are ESTIMATES "
        "(<a href=\"#damping\">Damping</a>); gnc_summary.csv holds this table.</p>\n";
-  s += "<table><tr><th>mode</th>" + th("f", "Hz") + th("&zeta;", "-") + th("&zeta; Stephens", "-") +
+  s += "<table><tr><th>oscillator (modes)</th>" + th("f", "Hz") + th("&zeta;", "-") + th("&zeta; Stephens", "-") +
        th("&zeta; Mikishev", "-") + th("m<sub>n</sub>", "kg") + th("h<sub>n</sub> above bottom", "m") +
        th("L<sub>n</sub>", "m") + th("hinge above bottom", "m") + "</tr>\n";
   int k = 0;
   if (const json* list = at(g, "oscillators"); list && list->is_array())
     for (const json& o : *list) {
-      s += "<tr><td>" + std::to_string(++k) + "</td><td>" + with_bar(at(o, "frequency"), at(o, "frequency_error")) +
+      s += "<tr><td>" + std::to_string(++k) + modes_of(o) + "</td><td>" + with_bar(at(o, "frequency"), at(o, "frequency_error")) +
            "</td><td>" + cell(at(o, "zeta")) + "</td><td>" + cell(at(o, "zeta_stephens")) + "</td><td>" +
            cell(at(o, "zeta_mikishev")) + "</td><td>" + with_bar(at(o, "mass"), at(o, "mass_error")) + "</td><td>" +
            with_bar(at(o, "mass_height_above_bottom"), at(o, "mass_height_error")) + "</td><td>" +
@@ -94,7 +103,9 @@ std::string section_damping(const json& r) {
   if (!d || !d->is_object())
     return s + not_computed("no viscosity: give liquid.viscosity or a liquid name from the table (docs/damping.md)") +
            "</section>\n";
-  s += "<p>ESTIMATES: " + html_escape(str(at(d, "note")).value_or("")) + "</p>\n";
+  // The note says ESTIMATE itself; a missing one still gets the word.
+  const std::string note = str(at(d, "note")).value_or("");
+  s += "<p>" + std::string(note.rfind("ESTIMATE", 0) == 0 ? "" : "ESTIMATES: ") + html_escape(note) + "</p>\n";
   s += "<table><tr><th>mode</th>" + th("&zeta;", "-") + "<th>method</th>" + th("&zeta; wall", "-") +
        th("&zeta; interior", "-") + th("&zeta; ring baffle", "-") + th("&zeta; Stephens", "-") + th("&zeta; Mikishev", "-") +
        th("Stokes layer &delta;", "m") + "</tr>\n";

@@ -89,6 +89,7 @@ TEST(GncSummary, ShapeBarsComeFromTheEquivalentModelsBlockAndNullOnesKeepTheirRe
   r["gnc_summary"] = s;
   const std::string html = render_report_html(r, ReportGeometry{});
   EXPECT_NE(html.find("100 &plusmn; 0.01"), std::string::npos);
+  EXPECT_NE(html.find("<td>1 (modes 1, 2)</td>"), std::string::npos);  // the modes, not only the row number
   EXPECT_NE(html.find("50<sup>&dagger;</sup>"), std::string::npos);  // plane y: no bar, marked
 }
 
