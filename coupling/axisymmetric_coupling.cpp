@@ -27,6 +27,27 @@ Eigen::Matrix3d frame_rotation(const MeridianFrame& f) {
   return R;
 }
 
+// The rotation moment T = rho int (alpha~ beta^T + beta alpha~^T) - rho a(psi[alpha~], psi[alpha~])
+// (FreeSurfaceMoments) of the level disc, theta integrated analytically. In the frame (e1, e2, up)
+// alpha~ = (r sin, -r cos, 0) on Gamma0 and beta[xi_a] = (b sin, -b cos, 0), so
+//   rho int alpha~ beta[xi_a]^T = rho pi int_Gamma0 b r^2 dr  diag(1, 1, 0),
+// and beta[xi] = beta[xi_a] + D alpha (D = [(xi_a - xi) x], alpha = x up to a constant that the
+// zero-mean alpha~ does not see) adds rho int alpha~ alpha^T D^T = P D^T, P the translation moment;
+// psi[alpha~_1] = p sin, psi[alpha~_2] = -p cos with a_1(p, v) = int_Gamma0 r v r dr, whose energy
+// is pi a_1(p, p) per component.
+Eigen::Matrix3d meridian_rotation_moment(const MeridianStokesZhukovsky& msz, const MeridianMesh& mesh,
+                                         const Eigen::Matrix3d& translation) {
+  const double pi = std::numbers::pi, rho = msz.sz.density;
+  const SparseMatrix B = meridian_surface_mass(mesh);
+  const double b_r2 = (B * msz.b).dot(Eigen::VectorXd(mesh.nodes.col(0)));
+  const double t = 2.0 * rho * pi * b_r2 - rho * pi * msz.surface_psi_energy;
+  const Eigen::Matrix3d R = frame_rotation(mesh.frame);
+  const Eigen::Matrix3d D = skew(msz.xi_axis - msz.sz.xi);
+  const Eigen::Matrix3d T = R * Eigen::Vector3d(t, t, 0.0).asDiagonal() * R.transpose() + translation * D.transpose() +
+                            D * translation.transpose();
+  return 0.5 * (T + T.transpose());
+}
+
 }  // namespace
 
 MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, double rho, const Eigen::Vector3d& xi) {
@@ -143,9 +164,7 @@ LiquidCoupling meridian_liquid_coupling(const MeridianStokesZhukovsky& msz, cons
     FreeSurfaceMoments m;
     m.tilt = rho * I_Gamma * lateral;
     m.translation = -rho * I_Gamma * skew(sz.up);
-    // The rotation moment T is not set on this path: its m = 1 closed form disagreed with the 3-D
-    // one by a few percent of D in the cross check (issue 28, unresolved), so the modal sum stands
-    // for D(0)(theta, theta) here; S and P (K_s and the pitch|lateral DC gain) are exact.
+    m.rotation = meridian_rotation_moment(msz, mesh, m.translation);
     c.surface_moments = m;
   }
   if (body) {

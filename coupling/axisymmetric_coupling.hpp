@@ -37,8 +37,9 @@ MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, doub
 // quantities, c_beta = rho int zeta beta_j (m = 1 modes: the axis part plus (xi_a - xi) x c_alpha),
 // c_tilde = c_alpha x up / rho. body as for make_liquid_coupling (cg = xi). With a free surface the
 // exact moments of the level disc (FreeSurfaceMoments): I_Gamma = pi int r^3 dr,
-//   S = rho I_Gamma (I - up up^T),  P = -rho I_Gamma [up x]; the rotation moment T is left unset
-//   (surface_psi_energy is computed for it, the closed form is not yet validated against 3-D).
+//   S = rho I_Gamma (I - up up^T),  P = -rho I_Gamma [up x], and the rotation moment
+//   T = rho pi (2 int_Gamma0 b r^2 dr - a_1(p, p)) (I - up up^T) + P D^T + D P^T, D = [(xi_a - xi) x]
+//   (p: surface_psi_energy's potential), checked against the 3-D free_surface_moments.
 LiquidCoupling meridian_liquid_coupling(const MeridianStokesZhukovsky& msz, const MeridianModes& modes,
                                         const MeridianModeExpansion& expansion, const MeridianMesh& mesh, double g,
                                         const std::optional<RigidBody>& body);
