@@ -206,9 +206,25 @@ std::vector<Component> components_of(const SurfaceView& s, const std::vector<int
   return out;
 }
 
+// Winding number about `probe` of all components but `own`. A closed component winds 0 about
+// every point outside its bounding box, so only the components whose box holds the probe are
+// summed: a surface of many small cavities costs about one pass over its triangles per cavity
+// box that holds the probe, not one pass over all triangles per component.
+long winding_about(const SurfaceView& s, const std::vector<Component>& components,
+                   const std::vector<std::vector<int>>& triangles_of, std::size_t own, const Eigen::Vector3d& probe) {
+  double angle = 0.0;
+  for (std::size_t j = 0; j < components.size(); ++j) {
+    const Component& c = components[j];
+    if (j == own || (probe.array() < c.low.array()).any() || (probe.array() > c.high.array()).any()) continue;
+    for (int t : triangles_of[j]) angle += solid_angle(probe, s.corner(t, 0), s.corner(t, 1), s.corner(t, 2));
+  }
+  return std::lround(angle / (4.0 * std::numbers::pi));
+}
+
 // Components are allowed because every one of them is closed (checked before); each must bound
 // a volume, and the nesting must be consistent: an outward component lies outside all others
 // (winding number 0), an inward one is a cavity inside the liquid region (winding number 1).
+// Outward components are checked first: a second one is refused before any cavity is looked at.
 void check_components(const SurfaceView& s, const std::vector<int>& component_of) {
   const std::vector<Component> components = components_of(s, component_of);
   const std::size_t count = components.size();
@@ -216,37 +232,38 @@ void check_components(const SurfaceView& s, const std::vector<int>& component_of
     return count == 1 ? std::string("surface")
                       : "surface component " + std::to_string(c + 1) + " of " + std::to_string(count);
   };
+  for (std::size_t c = 0; c < count; ++c)
+    if (std::abs(components[c].volume) <= 1e-12 * std::pow((components[c].high - components[c].low).norm(), 3))
+      fail(name(c) + " encloses no volume", "a closed surface around a solid region");
+  if (count == 1) {
+    if (components[0].volume < 0)
+      fail("surface is inverted (normals point inwards): signed volume " + format_number(components[0].volume),
+           "triangles counter-clockwise seen from outside");
+    return;
+  }
+  std::vector<std::vector<int>> triangles_of(count);
+  for (int t = 0; t < s.triangles(); ++t) triangles_of[component_of[t]].push_back(t);
+  const auto winding = [&](std::size_t c) {
+    return winding_about(s, components, triangles_of, c, s.corner(components[c].first_triangle, 0));
+  };
   std::optional<std::size_t> first_body;
   for (std::size_t c = 0; c < count; ++c) {
-    const double volume = components[c].volume;
-    if (std::abs(volume) <= 1e-12 * std::pow((components[c].high - components[c].low).norm(), 3))
-      fail(name(c) + " encloses no volume", "a closed surface around a solid region");
-    if (count == 1) {
-      if (volume < 0)
-        fail("surface is inverted (normals point inwards): signed volume " + format_number(volume),
-             "triangles counter-clockwise seen from outside");
-      continue;
-    }
-    const Eigen::Vector3d probe = s.corner(components[c].first_triangle, 0);
-    double angle = 0.0;
-    for (int t = 0; t < s.triangles(); ++t)
-      if (component_of[t] != static_cast<int>(c))
-        angle += solid_angle(probe, s.corner(t, 0), s.corner(t, 1), s.corner(t, 2));
-    const long winding = std::lround(angle / (4.0 * std::numbers::pi));
-    if (volume > 0 && winding != 0)
+    if (components[c].volume < 0) continue;
+    if (winding(c) != 0)
       fail(name(c) + " lies inside the region bounded by the others",
            "one body, with inward-oriented cavities inside it");
     // Two bodies hold two separate liquids: the Neumann problem would have two constant modes.
-    if (volume > 0 && first_body)
+    if (first_body)
       fail("surface bounds separate bodies: " + name(*first_body) + " and component " + std::to_string(c + 1) +
                " do not touch, so the liquid would not be connected",
            "one closed body (cavities inside it allowed)");
-    if (volume > 0) first_body = c;
-    if (volume < 0 && winding != 1)
-      fail("surface is inverted (normals point inwards): " + name(c) + " has signed volume " +
-               format_number(volume) + " and is not a cavity inside another component",
-           "triangles counter-clockwise seen from outside");
+    first_body = c;
   }
+  for (std::size_t c = 0; c < count; ++c)
+    if (components[c].volume < 0 && winding(c) != 1)
+      fail("surface is inverted (normals point inwards): " + name(c) + " has signed volume " +
+               format_number(components[c].volume) + " and is not a cavity inside another component",
+           "triangles counter-clockwise seen from outside");
 }
 
 }  // namespace

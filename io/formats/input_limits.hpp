@@ -35,7 +35,10 @@ inline constexpr int kMaxModes = 1000;                    // analysis.modes, sim
 inline constexpr long long kMaxSteps = 10'000'000;        // simulate: ceil(end_time / time_step)
 inline constexpr long long kMaxOutputRows = 1'000'000;    // simulate: steps / output_every rows kept
 inline constexpr std::uintmax_t kMaxTankFileBytes = 1u << 20;      // 1 MiB YAML
-inline constexpr std::uintmax_t kMaxSurfaceFileBytes = 64u << 20;  // 64 MiB STL / OFF
+inline constexpr std::uintmax_t kMaxSurfaceFileBytes = 64u << 20;  // 64 MiB STL / OFF / OBJ / PLY
+// Triangles of one surface file after polygons are split into fans: above every binary STL the
+// byte limit admits (1,342,176), and it bounds the corners held (about 110 MB) before any check.
+inline constexpr std::size_t kMaxSurfaceTriangles = 1'500'000;
 inline constexpr std::uintmax_t kMaxTableFileBytes = 16u << 20;    // 16 MiB excitation CSV
 inline constexpr std::uintmax_t kMaxProfileFileBytes = 16u << 20;  // 16 MiB revolution profile (z r lines)
 inline constexpr std::size_t kMaxProfilePoints = 1'000'000;        // points of one revolution profile
