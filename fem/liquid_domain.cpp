@@ -11,6 +11,7 @@
 
 #include "fem/cgal_boolean.hpp"
 #include "fem/errors.hpp"
+#include "fem/internals_limits.hpp"
 #include "fem/geometry/numerics.hpp"
 #include "fem/geometry/polyhedron.hpp"
 #include "fem/geometry/shapes.hpp"
@@ -445,17 +446,9 @@ Extent tank_extent(const TankGeometry& tank, const Vector3d& origin, const Eigen
 }
 
 // Exact solid of an annular internal, with an infinite outer radius or end replaced by one past
-// the tank; checks its sizes.
-std::unique_ptr<TankGeometry> annular_solid(const Internal& in, std::size_t k, const Extent& e, const Vector3d& origin,
+// the tank; its sizes were checked by check_internals_up_front.
+std::unique_ptr<TankGeometry> annular_solid(const Internal& in, const Extent& e, const Vector3d& origin,
                                             const Eigen::Matrix3d& rot) {
-  if (!(in.inner_radius >= 0.0) || !std::isfinite(in.inner_radius))
-    fail(k, "inner radius " + num(in.inner_radius) + " (expected a finite radius >= 0)");
-  if (!(in.outer_radius > in.inner_radius))
-    fail(k, "outer radius " + num(in.outer_radius) + " (expected larger than the inner radius " +
-                num(in.inner_radius) + ")");
-  if (!(in.top > in.bottom)) fail(k, "top " + num(in.top) + " (expected above the bottom " + num(in.bottom) + ")");
-  if (std::isinf(in.bottom) && std::isinf(in.top) && std::isinf(in.outer_radius))
-    fail(k, "it fills the whole tank (expected a finite outer radius or a finite end)");
   const double r0 = in.inner_radius;
   const double r1 = std::isinf(in.outer_radius) ? e.radius + e.margin : in.outer_radius;
   const double z0 = std::isinf(in.bottom) ? e.bottom - e.margin : in.bottom;
@@ -503,68 +496,112 @@ std::string kind_name(InternalKind kind) {
   return "internal";
 }
 
+[[noreturn]] void stuck_out(std::size_t k, const std::string& what, const Vector3d& p) {
+  fail(k, "the " + what + " sticks out of the tank at " + geometry::vec(p) +
+              " (expected it inside the tank; a ring baffle without outer_radius reaches the wall)");
+}
+
+// The exact solid of internal k, its tessellation and thickness, checked to lie inside the tank
+// where it must: everything about it that needs no boolean with the tank or the other internals.
+Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, const Extent& extent,
+               const Vector3d& origin, const Eigen::Matrix3d& rot, double h) {
+  Part part;
+  const std::string what = kind_name(in.kind);
+  const double tol = 1e-9 * tank.size_scale();
+  if (in.kind == InternalKind::solid) {
+    try {
+      part.solid = geometry::make_surface(in.surface_vertices, in.surface_triangles, origin, rot);
+    } catch (const GeometryError& error) {
+      fail(k, in.surface_file + ": " + error.problem);
+    }
+  } else {
+    part.solid = annular_solid(in, extent, origin, rot);
+    part.bend_radius = in.inner_radius > 0.0 ? in.inner_radius : std::isfinite(in.outer_radius) ? in.outer_radius : 0.0;
+    part.inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
+  }
+  part.surface = tessellation(*part.solid, h);
+  const auto solid_implicit = [&part](const Vector3d& x) { return part.solid->implicit(x); };
+  part.thickness = typical_chord(part.surface, solid_implicit, -1.0, h, 4.0 * tank.size_scale(),
+                                 [](const Vector3d&) { return true; });
+  if (part.inside)
+    for (Eigen::Index v = 0; v < part.surface.V.rows(); ++v)
+      if (!(tank.implicit(part.surface.V.row(v).transpose()) < -tol)) stuck_out(k, what, part.surface.V.row(v));
+  return part;
+}
+
+// The edge circles of every annular internal inside the tank, checked for all of them before any
+// is tessellated: 100 rings with the last above the top took 25 s to be refused.
+void check_anchors(const TankGeometry& tank, const std::vector<Internal>& internals, const Extent& extent,
+                   const Vector3d& origin, const Eigen::Matrix3d& rot) {
+  const double tol = 1e-9 * tank.size_scale();
+  for (std::size_t k = 0; k < internals.size(); ++k) {
+    const Internal& in = internals[k];
+    if (in.kind == InternalKind::solid) continue;
+    const bool inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
+    for (const Vector3d& p : anchor_points(in, extent, origin, rot)) {
+      if (tank.implicit(p) < -tol) continue;
+      if (inside) stuck_out(k, kind_name(in.kind), p);
+      fail(k, "the " + kind_name(in.kind) + "'s edge at " + geometry::vec(p) +
+                  " is not inside the tank (expected its inner edge, or a tube's outer surface, inside)");
+    }
+  }
+}
+
+// The wetted part of a part that reaches outside the tank (a ring baffle through the wall, a
+// tube through an end). A closed solid must lie inside the tank, and its vertices inside do not
+// show that: a bar through a torus's hole has them all in the liquid, and subtracting its whole
+// volume gave a wrong liquid volume. Its intersection with the tank must be the whole of it, to
+// 1e-3 of its volume (the tank's facets may clip a solid that comes within their sagitta of the wall).
+void set_wetted(Part& part, const Internal& in, std::size_t k, const TriangleSurface& tank_surface) {
+  if (in.kind != InternalKind::solid) {
+    if (!part.inside) part.wetted = boolean_intersection(part.surface, tank_surface);
+    return;
+  }
+  const double whole = enclosed_volume(part.surface);
+  const double outside = whole - enclosed_volume(boolean_intersection(part.surface, tank_surface));
+  if (outside > 1e-3 * whole)
+    fail(k, "the solid sticks out of the tank between its vertices: " + num(100.0 * outside / whole) +
+                " % of its volume lies outside (expected it inside the tank)");
+}
+
 }  // namespace
 
 InternalError::InternalError(int index_, const std::string& problem_)
-    : DataError("internal " + std::to_string(index_) + ": " + problem_), index(index_), problem(problem_) {}
+    : DataError(index_ < 0 ? problem_ : "internal " + std::to_string(index_) + ": " + problem_),
+      index(index_), problem(problem_) {}
 
 std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> tank, const TankShape& shape,
                                                  const std::vector<Internal>& internals) {
   if (internals.empty()) return tank;
   const Eigen::Matrix3d rot = tank_frame_rotation(shape.axis);
   const Vector3d& origin = shape.origin;
+  check_internals_up_front(*tank, origin, rot, internals);
   const Extent extent = tank_extent(*tank, origin, rot);
   const double h = kCheckSpacing * tank->size_scale();
-  const double tol = 1e-9 * tank->size_scale();
-  const TriangleSurface tank_surface = tessellation(*tank, h);
+  // Every internal's own checks first, so that a bad last one is refused before any boolean.
+  check_anchors(*tank, internals, extent, origin, rot);
   std::vector<Part> parts;
+  for (std::size_t k = 0; k < internals.size(); ++k)
+    parts.push_back(make_part(*tank, internals[k], k, extent, origin, rot, h));
+  const TriangleSurface tank_surface = tessellation(*tank, h);
   bool all_annular = true;
   TriangleSurface liquid = tank_surface;
   for (std::size_t k = 0; k < internals.size(); ++k) {
-    const Internal& in = internals[k];
-    Part part;
-    const std::string what = kind_name(in.kind);
-    if (in.kind == InternalKind::solid) {
-      all_annular = false;
-      try {
-        part.solid = geometry::make_surface(in.surface_vertices, in.surface_triangles, origin, rot);
-      } catch (const GeometryError& error) {
-        fail(k, in.surface_file + ": " + error.problem);
-      }
-    } else {
-      part.solid = annular_solid(in, k, extent, origin, rot);
-      part.bend_radius = in.inner_radius > 0.0 ? in.inner_radius : std::isfinite(in.outer_radius) ? in.outer_radius : 0.0;
-      part.inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
-    }
-    const TriangleSurface solid = tessellation(*part.solid, h);
-    const auto solid_implicit = [&part](const Vector3d& x) { return part.solid->implicit(x); };
-    part.thickness = typical_chord(solid, solid_implicit, -1.0, h, 4.0 * tank->size_scale(),
-                                   [](const Vector3d&) { return true; });
-    part.surface = solid;
-    if (part.inside) {
-      for (Eigen::Index v = 0; v < solid.V.rows(); ++v)
-        if (!(tank->implicit(solid.V.row(v).transpose()) < -tol))
-          fail(k, "the " + what + " sticks out of the tank at " + geometry::vec(solid.V.row(v).transpose()) +
-                      " (expected it inside the tank; a ring baffle without outer_radius reaches the wall)");
-    } else {
-      for (const Vector3d& p : anchor_points(in, extent, origin, rot))
-        if (!(tank->implicit(p) < -tol))
-          fail(k, "the " + what + "'s edge at " + geometry::vec(p) +
-                      " is not inside the tank (expected its inner edge, or a tube's outer surface, inside)");
-      part.wetted = boolean_intersection(solid, tank_surface);
-    }
-    for (std::size_t j = 0; j < parts.size(); ++j) {
-      const TriangleSurface& a = parts[j].inside ? tessellation(*parts[j].solid, h) : parts[j].wetted;
-      const TriangleSurface& b = part.inside ? solid : part.wetted;
+    Part& part = parts[k];
+    all_annular = all_annular && internals[k].kind != InternalKind::solid;
+    set_wetted(part, internals[k], k, tank_surface);
+    for (std::size_t j = 0; j < k; ++j) {
+      const TriangleSurface& a = parts[j].inside ? parts[j].surface : parts[j].wetted;
+      const TriangleSurface& b = part.inside ? part.surface : part.wetted;
       if (enclosed_volume(boolean_intersection(a, b)) > 1e-12 * std::pow(tank->size_scale(), 3))
-        fail(k, "the " + what + " overlaps internal " + std::to_string(j) + " (expected separate internals)");
+        fail(k, "the " + kind_name(internals[k].kind) + " overlaps internal " + std::to_string(j) +
+                    " (expected separate internals)");
     }
-    liquid = boolean_difference(liquid, solid);
+    liquid = boolean_difference(liquid, part.surface);
     const int pieces = outer_shell_count(liquid);
     if (pieces > 1)
-      fail(k, "the " + what + " cuts the liquid into " + std::to_string(pieces) +
+      fail(k, "the " + kind_name(internals[k].kind) + " cuts the liquid into " + std::to_string(pieces) +
                   " separate pieces (expected a liquid domain in one piece: leave a gap or an opening)");
-    parts.push_back(std::move(part));
   }
   auto domain = std::make_unique<LiquidDomain>(std::move(tank), std::move(parts), std::move(liquid));
   domain->set_axisymmetric(all_annular);

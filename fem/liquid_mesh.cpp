@@ -299,7 +299,8 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
 void check_boundary_manifold(const LiquidMesh& mesh) {
   const auto fail = [](const std::string& what) {
     throw NumericalError("the liquid boundary mesh is not a closed manifold surface (" + what +
-                         "); the liquid layer is probably thinner than mesh.size: reduce mesh.size");
+                         "); the liquid is probably thinner than the mesh edges somewhere (a thin layer, or a narrow gap next to "
+                         "an internal): set mesh.size below the thinnest part of the liquid");
   };
   std::map<std::pair<int, int>, int> directed;
   std::map<int, std::vector<Eigen::Index>> around;

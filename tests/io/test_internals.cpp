@@ -4,6 +4,7 @@
 // ctest label: slow
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -124,11 +125,11 @@ TEST(InternalsDomain, BadInternalsNameTheInternal) {
       // An inverted cup: the bore joins the rest only above the free surface (z = 1.5).
       {"  - {type: tube, outer_radius: 0.3, inner_radius: 0.2, top: 1.7}\n",
        "tank.yaml: internals[0]: with the free surface, it cuts the liquid into 2 separate pieces"},
-      // A tube through the bottom capped by a floating ring whose opening is smaller than the bore:
-      // the bore and the rest meet above the ring, but the free surface (z = 1.5) cuts the ring.
+      // A tube through the bottom capped by a floating ring resting on it (docs/geometry.md: internals
+      // that touch are refused, before the free surface through the ring would cut the liquid).
       {"  - {type: tube, outer_radius: 0.4, inner_radius: 0.3, top: 1.49}\n"
        "  - {type: ring_baffle, height: 1.5, inner_radius: 0.25, thickness: 0.02, outer_radius: 0.9}\n",
-       "tank.yaml: internals: together and with the free surface, they cut the liquid into 2 separate pieces"},
+       "tank.yaml: internals[1]: the ring baffle touches internal 0"},
   };
   for (const Case& c : cases) {
     const std::string message = domain_error(c.yaml);
@@ -219,6 +220,73 @@ TEST(InternalsDomain, SolidFromASurfaceFile) {
     ADD_FAILURE() << "no error";
   } catch (const InternalError& e) {
     EXPECT_NE(std::string(e.what()).find("the solid sticks out of the tank"), std::string::npos) << e.what();
+  }
+}
+
+// The count, the smallest feature next to the tank's size and the gaps between annular internals
+// are decided before any tessellation or boolean (fem/internals_limits.hpp), and the edge circles
+// of every internal are checked before the first is tessellated (issue 29: 100 rings with the last
+// above the top took 25 s, 300 discs did not finish, a 1e-4 m ring in an R = 1e4 m tank took 63 s
+// and 3 GB, touching ring baffles were accepted, a disc 1e-5 m from the wall ended in exit 3).
+TEST(InternalsDomain, LimitsAreDecidedBeforeAnyBoolean) {
+  std::string many;
+  for (int k = 0; k < 40; ++k)
+    many += "  - {type: disc, height: " + std::to_string(0.04 * (k + 1)) + ", outer_radius: 0.5, thickness: 0.01}\n";
+  std::string last_above;
+  for (int k = 0; k < 20; ++k)
+    last_above += "  - {type: ring_baffle, height: " + std::to_string(0.09 * (k + 1)) +
+                  ", inner_radius: 0.8, thickness: 0.01}\n";
+  last_above += "  - {type: ring_baffle, height: 5, inner_radius: 0.8, thickness: 0.01}\n";
+  struct Case {
+    std::string yaml, expected, head = kCylinder;
+  };
+  const std::vector<Case> cases = {
+      {many, "tank.yaml: internals: 40 internals (expected at most 32)"},
+      {last_above, "tank.yaml: internals[20]: the ring baffle's edge at"},
+      {"  - {type: ring_baffle, height: 5000, inner_radius: 8000, thickness: 1e-4}\n",
+       "internals[0]: the ring baffle's thickness 0.0001 m is too small next to the tank",
+       "tank: {shape: cylinder, radius: 10000, length: 20000}\nfill: {height: 10000}\nliquid: {density: 1000}\n"},
+      {"  - {type: ring_baffle, height: 0.5, inner_radius: 0.8, thickness: 0.03}\n"
+       "  - {type: ring_baffle, height: 0.53, inner_radius: 0.8, thickness: 0.03}\n",
+       "internals[1]: the ring baffle touches internal 0"},
+      {"  - {type: disc, height: 0.5, outer_radius: 0.99999, thickness: 0.03}\n",
+       "internals[0]: the disc's gap to the tank wall is 1e-05 m"},
+      {"  - {type: ring_baffle, height: 0.5, inner_radius: 0.999, thickness: 0.03}\n",
+       "internals[0]: the ring baffle's gap to the tank wall is 0.001 m"},
+  };
+  for (const Case& c : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message = domain_error(c.yaml, c.head);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 3.0) << message;
+  }
+}
+
+// A bar through a torus's hole has every vertex in the liquid but its middle outside the tank: it
+// is refused as sticking out, where its whole volume used to be subtracted (liquid volume wrong).
+TEST(InternalsDomain, SolidThroughATorusHoleSticksOut) {
+  test_support::TempDir tmp("sloshfem_internals");
+  std::string off = "OFF\n8 12 0\n";
+  for (int i = 0; i < 8; ++i)
+    off += std::to_string((i & 1) ? 1.3 : -1.3) + " " + std::to_string((i & 2) ? 0.05 : -0.05) + " " +
+           std::to_string((i & 4) ? 0.05 : -0.05) + "\n";
+  for (const char* face : {"0 2 3 1", "4 5 7 6", "0 1 5 4", "2 6 7 3", "0 4 6 2", "1 3 7 5"}) {
+    int a, b, c, d;
+    std::sscanf(face, "%d %d %d %d", &a, &b, &c, &d);
+    off += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n3 " + std::to_string(a) +
+           " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+  }
+  tmp.write("bar.off", off);
+  const std::string tank = tmp.write("tank.yaml",
+                                     "tank: {shape: torus, major_radius: 1.2, minor_radius: 0.3}\nfill: {fraction: 0.5}\n"
+                                     "liquid: {density: 1000}\ninternals:\n  - {type: solid, file: bar.off}\n");
+  try {
+    tank_geometry(read_tank_file(tank));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("internals[0]: the solid sticks out of the tank between its vertices"),
+              std::string::npos)
+        << e.what();
   }
 }
 
