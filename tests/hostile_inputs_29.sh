@@ -210,6 +210,60 @@ row 0 "mesh into DIR whose manifest is a FIFO" -- mesh sphere.yaml --quiet --out
 mkdir -p o5; mkfifo o5/.sloshfem.lock
 keep_out=1 row 2 "lock file is a FIFO" -- mesh sphere.yaml --quiet --out o5
 
+# --- issue 29, second part: surface files, internals, mode counts and aspect ratios decided up front ---
+python3 - <<'PY'
+import struct
+with open('same_vertex.obj', 'w') as f:
+    f.write('v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf ' + ' '.join(['1'] * 8000000) + '\n')
+with open('long_faces.ply', 'wb') as f:
+    f.write(b'ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n'
+            b'property float z\nelement face 16\nproperty list int int vertex_indices\nend_header\n')
+    for p in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]: f.write(struct.pack('<3f', *p))
+    for i in range(16): f.write(struct.pack('<i', 999999) + struct.pack('<999999i', *([0, 1, 2] * 333333)))
+tet = '0 0 0\n1 0 0\n0 1 0\n0 0 1\n'
+head = 'element vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n'
+open('empty_element.ply', 'w').write('ply\nformat ascii 1.0\nelement junk 1000000000000000000\n' + head + tet + '3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n')
+open('huge_vertex.ply', 'w').write('ply\nformat ascii 1.0\nelement vertex 1000000000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n' + tet)
+open('half_index.ply', 'w').write('ply\nformat ascii 1.0\n' + head + tet + '3 0 2 0.5\n3 0 1 3\n3 0 3 2\n3 1 2 3\n')
+open('count47.ply', 'w').write('ply\nformat ascii 1.0\n' + head + tet + '4.7 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n')
+def cube(o, s, inward):
+    V = [(o[0] + s * (i >> 2), o[1] + s * ((i >> 1) & 1), o[2] + s * (i & 1)) for i in range(8)]
+    F = [(0,1,3),(0,3,2),(4,6,7),(4,7,5),(0,4,5),(0,5,1),(2,3,7),(2,7,6),(0,2,6),(0,6,4),(1,5,7),(1,7,3)]
+    return V, [(a, c, b) for a, b, c in F] if inward else F
+parts = [cube((0, 0, 0), 10, False)] + [cube((0.3 + 0.44 * (i % 22), 0.3 + 0.44 * (i // 22 % 22), 0.3 + 0.44 * (i // 484)), 0.2, True) for i in range(10000)] + [cube((20, 0, 0), 1, False)]
+V, F = [], []
+for pv, pf in parts:
+    F += [(a + len(V), b + len(V), c + len(V)) for a, b, c in pf]; V += pv
+open('cavities.off', 'w').write('OFF\n%d %d 0\n' % (len(V), len(F)) + ''.join('%g %g %g\n' % v for v in V) + ''.join('3 %d %d %d\n' % t for t in F))
+bar = 'OFF\n8 12 0\n' + ''.join('%g %g %g\n' % ((1.3 if i & 1 else -1.3), (0.05 if i & 2 else -0.05), (0.05 if i & 4 else -0.05)) for i in range(8))
+for q in ['0 2 3 1', '4 5 7 6', '0 1 5 4', '2 6 7 3', '0 4 6 2', '1 3 7 5']:
+    a, b, c, d = q.split(); bar += '3 %s %s %s\n3 %s %s %s\n' % (a, b, c, a, c, d)
+open('bar.off', 'w').write(bar)
+open('rings100.txt', 'w').write(''.join('  - {type: ring_baffle, height: %g, inner_radius: 0.8, thickness: 0.005}\n' % (0.02 * i) for i in range(1, 100)) + '  - {type: ring_baffle, height: 5, inner_radius: 0.8, thickness: 0.005}\n')
+open('discs300.txt', 'w').write(''.join('  - {type: disc, height: %g, outer_radius: 0.5, thickness: 0.004}\n' % (0.008 * i) for i in range(1, 301)))
+PY
+row_surface() { tank "{shape: surface, file: $2}" '{fraction: 0.5}' sf.yaml; row "$3" "$1" -- mesh sf.yaml "${Q[@]}"; }
+row_surface "OBJ face of 8e6 copies of one vertex" same_vertex.obj 2
+row_surface "binary PLY, 16 faces of 999,999 indices" long_faces.ply 2
+row_surface "PLY element of 1e18 items without properties (no data: passed over)" empty_element.ply 0
+row_surface "PLY vertex element of 1e18 items in a 150-byte file" huge_vertex.ply 2
+row_surface "ASCII PLY face index 0.5" half_index.ply 2
+row_surface "ASCII PLY list count 4.7" count47.ply 2
+row_surface "OFF with 10,000 cavities and a separate body" cavities.off 2
+row_int "100 rings, the last above the top" "$(cat rings100.txt)"
+row_int "300 discs" "$(cat discs300.txt)"
+row_int "two ring baffles whose faces touch" '  - {type: ring_baffle, height: 0.5, inner_radius: 0.8, thickness: 0.03}\n  - {type: ring_baffle, height: 0.53, inner_radius: 0.8, thickness: 0.03}'
+row_int "a disc 1e-5 m from the wall" '  - {type: disc, height: 0.5, outer_radius: 0.99999, thickness: 0.03}'
+printf 'tank: {shape: cylinder, radius: 10000, length: 20000}\ninternals:\n  - {type: ring_baffle, height: 5000, inner_radius: 8000, thickness: 1e-4}\nfill: {height: 10000}\n%s\n' "$liquid" > tiny_ring.yaml
+row 2 "a 1e-4 m ring in an R = 1e4 m tank" -- mesh tiny_ring.yaml --quiet
+printf 'tank: {shape: torus, major_radius: 1.2, minor_radius: 0.3}\ninternals:\n  - {type: solid, file: bar.off}\nfill: {fraction: 0.5}\n%s\n' "$liquid" > torus_bar.yaml
+row 2 "an OFF bar through a torus's hole" -- mesh torus_bar.yaml --quiet
+row 2 "--modes 1000 on the box (3-D path, default sizing)" -- modes "$here/data/tanks/box.yaml" --modes 1000 --quiet --out mdir
+tank '{shape: ellipsoid, semi_axes: [1, 1, 0.001]}' '{fraction: 0.5}' ell.yaml
+row 2 "oblate ellipsoid 1:1000" -- modes ell.yaml --quiet --out edir
+tank '{shape: ellipsoid, semi_axes: [0.001, 0.002, 1]}' '{fraction: 0.5}' ell2.yaml
+row 2 "prolate ellipsoid 1:1000" -- modes ell2.yaml --quiet --out edir
+
 # --- shallow and nearly full fills on every shape (mesh only; exit 0: meshed) ---
 if [ "${HOSTILE_FILLS:-1}" = 1 ]; then
   shapes=("box:{shape: box, size: [2, 1, 1]}" "sphere:{shape: sphere, radius: 1}"

@@ -127,6 +127,7 @@ TankAnalysis load_tank(const CommandLine& cl) {
   // finishes late and the factorisation does not wait for it (docs/performance.md, "BLAS").
   if (a.problem.internals.empty()) a.factor_blas_threads = available_workers();
   if (cl.max_memory) a.memory_limit = *cl.max_memory;
+  a.time_limit = cl.time_limit.value_or(kDefaultTimeLimit);
   a.coupled_only_state_space = cl.coupled_state_space;
   return a;
 }

@@ -89,6 +89,11 @@ const std::vector<OptionSpec> kOptions = {
      [](OptionValues& v, const std::string& t) {
        v.level_seconds = parse_quantity("--level-time", t, limits::kTime, "a time budget per level in s");
      }},
+    {"--time-limit", "", "S", "refuse a run predicted to take more than S s, before meshing [600]",
+     "mesh modes analyze simulate", false,
+     [](OptionValues& v, const std::string& t) {
+       v.time_limit = parse_quantity("--time-limit", t, limits::kTime, "a time budget in s");
+     }},
     {"--order", "", "auto|1..4", "finite-element order (3, 4: meridian path only; auto: 2 on the 3-D path)",
      kTankCommands, true,
      [](OptionValues& v, const std::string& t) { v.order = t == "auto" ? 0 : parse_integer("--order", t, 1, 4); }},

@@ -41,6 +41,7 @@ struct OptionValues {
   std::vector<double> gravity_levels;                  // --gravity-levels g1,g2 [m/s^2]
   std::optional<Shard> shard;                          // --shard K/N
   std::optional<double> level_seconds;                 // --level-time S [s]
+  std::optional<double> time_limit;                    // --time-limit S [s]
   bool quick = false;                                  // --quick
   bool schedule = false;                               // --schedule
   bool quiet = false;                                  // --quiet, -q

@@ -26,6 +26,9 @@ inline constexpr Quantity kGravity{1e-6, 1e4, "m/s^2"};   // |gravity|, the appa
 inline constexpr Quantity kMass{1e-6, 1e12, "kg"};        // body.mass
 inline constexpr Quantity kInertia{0.0, 1e18, "kg m^2"};  // |body.inertia entries|
 inline constexpr Quantity kDomeRatio{1e-2, 1e2, ""};      // ellipsoidal dome height / radius
+// Largest / smallest semi-axis of an ellipsoid tank: an oblate one half full took 4.6 s at 20,
+// 14 s at 33 and over 40 s at 50 in the meridian eigen-solves; 1:1000 ones did not finish meshing.
+inline constexpr double kMaxEllipsoidAspect = 20.0;
 inline constexpr Quantity kForce{0.0, 1e12, "N"};         // |excitation amplitude components|
 inline constexpr Quantity kFrequency{0.0, 1e4, "Hz"};     // sine-sweep f0, f1
 inline constexpr Quantity kTime{1e-9, 1e9, "s"};          // time_step, end_time, sweep duration

@@ -190,6 +190,10 @@ class TankParser : private yaml::Reader {
       case ShapeKind::ellipsoid:
         s.semi_axes = positive_vector3(
             required(node, "tank", "semi_axes", "[a, b, c], each > 0 in m" + for_shape), "tank.semi_axes");
+        if (const double ratio = s.semi_axes.maxCoeff() / s.semi_axes.minCoeff(); ratio > limits::kMaxEllipsoidAspect)
+          fail("tank.semi_axes", format_point(s.semi_axes) + " has an aspect ratio of " + format_number(ratio),
+               "the largest semi-axis at most " + format_number(limits::kMaxEllipsoidAspect) +
+                   " times the smallest (flatter or longer ellipsoids are not solved in a predictable time)");
         break;
       case ShapeKind::box:
         s.size = positive_vector3(required(node, "tank", "size", "[a, b, c], each > 0 in m" + for_shape),

@@ -50,6 +50,10 @@ struct OverTimeLimit : InputError {
   using InputError::InputError;
 };
 
+// The time budget of one mesh, modes, analyze or simulate run from the command line [s], the same
+// as a sweep level's default: a run predicted to take longer is refused before meshing.
+inline constexpr double kDefaultTimeLimit = 600.0;
+
 // The coarser analysis of the error estimate, run on a second thread. Destroying or replacing it
 // before its result is taken (a later stage of the fine analysis failed) raises its cancel flag
 // first, so that the coarse solve stops at its next check point instead of holding the error back.
@@ -138,7 +142,8 @@ struct TankAnalysis {
   // Memory a run may use [bytes]; 0: what the machine has available (io/pipeline/memory_guard.hpp).
   std::uint64_t memory_limit = 0;
   // Wall-clock seconds a run may take; > 0: refused before meshing (OverTimeLimit) when the
-  // prediction from the mesh estimate is larger (predicted_run_seconds).
+  // prediction from the mesh estimate is larger (predicted_run_seconds). The command line sets
+  // kDefaultTimeLimit unless --time-limit is given.
   double time_limit = 0.0;
   // The mesh stage starts the coarse analysis and the modes stage fills lambda_error_estimate; set by
   // the commands that report modes (it costs a second, coarser solve).

@@ -67,26 +67,43 @@ void check_memory(const TankAnalysis& a, double tetrahedra, double dofs, double 
                    (modes_drive ? " (expected fewer modes)" : " (expected a coarser mesh setting)"));
 }
 
-double predicted_run_seconds(const MeshEstimate& e) {
+double predicted_run_seconds(const MeshEstimate& e, int modes, bool mesh_only) {
   // Wall time of mesh + FE + modes + error estimate on this project's 2-core test machine, fitted
   // to the runs of docs/hardening.md ("Thin liquid layers", time model): Mesh_3 refines about
   // kMesh3TetrahedraPerSecond tetrahedra a second, the layered mesher far more; the solve grows
   // like the factor, dofs^(5/4).
   constexpr double kMesh3TetrahedraPerSecond = 6000.0, kLayeredTetrahedraPerSecond = 2e5;
   constexpr double kSolveSecondsPerDof = 2e-5, kSolveExponent = 1.25;
+  // Modes past the first ten (docs/hardening.md, "Mode count in the time prediction"): each costs
+  // block solves with the factor, and the Krylov basis work grows like modes^2 times the
+  // free-surface dofs. Fitted to the box's modes stage at 10, 100 and 300 modes (40,958 dofs,
+  // 4,531 on the free surface) on the shared machine, so it over-reads a quiet one.
+  constexpr double kSecondsPerModeSolve = 6.2e-8, kSecondsPerModeSquaredSurfaceDof = 2.3e-7;
+  constexpr int kBaseModes = 10;
   const double meshing = e.tetrahedra / (e.thin_layer ? kLayeredTetrahedraPerSecond : kMesh3TetrahedraPerSecond);
-  return 1.0 + meshing + kSolveSecondsPerDof * std::pow(std::max(e.dofs, 1.0), kSolveExponent);
+  if (mesh_only) return 1.0 + meshing;
+  const double factor = std::pow(std::max(e.dofs, 1.0), kSolveExponent);
+  const double extra = std::max(modes - kBaseModes, 0);
+  const double squares = std::max(double(modes) * modes - double(kBaseModes) * kBaseModes, 0.0);
+  return 1.0 + meshing + kSolveSecondsPerDof * factor + kSecondsPerModeSolve * factor * extra +
+         kSecondsPerModeSquaredSurfaceDof * e.surface_dofs * squares;
 }
 
 void check_time(const TankAnalysis& a, const MeshEstimate& e) {
   if (!(a.time_limit > 0)) return;
-  const double seconds = predicted_run_seconds(e);
+  const double seconds = predicted_run_seconds(e, a.problem.modes, a.mesh_only);
   if (seconds <= a.time_limit) return;
-  char counts[160];
-  std::snprintf(counts, sizeof counts, "%.3g tetrahedra and %.3g dofs, predicted %.3g s", e.tetrahedra, e.dofs, seconds);
-  throw OverTimeLimit(a.problem.source_file + ": " + sizing_field(a.problem.mesh) + ": " + sizing_value(a.problem.mesh) +
-                      " needs about " + counts + ", over the time budget of " + format_number(a.time_limit) +
-                      " s (expected a coarser mesh setting or a larger budget)");
+  // The mode count is to blame when the run with ten modes would fit.
+  const bool modes_drive = !a.mesh_only && predicted_run_seconds(e, std::min(a.problem.modes, 10), false) <= a.time_limit;
+  char counts[200];
+  std::snprintf(counts, sizeof counts, "%.3g tetrahedra, %.3g dofs and %d modes, predicted %.3g s", e.tetrahedra,
+                e.dofs, a.problem.modes, seconds);
+  const std::string blame = modes_drive ? modes_blame(a.problem) + std::to_string(a.problem.modes) + " modes"
+                                        : a.problem.source_file + ": " + sizing_field(a.problem.mesh) + ": " +
+                                              sizing_value(a.problem.mesh);
+  throw OverTimeLimit(blame + (modes_drive ? " need about " : " needs about ") + counts + ", over the time budget of " + format_number(a.time_limit) +
+                      " s (expected " + (modes_drive ? "fewer modes" : "a coarser mesh setting") +
+                      ", or a larger budget: --time-limit, --level-time in sweeps)");
 }
 
 // The 3-D path's meshing options for the analysis (sizes resolved into a.problem.mesh), after the

@@ -130,6 +130,21 @@ TEST_F(Hardening, ModeCountBeyondTheMeshIsNamed) {
   EXPECT_EQ(run({"mesh", kSphere, "--size", "0.5", "--modes", "1000", "--out", tmp.file("m"), "--quiet"}, tmp).code, 0);
 }
 
+// The mode count enters the time prediction before meshing (issue 29: --modes 1000 on the box ran
+// for more than 300 s), and a flat ellipsoid is refused by its aspect ratio (1:1000 ones were still
+// meshing after 120 s).
+TEST_F(Hardening, ModeCountAndAspectRatioAreDecidedBeforeMeshing) {
+  const std::string box = kSourceDir + "/data/tanks/box.yaml";
+  expect_refused({"modes", box, "--modes", "1000", "--out", tmp.file("o"), "--quiet"},
+                 {"command line: --modes: 1000 modes need about", "over the time budget of 600 s", "--time-limit"});
+  expect_refused({"analyze", box, "--modes", "100", "--time-limit", "2", "--out", tmp.file("o"), "--quiet"},
+                 {"over the time budget of 2 s"});
+  expect_refused({"modes", tank("flat.yaml", "tank: {shape: ellipsoid, semi_axes: [1, 1, 0.001]}\n"
+                                            "fill: {fraction: 0.5}\nliquid: {density: 1000}\n"),
+                  "--out", tmp.file("o"), "--quiet"},
+                 {"flat.yaml: tank.semi_axes: (1, 1, 0.001) has an aspect ratio of 1000"});
+}
+
 TEST_F(Hardening, FailedFineSolveDoesNotWaitForTheCoarseErrorEstimate) {
   // Above the mesh's free-surface dofs but within the estimate's margin: the exact count after
   // assembly refuses it. The error estimate's coarse analysis, started before meshing, is then
