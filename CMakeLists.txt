@@ -123,8 +123,11 @@ if(SLOSHFEM_TESTS)
   add_test(NAME fuzz_surface_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 surface_file)
   add_test(NAME fuzz_profile_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 profile_file)
   add_test(NAME fuzz_vehicle_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 vehicle_file)
+  add_test(NAME fuzz_shard_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 shard_file)
+  add_test(NAME fuzz_level_file COMMAND bash ${FUZZ_RUN} fuzz ${CMAKE_BINARY_DIR}/fuzz 10 level_file)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz_binaries TIMEOUT 900)
-  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file PROPERTIES
+  set_tests_properties(sanitized_parser_tests fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file
+    fuzz_shard_file fuzz_level_file PROPERTIES
     FIXTURES_REQUIRED fuzz_binaries TIMEOUT 300)
 endif()
 

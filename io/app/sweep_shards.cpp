@@ -101,15 +101,8 @@ OutputRead read_json(const std::string& path, std::uintmax_t max_bytes = kMaxLev
 // The payload of level i when its file is complete and belongs to this run.
 std::optional<nlohmann::json> read_level(const std::string& directory, const std::string& hash, std::size_t i) {
   const OutputRead read = read_json(level_path(directory, i));
-  if (!read.json || !read.json->is_object()) return std::nullopt;
-  const nlohmann::json& j = *read.json;
-  const auto string_is = [&](const char* key, const std::string& value) {
-    return j.contains(key) && j.at(key).is_string() && j.at(key).get<std::string>() == value;
-  };
-  if (!string_is("schema", "sloshfem.level/1") || !string_is("input_hash", hash) || !j.contains("index") ||
-      !j.at("index").is_number_unsigned() || j.at("index").get<std::size_t>() != i || !j.contains("payload"))
-    return std::nullopt;
-  return j.at("payload");
+  if (!read.json) return std::nullopt;
+  return level_payload(*read.json, hash, i);
 }
 
 // DIR/levels as a real directory of this run: created when absent, refused when it is a link or
@@ -128,28 +121,9 @@ void check_levels_directory(const std::string& directory) {
 ShardRun read_manifest(const std::string& directory) {
   const std::string path = (fs::path(directory) / "shard.json").string();
   const OutputRead read = read_json(path, 1u << 20);
-  const auto& j = read.json;
-  const std::string expected = " (expected the output directory of a finished sweep or schedule run)";
-  if (!j) throw InputError(path + ": " + read.problem + expected);
-  try {
-    if (j->at("schema").get<std::string>() != "sloshfem.shard/1") throw InputError(path + ": schema: not sloshfem.shard/1");
-    ShardRun run;
-    run.kind = j->at("kind").get<std::string>();
-    run.input_hash = j->at("input_hash").get<std::string>();
-    run.shard = {j->at("shard").get<int>(), j->at("shards").get<int>()};
-    run.levels = j->at("levels").get<std::size_t>();
-    run.context = j->at("context");
-    if (run.shard.count < 1 || run.shard.count > kMaxShards || run.shard.index < 1 || run.shard.index > run.shard.count)
-      throw InputError(path + ": shard: " + std::to_string(run.shard.index) + "/" + std::to_string(run.shard.count) +
-                       " is not K/N with 1 <= K <= N <= " + std::to_string(kMaxShards));
-    if (run.levels < 1 || run.levels > kMaxShardLevels)
-      throw InputError(path + ": levels: " + std::to_string(run.levels) + " (expected 1 to " +
-                       std::to_string(kMaxShardLevels) + ")");
-    if (!run.context.is_object()) throw InputError(path + ": context: not an object" + expected);
-    return run;
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path + ": not a sloshfem.shard/1 manifest (a field is missing or of the wrong type)" + expected);
-  }
+  if (!read.json)
+    throw InputError(path + ": " + read.problem + " (expected the output directory of a finished sweep or schedule run)");
+  return shard_manifest(path, *read.json);
 }
 
 std::string shard_name(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }

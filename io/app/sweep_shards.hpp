@@ -13,14 +13,12 @@
 #include <vector>
 
 #include "io/app/cli_options.hpp"
+#include "io/app/shard_files.hpp"
 
 namespace sloshfem {
 
 class OutputDirectory;
 
-// Most shards of a run, and most levels of a sharded run (sweep --fill and schedules cap at 1000).
-inline constexpr int kMaxShards = 1000;
-inline constexpr std::size_t kMaxShardLevels = limits::kMaxLevels;
 
 // Indices i in [0, levels) with i mod N = K - 1, ascending.
 std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard);
@@ -28,16 +26,6 @@ std::vector<std::size_t> shard_levels(std::size_t levels, const Shard& shard);
 // FNV-1a 64-bit hash of the parts (each length-prefixed), as 16 hex digits: identifies the input
 // of a run (file contents and every option that changes a number).
 std::string content_hash(const std::vector<std::string>& parts);
-
-// The identity of a (possibly sharded) run.
-struct ShardRun {
-  std::string kind;        // "sweep" or "schedule"
-  std::string input_hash;  // content_hash of the inputs
-  Shard shard;
-  std::size_t levels = 0;  // levels of the whole run, all shards together
-  nlohmann::json context;  // what tabulating needs besides the levels (file names, level values, ...)
-  int workers_used = 0;    // > 0: the run's worker threads, recorded in shard.json with what was detected
-};
 
 // Computes, on `threads` threads, the levels of run.shard whose file in DIR/levels is missing or
 // incomplete (not valid JSON, another input hash or index), writing each file atomically as it is

@@ -27,17 +27,18 @@ add_link_options(${SANITIZE})
 
 # The whole io/formats room, and the few files below io its parsers call (the surface checks, the
 # number formatter, the excitation grammar): a parser added to io/formats is fuzz-built with no edit here.
+# Plus the shard.json and level-file checks of io/app, which need nothing else of io/app.
 file(GLOB SLOSHFEM_FORMATS_SOURCES CONFIGURE_DEPENDS ${SLOSHFEM_ROOT}/io/formats/*.cpp)
 add_library(sloshfem_parsers STATIC ${SLOSHFEM_FORMATS_SOURCES}
   ${SLOSHFEM_ROOT}/coupling/excitation.cpp ${SLOSHFEM_ROOT}/fem/surface_checks.cpp
   ${SLOSHFEM_ROOT}/fem/geometry/closed_surface.cpp ${SLOSHFEM_ROOT}/fem/geometry/geometry_error.cpp
-  ${SLOSHFEM_ROOT}/fem/number_format.cpp)
+  ${SLOSHFEM_ROOT}/fem/number_format.cpp ${SLOSHFEM_ROOT}/io/app/shard_files.cpp)
 target_include_directories(sloshfem_parsers PUBLIC ${SLOSHFEM_ROOT})
 target_link_libraries(sloshfem_parsers PUBLIC Eigen3::Eigen CGAL::CGAL yaml-cpp)
 # Coverage instrumentation for libFuzzer's guidance, without its main (the tests link it too).
 target_compile_options(sloshfem_parsers PRIVATE -fsanitize=fuzzer-no-link)
 
-foreach(target fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file)
+foreach(target fuzz_tank_file fuzz_surface_file fuzz_profile_file fuzz_vehicle_file fuzz_shard_file fuzz_level_file)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

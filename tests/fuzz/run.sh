@@ -3,7 +3,7 @@
 #   run.sh build BUILD_DIR                  configure + build (fails if clang or libFuzzer is missing)
 #   run.sh tests BUILD_DIR                  the parser-layer unit tests under ASan + UBSan
 #   run.sh fuzz BUILD_DIR SECONDS [TARGET]  each target (tank_file, surface_file, profile_file,
-#                                           vehicle_file) for SECONDS on a
+#                                           vehicle_file, shard_file, level_file) for SECONDS on a
 #                                           scratch copy of its seed corpus; any finding fails
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -34,7 +34,7 @@ case "$mode" in
     ;;
   fuzz)
     seconds=${3:?fuzz needs SECONDS}
-    targets=${4:-tank_file surface_file profile_file vehicle_file}
+    targets=${4:-tank_file surface_file profile_file vehicle_file shard_file level_file}
     for target in $targets; do
       binary="$build/fuzz_$target"
       [ -x "$binary" ] || { echo "FAIL: $binary missing (run.sh build first)" >&2; exit 1; }
