@@ -26,6 +26,9 @@ inline constexpr Quantity kGravity{1e-6, 1e4, "m/s^2"};   // |gravity|, the appa
 inline constexpr Quantity kMass{1e-6, 1e12, "kg"};        // body.mass
 inline constexpr Quantity kInertia{0.0, 1e18, "kg m^2"};  // |body.inertia entries|
 inline constexpr Quantity kDomeRatio{1e-2, 1e2, ""};      // ellipsoidal dome height / radius
+// Largest / smallest semi-axis of an ellipsoid tank: an oblate one half full took 4.6 s at 20,
+// 14 s at 33 and over 40 s at 50 in the meridian eigen-solves; 1:1000 ones did not finish meshing.
+inline constexpr double kMaxEllipsoidAspect = 20.0;
 inline constexpr Quantity kForce{0.0, 1e12, "N"};         // |excitation amplitude components|
 inline constexpr Quantity kFrequency{0.0, 1e4, "Hz"};     // sine-sweep f0, f1
 inline constexpr Quantity kTime{1e-9, 1e9, "s"};          // time_step, end_time, sweep duration
@@ -35,7 +38,10 @@ inline constexpr int kMaxModes = 1000;                    // analysis.modes, sim
 inline constexpr long long kMaxSteps = 10'000'000;        // simulate: ceil(end_time / time_step)
 inline constexpr long long kMaxOutputRows = 1'000'000;    // simulate: steps / output_every rows kept
 inline constexpr std::uintmax_t kMaxTankFileBytes = 1u << 20;      // 1 MiB YAML
-inline constexpr std::uintmax_t kMaxSurfaceFileBytes = 64u << 20;  // 64 MiB STL / OFF
+inline constexpr std::uintmax_t kMaxSurfaceFileBytes = 64u << 20;  // 64 MiB STL / OFF / OBJ / PLY
+// Triangles of one surface file after polygons are split into fans: above every binary STL the
+// byte limit admits (1,342,176), and it bounds the corners held (about 110 MB) before any check.
+inline constexpr std::size_t kMaxSurfaceTriangles = 1'500'000;
 inline constexpr std::uintmax_t kMaxTableFileBytes = 16u << 20;    // 16 MiB excitation CSV
 inline constexpr std::uintmax_t kMaxProfileFileBytes = 16u << 20;  // 16 MiB revolution profile (z r lines)
 inline constexpr std::size_t kMaxProfilePoints = 1'000'000;        // points of one revolution profile
