@@ -15,7 +15,7 @@ namespace sloshfem {
 namespace {
 
 // Reference basis tabulated at the points of a rule, fixed-size so that the element loops
-// run on stack matrices (NL = 4 for P1, 10 for P2 tetrahedra; 3 or 6 for triangles).
+// run on stack matrices (NL = 4, 10, 20 for P1, P2, P3 tetrahedra; 3, 6, 10 for triangles).
 template <int NL, int D>
 struct Table {
   std::vector<Eigen::Matrix<double, NL, 1>> N;
@@ -28,14 +28,21 @@ using TetTable = Table<NL, 3>;
 template <int NF>
 using TriangleTable = Table<NF, 2>;
 
-// The order follows from the node count: 4 or 3 nodes are P1, 10 or 6 are P2.
+// The order follows from the node count: 4 or 3 nodes are P1, 10 or 6 are P2, 20 or 10 are P3.
+template <int NL, int D>
+constexpr int order_of() {
+  if constexpr (NL == D + 1) return 1;
+  if constexpr ((D == 3 && NL == 10) || (D == 2 && NL == 6)) return 2;
+  return 3;
+}
+
 template <int NL, int D, class Basis>
 Table<NL, D> tabulate(const QuadratureRule& rule, const Basis& basis) {
   Table<NL, D> table;
   Eigen::VectorXd N;
   Eigen::MatrixXd dN;
   for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
-    basis(NL == D + 1 ? 1 : 2, rule.points.row(q).transpose(), N, dN);
+    basis(order_of<NL, D>(), rule.points.row(q).transpose(), N, dN);
     table.N.emplace_back(N);
     table.dN.emplace_back(dN);
     table.w.push_back(rule.weights(q));
@@ -59,14 +66,14 @@ TriangleTable<NF> tabulate_triangle(const QuadratureRule& rule) {
 
 template <int NL>
 const TetTable<NL>& tetrahedron_table(bool curved) {
-  static const TetTable<NL> straight = tabulate_tetrahedron<NL>(straight_tetrahedron_rule());
-  static const TetTable<NL> high = tabulate_tetrahedron<NL>(curved_tetrahedron_rule());
+  static const TetTable<NL> straight = tabulate_tetrahedron<NL>(straight_tetrahedron_rule(order_of<NL, 3>()));
+  static const TetTable<NL> high = tabulate_tetrahedron<NL>(curved_tetrahedron_rule(order_of<NL, 3>()));
   return curved ? high : straight;
 }
 
 template <int NF>
 const TriangleTable<NF>& triangle_table() {
-  static const TriangleTable<NF> table = tabulate_triangle<NF>(facet_rule());
+  static const TriangleTable<NF> table = tabulate_triangle<NF>(facet_rule(order_of<NF, 2>()));
   return table;
 }
 
@@ -163,16 +170,20 @@ template <class F>
 void with_element_size(const FeSpace& space, F&& f) {
   if (space.order == 1)
     f(std::integral_constant<int, 4>{});
-  else
+  else if (space.order == 2)
     f(std::integral_constant<int, 10>{});
+  else
+    f(std::integral_constant<int, 20>{});
 }
 
 template <class F>
 void with_facet_size(const FeSpace& space, F&& f) {
   if (space.order == 1)
     f(std::integral_constant<int, 3>{});
-  else
+  else if (space.order == 2)
     f(std::integral_constant<int, 6>{});
+  else
+    f(std::integral_constant<int, 10>{});
 }
 
 void require_nodal(const FeSpace& space, const Eigen::VectorXd& u, const char* who) {

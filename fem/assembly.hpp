@@ -13,7 +13,7 @@
 namespace sloshfem {
 
 // Stiffness (energy form a(u, v) = int_Omega0 grad u . grad v of docs/theory.md section 2), exact on
-// straight elements, degree-7 quadrature of the rational integrand on curved ones.
+// straight elements, degree-7 (P3: degree-9) quadrature of the rational integrand on curved ones.
 // Output: A  #N x #N sparse symmetric PSD, A_ij = int_Omega0 grad phi_i . grad phi_j; A 1 = 0.
 Eigen::SparseMatrix<double> stiffness_matrix(const FeSpace& space);
 
@@ -36,13 +36,15 @@ using NeumannData = std::function<double(const Eigen::Vector3d& x, const Eigen::
 // Neumann load b_i = int_{facets in `selection`} g phi_i dS (b_alpha_j, b_beta_j of
 // docs/theory.md section 2). The degree-9 facet rule makes it exact for data linear in n whose coefficients
 // are polynomials in x of degree <= 2 on curved P2 facets (x and n dS quadratic there) and
-// degree <= 7 on straight facets.
+// degree <= 7 on straight facets; P3 uses the degree-13 rule (quadratic data on curved P3 facets).
 // Output: b  #N load vector.
 Eigen::VectorXd neumann_load(const FeSpace& space, FacetSelection selection, const NeumannData& g);
 
 // Moments of the discrete (possibly curved) liquid domain: volume, int x, int x x^T. This and
 // the integrals below are exact on the discrete domain: on a curved P2 element det J is cubic in
-// the reference coordinates and the integrands have degree <= 7 (curved_tetrahedron_rule).
+// the reference coordinates and the integrands have degree <= 7 (curved_tetrahedron_rule); on a
+// curved P3 element det J has degree 6 and second moments degree 12: the degree-9 rule is then
+// accurate to O(h^10) relative, not exact.
 Moments volume_moments(const FeSpace& space);
 
 // Output: w  #N, w_i = int_Omega0 phi_i, so that w . u = int_Omega0 u (volume gauge).

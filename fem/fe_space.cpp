@@ -18,60 +18,10 @@ namespace sloshfem {
 
 namespace {
 
-constexpr std::array<std::array<int, 2>, 6> kTetEdges{{{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}}};
 constexpr std::array<std::array<int, 2>, 3> kTriangleEdges{{{0, 1}, {1, 2}, {2, 0}}};
 // Wall facets meeting at more than 45 degrees are taken to meet at a sharp edge of the tank
 // (a smooth wall meshed at size h turns by about h / radius of curvature between facets).
 constexpr double kCreaseCosine = 0.70710678118654752;
-
-// Gauss-Jacobi rule for int_0^1 f(t) (1 - t)^alpha dt with n points (Golub-Welsch on the
-// Jacobi matrix of the weight (1 - x)^alpha on [-1, 1], then mapped to [0, 1]).
-void gauss_jacobi_01(int n, double alpha, Eigen::VectorXd& t, Eigen::VectorXd& w) {
-  Eigen::VectorXd diagonal(n), subdiagonal(std::max(n - 1, 0));
-  diagonal(0) = -alpha / (alpha + 2.0);
-  for (int k = 1; k < n; ++k) {
-    const double s = 2.0 * k + alpha;
-    diagonal(k) = -alpha * alpha / (s * (s + 2.0));
-    subdiagonal(k - 1) = std::sqrt(4.0 * k * k * (k + alpha) * (k + alpha) / (s * s * (s + 1.0) * (s - 1.0)));
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
-  eig.computeFromTridiagonal(diagonal, subdiagonal);
-  t = (eig.eigenvalues().array() + 1.0) / 2.0;
-  // Golub-Welsch weights mu0 v_0^2 with mu0 = int_{-1}^{1} (1 - x)^alpha dx = 2^(alpha + 1) / (alpha + 1);
-  // the map to [0, 1] divides them by 2^(alpha + 1).
-  w = eig.eigenvectors().row(0).transpose().array().square() / (alpha + 1.0);
-}
-
-// Lagrange basis from barycentric coordinates lambda (d + 1) with constant gradients
-// dlambda ((d + 1) x d), for the simplex whose edge table is `edges`.
-template <std::size_t E>
-void simplex_basis(int order, const Eigen::VectorXd& lambda, const Eigen::MatrixXd& dlambda,
-                   const std::array<std::array<int, 2>, E>& edges, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
-  const int nv = static_cast<int>(lambda.size());
-  if (order == 1) {
-    N = lambda;
-    dN = dlambda;
-    return;
-  }
-  N.resize(nv + static_cast<int>(E));
-  dN.resize(nv + static_cast<int>(E), dlambda.cols());
-  for (int i = 0; i < nv; ++i) {
-    N(i) = lambda(i) * (2.0 * lambda(i) - 1.0);
-    dN.row(i) = (4.0 * lambda(i) - 1.0) * dlambda.row(i);
-  }
-  for (std::size_t e = 0; e < E; ++e) {
-    const int a = edges[e][0], b = edges[e][1], r = nv + static_cast<int>(e);
-    N(r) = 4.0 * lambda(a) * lambda(b);
-    dN.row(r) = 4.0 * (lambda(a) * dlambda.row(b) + lambda(b) * dlambda.row(a));
-  }
-}
-
-Eigen::MatrixXd barycentric_gradients(int dim) {
-  Eigen::MatrixXd d(dim + 1, dim);
-  d.row(0).setConstant(-1.0);
-  d.bottomRows(dim).setIdentity();
-  return d;
-}
 
 std::string vector_string(const Eigen::Vector3d& v) {
   std::ostringstream os;
@@ -103,28 +53,30 @@ void validate_mesh(const LiquidMesh& mesh) {
   }
 }
 
-// Gradients of the P2 basis at the points of curved_tetrahedron_rule(), where the assembly samples
-// the isoparametric map.
-const std::vector<Eigen::MatrixXd>& curved_rule_gradients() {
-  static const std::vector<Eigen::MatrixXd> gradients = [] {
-    const QuadratureRule& rule = curved_tetrahedron_rule();
+// Gradients of the order-p basis at the points of curved_tetrahedron_rule(p), where the
+// assembly samples the isoparametric map.
+const std::vector<Eigen::MatrixXd>& curved_rule_gradients(int order) {
+  const auto tabulate = [](int p) {
+    const QuadratureRule& rule = curved_tetrahedron_rule(p);
     std::vector<Eigen::MatrixXd> out;
     Eigen::VectorXd N;
     Eigen::MatrixXd dN;
     for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
-      tetrahedron_basis(2, rule.points.row(q).transpose(), N, dN);
+      tetrahedron_basis(p, rule.points.row(q).transpose(), N, dN);
       out.push_back(dN);
     }
     return out;
-  }();
-  return gradients;
+  };
+  static const std::vector<Eigen::MatrixXd> p2 = tabulate(2), p3 = tabulate(3);
+  return order == 3 ? p3 : p2;
 }
 
 // Smallest Jacobian determinant of element t's map over those points, and the point.
 std::pair<double, int> smallest_jacobian(const FeSpace& space, Eigen::Index t) {
-  const auto& gradients = curved_rule_gradients();
-  Eigen::Matrix<double, 10, 3> X;
-  for (int a = 0; a < 10; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+  const auto& gradients = curved_rule_gradients(space.order);
+  const auto nl = space.elements.cols();
+  Eigen::MatrixX3d X(nl, 3);
+  for (Eigen::Index a = 0; a < nl; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
   std::pair<double, int> smallest{std::numeric_limits<double>::infinity(), 0};
   for (std::size_t q = 0; q < gradients.size(); ++q) {
     const double det = (X.transpose() * gradients[q]).determinant();
@@ -133,96 +85,30 @@ std::pair<double, int> smallest_jacobian(const FeSpace& space, Eigen::Index t) {
   return smallest;
 }
 
-}  // namespace
-
-QuadratureRule gauss_jacobi_tetrahedron(int n) {
-  Eigen::VectorXd ta, wa, tb, wb, tc, wc;
-  gauss_jacobi_01(n, 0.0, ta, wa);
-  gauss_jacobi_01(n, 1.0, tb, wb);
-  gauss_jacobi_01(n, 2.0, tc, wc);
-  QuadratureRule rule;
-  const Eigen::Index count = Eigen::Index(n) * n * n;
-  rule.points.resize(count, 3);
-  rule.weights.resize(count);
-  rule.degree = 2 * n - 1;
-  int q = 0;
-  // Duffy map of the unit cube (a, b, c) onto the tetrahedron; its Jacobian (1 - b)(1 - c)^2
-  // is the Jacobi weight of the b and c rules.
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k, ++q) {
-        const double a = ta(i), b = tb(j), c = tc(k);
-        rule.points.row(q) << a * (1.0 - b) * (1.0 - c), b * (1.0 - c), c;
-        rule.weights(q) = wa(i) * wb(j) * wc(k);
-      }
-  return rule;
-}
-
-QuadratureRule gauss_jacobi_triangle(int n) {
-  Eigen::VectorXd ta, wa, tb, wb;
-  gauss_jacobi_01(n, 0.0, ta, wa);
-  gauss_jacobi_01(n, 1.0, tb, wb);
-  QuadratureRule rule;
-  const Eigen::Index count = Eigen::Index(n) * n;
-  rule.points.resize(count, 2);
-  rule.weights.resize(count);
-  rule.degree = 2 * n - 1;
-  int q = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j, ++q) {
-      rule.points.row(q) << ta(i) * (1.0 - tb(j)), tb(j);
-      rule.weights(q) = wa(i) * wb(j);
-    }
-  return rule;
-}
-
-const QuadratureRule& straight_tetrahedron_rule() {
-  static const QuadratureRule rule = [] {
-    const double a = (5.0 - std::sqrt(5.0)) / 20.0, b = (5.0 + 3.0 * std::sqrt(5.0)) / 20.0;
-    QuadratureRule r;
-    r.points.resize(4, 3);
-    r.points << a, a, a, b, a, a, a, b, a, a, a, b;
-    r.weights = Eigen::VectorXd::Constant(4, 1.0 / 24.0);
-    r.degree = 2;
-    return r;
-  }();
-  return rule;
-}
-
-const QuadratureRule& curved_tetrahedron_rule() {
-  static const QuadratureRule rule = gauss_jacobi_tetrahedron(4);
-  return rule;
-}
-
-const QuadratureRule& facet_rule() {
-  static const QuadratureRule rule = gauss_jacobi_triangle(5);
-  return rule;
-}
-
-void tetrahedron_basis(int order, const Eigen::Vector3d& xi, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
-  static const Eigen::MatrixXd dlambda = barycentric_gradients(3);
-  Eigen::VectorXd lambda(4);
-  lambda << 1.0 - xi.sum(), xi(0), xi(1), xi(2);
-  simplex_basis(order, lambda, dlambda, kTetEdges, N, dN);
-}
-
-void triangle_basis(int order, const Eigen::Vector2d& uv, Eigen::VectorXd& N, Eigen::MatrixXd& dN) {
-  static const Eigen::MatrixXd dlambda = barycentric_gradients(2);
-  Eigen::VectorXd lambda(3);
-  lambda << 1.0 - uv.sum(), uv(0), uv(1);
-  simplex_basis(order, lambda, dlambda, kTriangleEdges, N, dN);
-}
-
-namespace {
-
 std::int64_t edge_key(int nv, int a, int b) { return static_cast<std::int64_t>(std::min(a, b)) * nv + std::max(a, b); }
 
+using FaceKey = std::array<int, 3>;
+FaceKey face_key(int a, int b, int c) {
+  FaceKey k{a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+// Column of local edge e's j-th node (from local vertex a to b) and the global node it is:
+// edge nodes are numbered from the edge's lower-index vertex.
+int edge_node(int nv, int per_edge, std::size_t edge_id, int ga, int gb, int j) {
+  const int k = ga < gb ? j : per_edge - 1 - j;
+  return nv + per_edge * static_cast<int>(edge_id) + k;
+}
+
 // Numbers the mesh edges by sorting (lower, upper) vertex keys (deterministic, no hashing), fills
-// the six edge columns of space.elements and puts the mid-edge nodes at the chord midpoints.
-// Returns the sorted edge keys; edge e is node nv + e.
+// the edge columns of space.elements and puts the edge nodes on their chords (P2: midpoints; P3:
+// thirds from the lower-index vertex). Returns the sorted edge keys; edge e has nodes
+// nv + (order - 1) e + k.
 std::vector<std::int64_t> add_edge_nodes(const LiquidMesh& mesh, FeSpace& space) {
   const int nv = static_cast<int>(mesh.vertices.rows());
   const int nt = static_cast<int>(mesh.tetrahedra.rows());
+  const int per = space.order - 1;
   std::vector<std::pair<std::int64_t, int>> slots;
   slots.reserve(static_cast<std::size_t>(6) * nt);
   for (int t = 0; t < nt; ++t)
@@ -231,46 +117,91 @@ std::vector<std::int64_t> add_edge_nodes(const LiquidMesh& mesh, FeSpace& space)
                          6 * t + e);
   std::sort(slots.begin(), slots.end());
   std::vector<std::int64_t> edge_keys;
-  space.elements.resize(nt, 10);
+  space.elements.resize(nt, tetrahedron_node_count(space.order));
   space.elements.leftCols(4) = mesh.tetrahedra.cast<int>();
   for (const auto& [k, slot] : slots) {
     if (edge_keys.empty() || edge_keys.back() != k) edge_keys.push_back(k);
-    space.elements(slot / 6, 4 + slot % 6) = nv + static_cast<int>(edge_keys.size()) - 1;
+    const int t = slot / 6, e = slot % 6;
+    const int ga = mesh.tetrahedra(t, kTetEdges[e][0]), gb = mesh.tetrahedra(t, kTetEdges[e][1]);
+    for (int j = 0; j < per; ++j)
+      space.elements(t, 4 + per * e + j) = edge_node(nv, per, edge_keys.size() - 1, ga, gb, j);
   }
   const int ne = static_cast<int>(edge_keys.size());
-  space.nodes.resize(nv + ne, 3);
+  space.nodes.resize(nv + per * ne, 3);
   space.nodes.topRows(nv) = mesh.vertices;
   for (int e = 0; e < ne; ++e) {
     const auto a = static_cast<int>(edge_keys[e] / nv), b = static_cast<int>(edge_keys[e] % nv);
-    space.nodes.row(nv + e) = 0.5 * (mesh.vertices.row(a) + mesh.vertices.row(b));
+    if (per == 1) {
+      space.nodes.row(nv + e) = 0.5 * (mesh.vertices.row(a) + mesh.vertices.row(b));
+      continue;
+    }
+    for (int k = 0; k < per; ++k) {
+      const double s = double(k + 1) / space.order;
+      space.nodes.row(nv + per * e + k) = (1.0 - s) * mesh.vertices.row(a) + s * mesh.vertices.row(b);
+    }
   }
   return edge_keys;
 }
 
-// Which edges lie on the wall and on the free surface, and the first two wall facets of each.
+// P3: numbers the faces by sorted vertex triples, fills the face columns 16..19 of
+// space.elements and appends one node per face at its centroid. Returns the sorted face keys;
+// face f is node `first_face_node` + f.
+std::vector<FaceKey> add_face_nodes(const LiquidMesh& mesh, FeSpace& space) {
+  const int nt = static_cast<int>(mesh.tetrahedra.rows());
+  std::vector<std::pair<FaceKey, int>> slots;
+  slots.reserve(static_cast<std::size_t>(4) * nt);
+  for (int t = 0; t < nt; ++t)
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = kTetFaces[i];
+      slots.emplace_back(face_key(mesh.tetrahedra(t, f[0]), mesh.tetrahedra(t, f[1]), mesh.tetrahedra(t, f[2])), 4 * t + i);
+    }
+  std::sort(slots.begin(), slots.end());
+  std::vector<FaceKey> face_keys;
+  const int first = static_cast<int>(space.nodes.rows());
+  for (const auto& [k, slot] : slots) {
+    if (face_keys.empty() || face_keys.back() != k) face_keys.push_back(k);
+    space.elements(slot / 4, 16 + slot % 4) = first + static_cast<int>(face_keys.size()) - 1;
+  }
+  space.nodes.conservativeResize(first + static_cast<Eigen::Index>(face_keys.size()), 3);
+  for (std::size_t f = 0; f < face_keys.size(); ++f)
+    space.nodes.row(first + static_cast<Eigen::Index>(f)) =
+        (mesh.vertices.row(face_keys[f][0]) + mesh.vertices.row(face_keys[f][1]) + mesh.vertices.row(face_keys[f][2])) / 3.0;
+  return face_keys;
+}
+
+// Which edges lie on the wall and on the free surface, the first two wall facets of each, and
+// (P3) the boundary facet of each face (-1 inside).
 struct BoundaryEdges {
   std::vector<char> on_wall, on_surface;
   std::vector<std::array<int, 2>> wall_facets;
+  std::vector<int> face_facet;
 };
 
-// Fills the edge columns of space.boundary_facets and classifies the boundary edges.
-BoundaryEdges add_facet_edges(const LiquidMesh& mesh, const std::vector<std::int64_t>& edge_keys, FeSpace& space) {
+std::size_t edge_index(const std::vector<std::int64_t>& edge_keys, std::int64_t k, int f) {
+  const auto it = std::lower_bound(edge_keys.begin(), edge_keys.end(), k);
+  if (it == edge_keys.end() || *it != k)
+    throw std::invalid_argument("build_fe_space: boundary facet " + std::to_string(f) +
+                                " has an edge that is not an edge of any tetrahedron");
+  return static_cast<std::size_t>(it - edge_keys.begin());
+}
+
+// Fills the edge (and P3 face) columns of space.boundary_facets and classifies the boundary edges.
+BoundaryEdges add_facet_nodes(const LiquidMesh& mesh, const std::vector<std::int64_t>& edge_keys,
+                              const std::vector<FaceKey>& face_keys, FeSpace& space) {
   const int nv = static_cast<int>(mesh.vertices.rows());
   const int nb = static_cast<int>(mesh.facets.rows());
+  const int per = space.order - 1;
   const std::size_t ne = edge_keys.size();
   BoundaryEdges edges{std::vector<char>(ne, 0), std::vector<char>(ne, 0),
-                      std::vector<std::array<int, 2>>(ne, {-1, -1})};
-  space.boundary_facets.resize(nb, 6);
+                      std::vector<std::array<int, 2>>(ne, {-1, -1}), std::vector<int>(face_keys.size(), -1)};
+  space.boundary_facets.resize(nb, facet_node_count(space.order));
   space.boundary_facets.leftCols(3) = mesh.facets.cast<int>();
-  for (int f = 0; f < nb; ++f)
+  const int first_face_node = nv + per * static_cast<int>(ne);
+  for (int f = 0; f < nb; ++f) {
     for (int e = 0; e < 3; ++e) {
-      const std::int64_t k = edge_key(nv, mesh.facets(f, kTriangleEdges[e][0]), mesh.facets(f, kTriangleEdges[e][1]));
-      const auto it = std::lower_bound(edge_keys.begin(), edge_keys.end(), k);
-      if (it == edge_keys.end() || *it != k)
-        throw std::invalid_argument("build_fe_space: boundary facet " + std::to_string(f) +
-                                    " has an edge that is not an edge of any tetrahedron");
-      const auto id = static_cast<std::size_t>(it - edge_keys.begin());
-      space.boundary_facets(f, 3 + e) = nv + static_cast<int>(id);
+      const int ga = mesh.facets(f, kTriangleEdges[e][0]), gb = mesh.facets(f, kTriangleEdges[e][1]);
+      const std::size_t id = edge_index(edge_keys, edge_key(nv, ga, gb), f);
+      for (int j = 0; j < per; ++j) space.boundary_facets(f, 3 + per * e + j) = edge_node(nv, per, id, ga, gb, j);
       if (mesh.facet_tags(f) == static_cast<int>(BoundaryTag::wall)) {
         edges.on_wall[id] = 1;
         auto& adjacent = edges.wall_facets[id];
@@ -279,6 +210,16 @@ BoundaryEdges add_facet_edges(const LiquidMesh& mesh, const std::vector<std::int
         edges.on_surface[id] = 1;
       }
     }
+    if (face_keys.empty()) continue;
+    const FaceKey k = face_key(mesh.facets(f, 0), mesh.facets(f, 1), mesh.facets(f, 2));
+    const auto it = std::lower_bound(face_keys.begin(), face_keys.end(), k);
+    if (it == face_keys.end() || *it != k)
+      throw std::invalid_argument("build_fe_space: boundary facet " + std::to_string(f) +
+                                  " is not a face of any tetrahedron");
+    const auto id = static_cast<std::size_t>(it - face_keys.begin());
+    space.boundary_facets(f, 9) = first_face_node + static_cast<int>(id);
+    edges.face_facet[id] = f;
+  }
   return edges;
 }
 
@@ -297,7 +238,8 @@ class WallCurving {
            std::abs(mesh_.plane.up.dot(mesh_.vertices.row(v).transpose()) - mesh_.plane.offset) <= plane_tolerance_;
   }
 
-  // The wall point that replaces the chord midpoint `mid` of wall edge ab (wall facets f1, f2).
+  // The wall point that replaces the chord point `mid` (midpoint for P2, a third for P3) of wall
+  // edge ab (wall facets f1, f2).
   Eigen::Vector3d wall_node(int a, int b, const Eigen::Vector3d& mid, std::array<int, 2> facets, bool rim) const {
     const Eigen::Vector3d va = mesh_.vertices.row(a), vb = mesh_.vertices.row(b);
     const auto [f1, f2] = facets;
@@ -305,7 +247,7 @@ class WallCurving {
       // Rim chords must follow the tank too: with them straight and the wall below curved, the
       // top layer of wall facets leans outwards, and the first sloshing eigenvalue of a
       // cylinder came out twice as far off as with no curving at all (O(h^2), not O(h^4)).
-      return rim_node(geometry_, mesh_.plane, va, vb, plane_tolerance_);
+      return rim_node(geometry_, mesh_.plane, va, vb, mid, plane_tolerance_);
     }
     const Eigen::Vector3d n1 = facet_normal(f1), n2 = f2 >= 0 ? facet_normal(f2) : n1;
     if (f2 >= 0 && n1.dot(n2) < kCreaseCosine && (n1 + n2).norm() > 1e-3) {
@@ -321,8 +263,24 @@ class WallCurving {
       // a solid thinner than the chord (a thin baffle) and reached the wall beyond it.
       return (p - mid).norm() > 0.25 * length ? geometry_.project_to_wall(mid) : p;
     }
-    return smooth_wall_node(geometry_, mesh_.has_free_surface ? &mesh_.plane : nullptr, va, vb, n1, n2,
+    return smooth_wall_node(geometry_, mesh_.has_free_surface ? &mesh_.plane : nullptr, va, vb, mid, n1, n2,
                             plane_tolerance_);
+  }
+
+  // The wall point for the blended face node `x` of wall facet f: its nearest wall point when that
+  // is wetted and within a quarter of the facet's longest edge (the sagitta bound), else x itself.
+  Eigen::Vector3d facet_node(int f, const Eigen::Vector3d& x) const {
+    const Eigen::Vector3d p = geometry_.project_to_wall(x);
+    double longest = 0.0;
+    for (const auto& e : kTriangleEdges)
+      longest = std::max(longest, (mesh_.vertices.row(mesh_.facets(f, e[0])) - mesh_.vertices.row(mesh_.facets(f, e[1]))).norm());
+    const bool wetted = !mesh_.has_free_surface || mesh_.plane.up.dot(p) - mesh_.plane.offset <= plane_tolerance_;
+    return wetted && (p - x).norm() <= 0.25 * longest ? p : x;
+  }
+
+  // x moved along the plane normal into the free-surface plane.
+  Eigen::Vector3d into_plane(const Eigen::Vector3d& x) const {
+    return x - (mesh_.plane.up.dot(x) - mesh_.plane.offset) * mesh_.plane.up;
   }
 
  private:
@@ -341,24 +299,33 @@ class WallCurving {
   double plane_tolerance_ = 0.0, move_tolerance_ = 0.0;
 };
 
+// The nodes moved off their straight positions: node n >= nv moved when moved[n - nv], from
+// straight[n - nv] to target[n - nv].
+struct MovedNodes {
+  int nv = 0;
+  std::vector<char> moved;
+  std::vector<Eigen::Vector3d> straight, target;
+};
+
 // A wall node moved onto the exact wall can fold its element where the mesh is coarse next to
 // strong wall curvature (a sphere meshed at half its radius, a cone apex): the map then has a
 // non-positive Jacobian somewhere. The moved nodes of every such element go back halfway towards
-// their chord midpoints, round after round, until no element folds; a node that would move less
-// than 1/64 of its displacement returns to the chord (straight-sided elements never fold, so this
-// ends). Rim nodes and their chord midpoints both lie in the free-surface plane, and so do the
-// points between them: Gamma0 stays flat. Edges left off the wall are counted in
-// space.partially_curved_edges; moved[e] is cleared for edges back on their chord.
-void pull_back_folded_elements(FeSpace& space, int nv, std::vector<char>& moved,
-                               const std::vector<Eigen::Vector3d>& chord_midpoint,
-                               const std::vector<Eigen::Vector3d>& wall_point) {
-  const auto ne = static_cast<int>(moved.size());
-  std::vector<double> fraction(ne, 1.0);
+// their straight positions, round after round, until no element folds; a node that would move
+// less than 1/64 of its displacement returns there (straight-sided elements never fold, so this
+// ends). Rim nodes and their straight positions both lie in the free-surface plane, and so do the
+// points between them: Gamma0 stays flat. Edges with a node left off the wall are counted in
+// space.partially_curved_edges; m.moved is cleared for nodes back on their chord.
+void pull_back_folded_elements(FeSpace& space, int ne, MovedNodes& m) {
+  const int nv = m.nv;
+  const int per = space.order - 1;
+  const auto count = static_cast<int>(m.moved.size());
+  std::vector<double> fraction(count, 1.0);
   auto folded = [&](Eigen::Index t) { return !(smallest_jacobian(space, t).first > 0.0); };
+  const auto nl = space.elements.cols();
   std::vector<Eigen::Index> suspects;
   for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
-    for (int k = 4; k < 10; ++k)
-      if (moved[space.elements(t, k) - nv]) {
+    for (Eigen::Index k = 4; k < nl; ++k)
+      if (m.moved[space.elements(t, k) - nv]) {
         suspects.push_back(t);
         break;
       }
@@ -368,52 +335,95 @@ void pull_back_folded_elements(FeSpace& space, int nv, std::vector<char>& moved,
     for (Eigen::Index t : suspects)
       if (folded(t)) bad.push_back(t);
     if (bad.empty()) break;
-    std::vector<char> halve(ne, 0);
+    std::vector<char> halve(count, 0);
     bool any = false;
     for (Eigen::Index t : bad)
-      for (int k = 4; k < 10; ++k) {
-        const int e = space.elements(t, k) - nv;
-        if (moved[e]) halve[e] = 1, any = true;
+      for (Eigen::Index k = 4; k < nl; ++k) {
+        const int n = space.elements(t, k) - nv;
+        if (m.moved[n]) halve[n] = 1, any = true;
       }
     if (!any) {
       const auto [det, q] = smallest_jacobian(space, bad.front());
       throw NumericalError("build_fe_space: element " + std::to_string(bad.front()) +
                            " has a non-positive Jacobian determinant (" + std::to_string(det) +
-                           ") at reference point " + vector_string(curved_tetrahedron_rule().points.row(q).transpose()) +
+                           ") at reference point " +
+                           vector_string(curved_tetrahedron_rule(space.order).points.row(q).transpose()) +
                            " with all its edges straight (a folded tetrahedron)");
     }
-    for (int e = 0; e < ne; ++e) {
-      if (!halve[e]) continue;
-      fraction[e] *= 0.5;
-      if (fraction[e] < kSmallestFraction) {
-        fraction[e] = 0.0;
-        moved[e] = 0;
+    for (int n = 0; n < count; ++n) {
+      if (!halve[n]) continue;
+      fraction[n] *= 0.5;
+      if (fraction[n] < kSmallestFraction) {
+        fraction[n] = 0.0;
+        m.moved[n] = 0;
       }
-      space.nodes.row(nv + e) = (chord_midpoint[e] + fraction[e] * (wall_point[e] - chord_midpoint[e])).transpose();
+      space.nodes.row(nv + n) = (m.straight[n] + fraction[n] * (m.target[n] - m.straight[n])).transpose();
     }
   }
   space.partially_curved_edges = 0;
-  for (int e = 0; e < ne; ++e) space.partially_curved_edges += fraction[e] < 1.0 ? 1 : 0;
+  for (int e = 0; e < ne; ++e) {
+    bool partial = false;
+    for (int k = 0; k < per; ++k) partial = partial || fraction[per * e + k] < 1.0;
+    space.partially_curved_edges += partial ? 1 : 0;
+  }
 }
 
-// Moves the mid-edge nodes of wall edges onto the exact wall (isoparametric P2) and marks the
-// elements and facets that became curved.
-void curve_wall_edges(const LiquidMesh& mesh, const TankGeometry& geometry, const std::vector<std::int64_t>& edge_keys,
-                      const BoundaryEdges& edges, FeSpace& space) {
+// P3: the face nodes follow their faces' curved edges (the blend of build_fe_space's comment);
+// wall facets' then go onto the wall, free-surface facets' into the plane.
+void curve_face_nodes(const LiquidMesh& mesh, const WallCurving& curving, const std::vector<std::int64_t>& edge_keys,
+                      const std::vector<FaceKey>& face_keys, const BoundaryEdges& edges, FeSpace& space,
+                      MovedNodes& m) {
+  const int nv = m.nv;
+  const int first = nv + 2 * static_cast<int>(edge_keys.size());
+  const auto displacement = [&](int node) {
+    const int n = node - nv;
+    return m.moved[n] ? Eigen::Vector3d(m.target[n] - m.straight[n]) : Eigen::Vector3d::Zero();
+  };
+  for (std::size_t f = 0; f < face_keys.size(); ++f) {
+    const FaceKey& k = face_keys[f];
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    for (const auto& e : kTriangleEdges) {
+      const std::int64_t key = edge_key(nv, k[e[0]], k[e[1]]);
+      const auto id = static_cast<int>(std::lower_bound(edge_keys.begin(), edge_keys.end(), key) - edge_keys.begin());
+      d += 0.25 * (displacement(nv + 2 * id) + displacement(nv + 2 * id + 1));
+    }
+    const int node = first + static_cast<int>(f);
+    const Eigen::Vector3d straight = space.nodes.row(node).transpose();
+    Eigen::Vector3d p = straight + d;
+    const int facet = edges.face_facet[f];
+    if (facet >= 0 && mesh.facet_tags(facet) == static_cast<int>(BoundaryTag::wall))
+      p = curving.facet_node(facet, p);
+    else if (facet >= 0)
+      p = curving.into_plane(p);
+    if ((p - straight).norm() <= curving.move_tolerance()) continue;
+    space.nodes.row(node) = p.transpose();
+    m.moved[node - nv] = 1;
+    m.straight[node - nv] = straight;
+    m.target[node - nv] = p;
+  }
+}
+
+// Moves the edge nodes of wall edges (and, P3, the face nodes) onto the exact wall
+// (isoparametric P2 / P3) and marks the elements and facets that became curved.
+void curve_wall_nodes(const LiquidMesh& mesh, const TankGeometry& geometry, const std::vector<std::int64_t>& edge_keys,
+                      const std::vector<FaceKey>& face_keys, const BoundaryEdges& edges, FeSpace& space) {
   const int nv = static_cast<int>(mesh.vertices.rows());
   const int ne = static_cast<int>(edge_keys.size());
+  const int per = space.order - 1;
   const WallCurving curving(mesh, geometry);
-  std::vector<char> moved(ne, 0);
-  std::vector<Eigen::Vector3d> chord_midpoint(ne), wall_point(ne);
+  const auto count = static_cast<std::size_t>(space.nodes.rows() - nv);
+  MovedNodes m{nv, std::vector<char>(count, 0), std::vector<Eigen::Vector3d>(count), std::vector<Eigen::Vector3d>(count)};
   int unplaced = 0;
   for (int e = 0; e < ne; ++e) {
     const auto a = static_cast<int>(edge_keys[e] / nv), b = static_cast<int>(edge_keys[e] % nv);
     const bool rim = edges.on_wall[e] && edges.on_surface[e];
     if (!edges.on_wall[e] || (!rim && curving.in_plane(a) && curving.in_plane(b))) continue;
-    const Eigen::Vector3d mid = space.nodes.row(nv + e).transpose();
-    Eigen::Vector3d p;
+    std::array<Eigen::Vector3d, 2> chord, p;
     try {
-      p = curving.wall_node(a, b, mid, edges.wall_facets[e], rim);
+      for (int k = 0; k < per; ++k) {
+        chord[k] = space.nodes.row(nv + per * e + k).transpose();
+        p[k] = curving.wall_node(a, b, chord[k], edges.wall_facets[e], rim);
+      }
     } catch (const NumericalError&) {
       // No wall point belongs to this chord (a coarse edge across a thin layer whose nearest wall
       // point is above the free surface): the edge stays straight, short of the wall like a
@@ -422,22 +432,25 @@ void curve_wall_edges(const LiquidMesh& mesh, const TankGeometry& geometry, cons
       continue;
     }
     // Keep affine elements exactly affine when the wall is flat there.
-    if ((p - mid).norm() > curving.move_tolerance()) {
-      space.nodes.row(nv + e) = p.transpose();
-      moved[e] = 1;
-      chord_midpoint[e] = mid;
-      wall_point[e] = p;
+    for (int k = 0; k < per; ++k) {
+      if (!((p[k] - chord[k]).norm() > curving.move_tolerance())) continue;
+      const int n = per * e + k;
+      space.nodes.row(nv + n) = p[k].transpose();
+      m.moved[n] = 1;
+      m.straight[n] = chord[k];
+      m.target[n] = p[k];
     }
   }
-  pull_back_folded_elements(space, nv, moved, chord_midpoint, wall_point);
+  if (space.order == 3) curve_face_nodes(mesh, curving, edge_keys, face_keys, edges, space, m);
+  pull_back_folded_elements(space, ne, m);
   space.partially_curved_edges += unplaced;
   for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
-    for (int e = 0; e < 6; ++e)
-      if (moved[space.elements(t, 4 + e) - nv]) space.element_curved[t] = 1;
+    for (Eigen::Index k = 4; k < space.elements.cols(); ++k)
+      if (m.moved[space.elements(t, k) - nv]) space.element_curved[t] = 1;
   for (Eigen::Index f = 0; f < space.boundary_facets.rows(); ++f)
-    for (int e = 0; e < 3; ++e)
-      if (moved[space.boundary_facets(f, 3 + e) - nv]) space.facet_curved[f] = 1;
-  space.curved = std::find(moved.begin(), moved.end(), 1) != moved.end();
+    for (Eigen::Index k = 3; k < space.boundary_facets.cols(); ++k)
+      if (m.moved[space.boundary_facets(f, k) - nv]) space.facet_curved[f] = 1;
+  space.curved = std::find(m.moved.begin(), m.moved.end(), 1) != m.moved.end();
 }
 
 Eigen::VectorXi free_surface_nodes(const FeSpace& space) {
@@ -453,8 +466,8 @@ Eigen::VectorXi free_surface_nodes(const FeSpace& space) {
 }  // namespace
 
 FeSpace build_fe_space(const LiquidMesh& mesh, int order, const TankGeometry* geometry_for_curving) {
-  if (order != 1 && order != 2)
-    throw std::invalid_argument("build_fe_space: order must be 1 or 2, got " + std::to_string(order));
+  if (order < 1 || order > 3)
+    throw std::invalid_argument("build_fe_space: order must be 1, 2 or 3, got " + std::to_string(order));
   validate_mesh(mesh);
   FeSpace space;
   space.order = order;
@@ -467,20 +480,12 @@ FeSpace build_fe_space(const LiquidMesh& mesh, int order, const TankGeometry* ge
     space.boundary_facets = mesh.facets.cast<int>();
   } else {
     const std::vector<std::int64_t> edge_keys = add_edge_nodes(mesh, space);
-    const BoundaryEdges edges = add_facet_edges(mesh, edge_keys, space);
-    if (geometry_for_curving) curve_wall_edges(mesh, *geometry_for_curving, edge_keys, edges, space);
+    const std::vector<FaceKey> face_keys = order == 3 ? add_face_nodes(mesh, space) : std::vector<FaceKey>{};
+    const BoundaryEdges edges = add_facet_nodes(mesh, edge_keys, face_keys, space);
+    if (geometry_for_curving) curve_wall_nodes(mesh, *geometry_for_curving, edge_keys, face_keys, edges, space);
   }
   space.surface_nodes = free_surface_nodes(space);
   return space;
-}
-
-std::vector<std::pair<double, double>> gauss_legendre_01(int n) {
-  Eigen::VectorXd t, w;
-  gauss_jacobi_01(n, 0.0, t, w);
-  std::vector<std::pair<double, double>> rule;
-  rule.reserve(std::size_t(n));
-  for (int k = 0; k < n; ++k) rule.emplace_back(t(k), w(k));
-  return rule;
 }
 
 }  // namespace sloshfem

@@ -20,12 +20,12 @@ const Eigen::SparseMatrix<double>& matching_stiffness(const Eigen::SparseMatrix<
   return A;
 }
 
-// METIS on the P2 graph took as long as the numeric factorisation (1.46 s CPU against 1.41 s,
+// METIS on the P2 (or P3) graph took as long as the numeric factorisation (1.46 s CPU against 1.41 s,
 // 75k-dof cylinder); on the vertex graph it takes 0.12 s, with 1 % more nonzeros in L and 14 %
 // fewer flops. P1 has no smaller graph, so CHOLMOD keeps its own choice there.
 PinnedStiffnessFactor pinned_factor(const Eigen::SparseMatrix<double>& A, const FeSpace& space,
                                     PinnedStiffnessFactor::Ordering ordering) {
-  if (ordering == PinnedStiffnessFactor::Ordering::free && space.order == 2)
+  if (ordering == PinnedStiffnessFactor::Ordering::free && space.order >= 2)
     return PinnedStiffnessFactor(matching_stiffness(A, space), space.surface_nodes, vertex_graph_ordering(space));
   return PinnedStiffnessFactor(matching_stiffness(A, space), space.surface_nodes, ordering);
 }

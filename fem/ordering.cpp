@@ -18,7 +18,7 @@ namespace {
 
 using Long = SuiteSparse_long;
 
-// Local vertex pairs of the six mid-edge nodes 4..9 of a P2 tetrahedron (fe_space.hpp order).
+// Local vertex pairs of the six edges of a tetrahedron, whose nodes follow the vertices (fe_space.hpp order).
 constexpr int kEdgeVertices[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
 
 // Upper-triangular pattern (values 1) of the vertex adjacency of the tetrahedra, diagonal included.
@@ -75,23 +75,37 @@ std::vector<Long> metis_vertex_order(const Eigen::MatrixXi& elements, int vertic
 
 Eigen::VectorXi vertex_graph_ordering(const FeSpace& space) {
   const Eigen::Index n = space.nodes.rows();
-  // Mid-edge nodes follow the mesh vertices (fe_space.hpp), so the first of them counts the vertices.
-  const int vertices = space.order == 2 ? int(space.elements.rightCols(6).minCoeff()) : int(n);
+  // Edge and face nodes follow the mesh vertices (fe_space.hpp), so the first of them counts the vertices.
+  const int vertices = space.order >= 2 ? int(space.elements.rightCols(space.elements.cols() - 4).minCoeff()) : int(n);
   const std::vector<Long> vertex_perm = metis_vertex_order(space.elements, vertices);
   std::vector<Long> rank(vertices);
   for (int k = 0; k < vertices; ++k) rank[vertex_perm[k]] = k;
-  // Sort key of every node: (rank of its earlier vertex, 0 for the vertex itself or 1 + rank of the
-  // later one for a mid-edge node).
+  // Sort key of every node: (rank of its earliest vertex, 0 for the vertex itself or 1 + rank of the
+  // latest one for an edge or face node). All tetrahedra around an edge or face lie on one side of
+  // a separator or in it, so placing the node with its earliest vertex keeps separators separating.
   std::vector<std::tuple<Long, Long, int>> key(n);
   for (int v = 0; v < vertices; ++v) key[v] = {rank[v], 0, v};
   for (Eigen::Index node = vertices; node < n; ++node) key[node] = {vertices, 0, int(node)};
-  for (Eigen::Index t = 0; t < space.elements.rows() && space.order == 2; ++t)
+  const int per = space.order - 1;
+  for (Eigen::Index t = 0; t < space.elements.rows() && space.order >= 2; ++t) {
     for (int e = 0; e < 6; ++e) {
-      const int node = space.elements(t, 4 + e);
       const Long ra = rank[space.elements(t, kEdgeVertices[e][0])];
       const Long rb = rank[space.elements(t, kEdgeVertices[e][1])];
-      key[node] = {std::min(ra, rb), 1 + std::max(ra, rb), node};
+      for (int j = 0; j < per; ++j) {
+        const int node = space.elements(t, 4 + per * e + j);
+        key[node] = {std::min(ra, rb), 1 + std::max(ra, rb), node};
+      }
     }
+    for (int f = 0; f < 4 && space.order == 3; ++f) {
+      Long lo = vertices, hi = 0;
+      for (int i : kTetFaces[f]) {
+        lo = std::min(lo, rank[space.elements(t, i)]);
+        hi = std::max(hi, rank[space.elements(t, i)]);
+      }
+      const int node = space.elements(t, 16 + f);
+      key[node] = {lo, 1 + hi, node};
+    }
+  }
   std::sort(key.begin(), key.end());
   Eigen::VectorXi perm(n);
   for (Eigen::Index k = 0; k < n; ++k) perm(k) = std::get<2>(key[k]);

@@ -1,6 +1,6 @@
 // Fill-reducing elimination order of the unknowns of an FE space, computed on the mesh's vertex
-// graph and extended to the mid-edge nodes, so that METIS partitions a graph with an eighth of the
-// P2 unknowns and a tenth of the edges (docs/performance.md, "Ordering").
+// graph and extended to the edge (and P3 face) nodes, so that METIS partitions a graph with an eighth
+// of the P2 unknowns and a tenth of the edges (docs/performance.md, "Ordering").
 #pragma once
 #include <Eigen/Core>
 
@@ -9,8 +9,8 @@
 namespace sloshfem {
 
 // perm (#N): perm(k) is the node eliminated k-th. The vertices follow METIS nested dissection of
-// the vertex graph (CHOLMOD's cholmod_metis); each mid-edge node comes right after the earlier of
-// its two end vertices, so every separator of the vertex graph stays a separator of the P2 graph.
+// the vertex graph (CHOLMOD's cholmod_metis); each edge or face node comes right after the earliest
+// of its vertices, so every separator of the vertex graph stays a separator of the P2 / P3 graph.
 // For P1 it is the vertex ordering itself. Throws NumericalError when METIS fails.
 Eigen::VectorXi vertex_graph_ordering(const FeSpace& space);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "fem/liquid_mesh.hpp"
 
@@ -27,7 +28,7 @@ Eigen::VectorXd boundary_gradient_energies(const FeSpace& space, FacetSelection 
   if (U.rows() != space.nodes.rows())
     throw std::invalid_argument("boundary_gradient_energies: fields have " + std::to_string(U.rows()) +
                                 " rows, the space has " + std::to_string(space.nodes.rows()) + " nodes");
-  const QuadratureRule& rule = facet_rule();
+  const QuadratureRule& rule = facet_rule(space.order);
   const int nf = static_cast<int>(space.boundary_facets.cols());
   Eigen::VectorXd energy = Eigen::VectorXd::Zero(U.cols());
   Eigen::MatrixXd X(nf, 3), Ul(nf, U.cols());
@@ -56,8 +57,58 @@ Eigen::VectorXd boundary_gradient_energies(const FeSpace& space, FacetSelection 
   return energy;
 }
 
+namespace {
+
+// Reference Hessians of the P3 basis (fe_space.hpp node order) at barycentric coordinates l, with
+// the barycentric gradients g: vertex (27 l_i - 9) g_i g_i^T; edge node nearer a
+// 27 l_b g_a g_a^T + 9/2 (6 l_a - 1) sym(g_a g_b^T); face 27 sum l_c sym(g_a g_b^T), sym(M) = M + M^T.
+void cubic_hessians(const Eigen::Vector4d& l, const std::array<Eigen::Vector3d, 4>& g,
+                    std::array<Eigen::Matrix3d, 20>& H) {
+  const auto sym = [&](int a, int b) -> Eigen::Matrix3d { return g[a] * g[b].transpose() + g[b] * g[a].transpose(); };
+  for (int i = 0; i < 4; ++i) H[i] = (27.0 * l(i) - 9.0) * g[i] * g[i].transpose();
+  for (int e = 0; e < 6; ++e) {
+    const int a = kTetEdges[e][0], b = kTetEdges[e][1];
+    H[4 + 2 * e] = 27.0 * l(b) * g[a] * g[a].transpose() + 4.5 * (6.0 * l(a) - 1.0) * sym(a, b);
+    H[5 + 2 * e] = 27.0 * l(a) * g[b] * g[b].transpose() + 4.5 * (6.0 * l(b) - 1.0) * sym(a, b);
+  }
+  for (int f = 0; f < 4; ++f) {
+    const int a = kTetFaces[f][0], b = kTetFaces[f][1], c = kTetFaces[f][2];
+    H[16 + f] = 27.0 * (l(c) * sym(a, b) + l(b) * sym(a, c) + l(a) * sym(b, c));
+  }
+}
+
+// The Hessian energies of P3 fields: the squared Hessian is quadratic on an affine element, so
+// the 4-point degree-2 rule is exact.
+Eigen::VectorXd cubic_hessian_energies(const FeSpace& space, const Eigen::MatrixXd& U,
+                                       const std::array<Eigen::Vector3d, 4>& gl) {
+  const QuadratureRule& rule = straight_tetrahedron_rule(2);
+  std::vector<std::array<Eigen::Matrix3d, 20>> H_ref(std::size_t(rule.points.rows()));
+  for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+    const Eigen::Vector3d xi = rule.points.row(q).transpose();
+    cubic_hessians(Eigen::Vector4d(1.0 - xi.sum(), xi(0), xi(1), xi(2)), gl, H_ref[std::size_t(q)]);
+  }
+  Eigen::VectorXd energy = Eigen::VectorXd::Zero(U.cols());
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    const Eigen::Vector3d x0 = space.nodes.row(space.elements(t, 0)).transpose();
+    Eigen::Matrix3d J;
+    for (int k = 0; k < 3; ++k) J.col(k) = space.nodes.row(space.elements(t, k + 1)).transpose() - x0;
+    const double det = J.determinant();
+    if (!(det > 0.0)) continue;  // assembly has already rejected inverted elements
+    const Eigen::Matrix3d Jinv = J.inverse();
+    for (Eigen::Index k = 0; k < U.cols(); ++k)
+      for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+        for (int a = 0; a < 20; ++a) H += U(space.elements(t, a), k) * H_ref[std::size_t(q)][std::size_t(a)];
+        energy(k) += rule.weights(q) * det * (Jinv.transpose() * H * Jinv).squaredNorm();
+      }
+  }
+  return energy;
+}
+
+}  // namespace
+
 Eigen::VectorXd hessian_energies(const FeSpace& space, const Eigen::MatrixXd& U) {
-  if (space.order != 2) throw std::invalid_argument("hessian_energies: needs a P2 space");
+  if (space.order < 2) throw std::invalid_argument("hessian_energies: needs a P2 or P3 space");
   if (U.rows() != space.nodes.rows())
     throw std::invalid_argument("hessian_energies: fields have " + std::to_string(U.rows()) + " rows, the space has " +
                                 std::to_string(space.nodes.rows()) + " nodes");
@@ -66,6 +117,7 @@ Eigen::VectorXd hessian_energies(const FeSpace& space, const Eigen::MatrixXd& U)
   // has Hessian 4 g_i g_i^T, edge basis 4 l_i l_j has 4 (g_i g_j^T + g_j g_i^T).
   static const std::array<Eigen::Vector3d, 4> gl = {Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 0, 0),
                                                      Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)};
+  if (space.order == 3) return cubic_hessian_energies(space, U, gl);
   static const int edges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
   std::array<Eigen::Matrix3d, 10> H_ref;
   for (int i = 0; i < 4; ++i) H_ref[i] = 4.0 * gl[i] * gl[i].transpose();

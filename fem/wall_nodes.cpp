@@ -66,23 +66,23 @@ std::optional<Eigen::Vector3d> rim_crossing(const TankGeometry& geometry, const 
 }
 
 Eigen::Vector3d rim_node(const TankGeometry& geometry, const SurfacePlane& plane, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, double tolerance) {
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& x, double tolerance) {
   const std::optional<Eigen::Vector3d> p =
-      rim_crossing(geometry, plane, 0.5 * (a + b), plane.up.cross(b - a), (b - a).norm(), tolerance);
+      rim_crossing(geometry, plane, x, plane.up.cross(b - a), (b - a).norm(), tolerance);
   if (!p)
-    throw NumericalError("build_fe_space: the mid-edge node of the rim edge " + point_string(a) + " - " +
+    throw NumericalError("build_fe_space: the edge node of the rim edge " + point_string(a) + " - " +
                          point_string(b) + " could not be placed on the intersection of the wall and the free-surface plane "
                          "(no wall within one chord length of it in the plane)");
   return *p;
 }
 
 Eigen::Vector3d smooth_wall_node(const TankGeometry& geometry, const SurfacePlane* plane, const Eigen::Vector3d& a,
-                                 const Eigen::Vector3d& b, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2,
-                                 double tolerance) {
+                                 const Eigen::Vector3d& b, const Eigen::Vector3d& x, const Eigen::Vector3d& n1,
+                                 const Eigen::Vector3d& n2, double tolerance) {
   const auto wetted = [&](const Eigen::Vector3d& p) {
     return !plane || plane->up.dot(p) - plane->offset <= tolerance;
   };
-  const Eigen::Vector3d mid = 0.5 * (a + b);
+  const Eigen::Vector3d& mid = x;
   // Facets folded onto each other (a knife edge of the wall) have no common normal direction.
   const Eigen::Vector3d normal_sum = n1 + n2;
   const bool has_normal = normal_sum.norm() > 1e-3;
@@ -96,7 +96,7 @@ Eigen::Vector3d smooth_wall_node(const TankGeometry& geometry, const SurfacePlan
   std::optional<Eigen::Vector3d> p;
   if (has_normal) p = nearest_wall_crossing(geometry, mid, normal, (b - a).norm(), tolerance);
   if (!p || !wetted(*p))
-    throw NumericalError("build_fe_space: the mid-edge node of the wall edge " + point_string(a) + " - " +
+    throw NumericalError("build_fe_space: the edge node of the wall edge " + point_string(a) + " - " +
                          point_string(b) +
                          " could not be placed on the wetted wall (the nearest wall point " +
                          point_string(nearest) + " lies " + (wetted(nearest) ? "off the facet normals" : "above the free surface") +

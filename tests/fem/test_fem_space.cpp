@@ -104,7 +104,7 @@ TEST(FemSpace, P1AndP2OnTheBox) {
           0.5 * (p2.nodes.row(p2.elements(t, kEdges[e][0])) + p2.nodes.row(p2.elements(t, kEdges[e][1])));
       EXPECT_LT((p2.nodes.row(p2.elements(t, 4 + e)) - mid).norm(), 1e-15);
     }
-  EXPECT_THROW(build_fe_space(mesh, 3, nullptr), std::invalid_argument);
+  EXPECT_THROW(build_fe_space(mesh, 4, nullptr), std::invalid_argument);
 }
 
 TEST(FemSpace, CurvedCylinderPutsWallMidEdgeNodesOnTheExactWall) {
