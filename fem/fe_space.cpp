@@ -250,21 +250,37 @@ class WallCurving {
       return rim_node(geometry_, mesh_.plane, va, vb, mid, plane_tolerance_);
     }
     const Eigen::Vector3d n1 = facet_normal(f1), n2 = f2 >= 0 ? facet_normal(f2) : n1;
-    if (f2 >= 0 && n1.dot(n2) < kCreaseCosine && (n1 + n2).norm() > 1e-3) {
-      // A chord of a sharp wall edge (flat bottom rim) lies on one of the faces, so its nearest
-      // wall point is itself; pushed out along the bisector of the two facet normals it lies
-      // in the normal cone of the (convex) edge and projects onto the edge. A re-entrant edge
-      // (a baffle's inner rim) has no such cone outside: its chord is projected as it is.
-      const double length = (va - vb).norm();
-      const bool convex = (facet_centroid(f2) - mid).dot(n1) < 0.0;
-      const Eigen::Vector3d p =
-          geometry_.project_to_wall(convex ? Eigen::Vector3d(mid + 0.5 * length * (n1 + n2).normalized()) : mid);
-      // The edge is a quarter of the chord away at most (its sagitta); farther, the push crossed
-      // a solid thinner than the chord (a thin baffle) and reached the wall beyond it.
-      return (p - mid).norm() > 0.25 * length ? geometry_.project_to_wall(mid) : p;
-    }
+    if (f2 >= 0 && n1.dot(n2) < kCreaseCosine && (n1 + n2).norm() > 1e-3) return crease_node(va, vb, mid, n1, n2, f2);
     return smooth_wall_node(geometry_, mesh_.has_free_surface ? &mesh_.plane : nullptr, va, vb, mid, n1, n2,
                             plane_tolerance_);
+  }
+
+  // A chord of a sharp wall edge (flat bottom rim) lies on one of the faces, so its nearest wall
+  // point is itself; pushed out along the bisector of the two facet normals it lies in the normal
+  // cone of the (convex) edge and projects onto the edge. A re-entrant edge (a baffle's inner rim)
+  // has no such cone outside: its chord is projected as it is.
+  // The push of half a chord is along the facets' bisector, not the edge's local normal plane, so
+  // off the midpoint it slides the node along the edge by O(h^2), which on a cubic facet costs a
+  // power of h (the wall next to a cylinder's bottom rim converged like h^3). A P3 node therefore
+  // starts from the parabola through the ends and the pushed midpoint node (O(h^4) off a smooth
+  // edge, the chord's even part) and is pushed only by the midpoint's sagitta.
+  Eigen::Vector3d crease_node(const Eigen::Vector3d& va, const Eigen::Vector3d& vb, const Eigen::Vector3d& x,
+                              const Eigen::Vector3d& n1, const Eigen::Vector3d& n2, int f2) const {
+    const double length = (va - vb).norm();
+    const Eigen::Vector3d mid = 0.5 * (va + vb);
+    const Eigen::Vector3d bisector = (n1 + n2).normalized();
+    const bool convex = (facet_centroid(f2) - mid).dot(n1) < 0.0;
+    const auto pushed = [&](const Eigen::Vector3d& from, double push) {
+      const Eigen::Vector3d p = geometry_.project_to_wall(convex ? Eigen::Vector3d(from + push * bisector) : from);
+      // The edge is a quarter of the chord away at most (its sagitta); farther, the push crossed
+      // a solid thinner than the chord (a thin baffle) and reached the wall beyond it.
+      return (p - from).norm() > 0.25 * length ? geometry_.project_to_wall(from) : p;
+    };
+    const Eigen::Vector3d p_mid = pushed(mid, 0.5 * length);
+    if ((x - mid).norm() <= move_tolerance_) return p_mid;
+    const double t = (x - va).dot(vb - va) / (length * length);
+    const Eigen::Vector3d q = (1.0 - t) * (1.0 - 2.0 * t) * va + 4.0 * t * (1.0 - t) * p_mid + t * (2.0 * t - 1.0) * vb;
+    return pushed(q, std::max((p_mid - mid).norm(), move_tolerance_));
   }
 
   // The wall point for the blended face node `x` of wall facet f: its nearest wall point when that

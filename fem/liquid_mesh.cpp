@@ -172,7 +172,7 @@ DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane
     perimeter = rim_length(clip_below_plane(wall, plane), plane, tol);
   }
   return depth_grading(options.graded_modes, free_surface_section(geometry, plane).area, perimeter, options.size,
-                       options.surface_size, options.accuracy);
+                       options.surface_size, options.accuracy, options.order);
 }
 
 // The singular edges' summary (MeshingSummary).
@@ -490,9 +490,12 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
     return estimate_thin_layer(*plan, order);
   // Densities of Mesh_3 meshes with this mesher's criteria (uniform cylinder and box meshes, edge
   // length h): 4.47 tetrahedra per h^3 of volume, 3.43 P2 nodes per h^2 of free surface; P2 nodes
-  // are 1.40 per tetrahedron, vertices 0.19 per tetrahedron.
+  // are 1.40 per tetrahedron, vertices 0.19 per tetrahedron. P3 adds a second node per edge
+  // (1.21 per tetrahedron) and one per face (2 per tetrahedron): 4.61; on Gamma0 it has 2.25 times
+  // P2's nodes (vertices a quarter of them, edges three quarters, triangles twice the vertices).
   constexpr double kTetrahedraPerCube = 4.47, kSurfaceNodesPerSquare = 3.43;
-  constexpr double kNodesPerTetrahedronP2 = 1.40, kVerticesPerTetrahedron = 0.19;
+  constexpr double kNodesPerTetrahedronP2 = 1.40, kVerticesPerTetrahedron = 0.19, kNodesPerTetrahedronP3 = 4.61;
+  constexpr double kSurfaceNodesRatio[4] = {0.0, 0.25, 1.0, 2.25};
   MeshEstimate e;
   e.bulk_size = e.surface_size = options.size;
   const double bottom = geometry.support_min(plane.up);
@@ -527,10 +530,10 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   cells += kNearInternalsDensityRatio * kTetrahedraPerCube *
            internals_refinement_integral(geometry, plane, has_free_surface, outer);
   e.tetrahedra = cells;
-  e.dofs = cells * (order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
+  e.dofs = cells * (order == 3 ? kNodesPerTetrahedronP3 : order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
   if (has_free_surface) {
     const double area = free_surface_section(geometry, plane).area;
-    e.surface_dofs = kSurfaceNodesPerSquare * area / std::pow(e.surface_size, 2) / (order == 2 ? 1.0 : 4.0);
+    e.surface_dofs = kSurfaceNodesPerSquare * area / std::pow(e.surface_size, 2) * kSurfaceNodesRatio[std::clamp(order, 1, 3)];
   }
   return e;
 }

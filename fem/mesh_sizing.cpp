@@ -17,18 +17,19 @@ double weyl_wavenumber(int n, double area, double perimeter) {
   return (-perimeter + std::sqrt(perimeter * perimeter + 4.0 * area * c)) / (2.0 * area);
 }
 
-double surface_size_times_wavenumber(double accuracy) {
+double surface_size_times_wavenumber(double accuracy, int order) {
   if (!(accuracy > 0)) throw NumericalError("mesh sizing needs a positive eigenvalue accuracy");
-  return std::pow(kAccuracyMargin * accuracy / kGradedErrorCoefficient, 1.0 / kGradedErrorOrder);
+  const GradedErrorModel model = graded_error_model(order);
+  return std::pow(kAccuracyMargin * accuracy / model.coefficient, 1.0 / model.order);
 }
 
 DepthGrading depth_grading(int modes, double area, double perimeter, double bulk_size, double surface_size,
-                           double accuracy) {
+                           double accuracy, int order) {
   DepthGrading g;
   g.bulk_size = bulk_size;
   g.k_min = weyl_wavenumber(1, area, perimeter);
   g.k_max = weyl_wavenumber(std::max(modes, 1), area, perimeter);
-  const double automatic = surface_size_times_wavenumber(accuracy) / g.k_max;
+  const double automatic = surface_size_times_wavenumber(accuracy, order) / g.k_max;
   g.surface_size = std::min(bulk_size, surface_size > 0 ? surface_size : automatic);
   return g;
 }

@@ -36,15 +36,15 @@ struct DepthGrading {
 // (the constant mode is counted). Within a few % for the cylinder and the box.
 double weyl_wavenumber(int n, double area, double perimeter);
 
-// k_N h_s at which the graded meshes' error model (fem/mesh_error_model.hpp) gives kAccuracyMargin
-// times `accuracy`.
-double surface_size_times_wavenumber(double accuracy);
+// k_N h_s at which the graded meshes' error model of the element order (fem/mesh_error_model.hpp;
+// orders 1 and 2 share P2's) gives kAccuracyMargin times `accuracy`.
+double surface_size_times_wavenumber(double accuracy, int order = 2);
 
 // Grading that resolves the first `modes` sloshing modes of a free surface (area, perimeter) to the
 // relative eigenvalue `accuracy`: surface_size <= 0 chooses surface_size_times_wavenumber(accuracy)
 // / k_N; the result's surface_size never exceeds bulk_size.
 DepthGrading depth_grading(int modes, double area, double perimeter, double bulk_size, double surface_size,
-                           double accuracy = kDefaultAccuracy);
+                           double accuracy = kDefaultAccuracy, int order = 2);
 
 // Edge length at depth d >= 0 below the free surface:
 // min(bulk, min over k in [k_min, k_max] of surface_size (k_max / k) exp(k d / 4)).

@@ -226,7 +226,7 @@ std::optional<ThinLayerPlan> thin_layer_plan(const TankGeometry& geometry, const
     } else {
       if (!(plan.area > 0) || !(outline.length > 0)) return std::nullopt;
       plan.surface_size = depth_grading(options.graded_modes, plan.area, outline.length, options.size, 0.0,
-                                        options.accuracy)
+                                        options.accuracy, options.order)
                               .surface_size;
     }
   }
@@ -421,8 +421,11 @@ MeshEstimate estimate_thin_layer(const ThinLayerPlan& plan, int order) {
   e.surface_size = e.bulk_size = plan.surface_size;
   e.thin_layer = true;
   e.tetrahedra = 3.0 * n * triangles;
-  e.dofs = order == 2 ? (10.0 * n + 4.0) * vertices : (n + 1.0) * vertices;
-  e.surface_dofs = order == 2 ? 4.0 * vertices : vertices;
+  // P3: the vertices, two nodes per edge (twice P2's edge nodes) and one per face (about two per
+  // tetrahedron); on Gamma0 V2 vertices, 2 E2 = 6 V2 edge nodes and T2 = 2 V2 face nodes.
+  const double p2 = (10.0 * n + 4.0) * vertices;
+  e.dofs = order == 3 ? 2.0 * p2 - (n + 1.0) * vertices + 2.0 * e.tetrahedra : order == 2 ? p2 : (n + 1.0) * vertices;
+  e.surface_dofs = order == 3 ? 9.0 * vertices : order == 2 ? 4.0 * vertices : vertices;
   return e;
 }
 

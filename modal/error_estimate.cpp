@@ -7,13 +7,18 @@
 
 namespace sloshfem {
 
-double eigenvalue_error_order(int order, bool exact_geometry) {
+double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall) {
   if (order == 1) return 2.0;
-  return exact_geometry ? 4.0 : 3.0;
+  if (!exact_geometry) return 3.0;
+  return order == 3 && !curved_wall ? 6.0 : 4.0;
 }
 
 double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent) {
-  const double smooth = eigenvalue_error_order(order, exact_geometry);
+  return eigenvalue_error_order(order, exact_geometry, false, singular_exponent);
+}
+
+double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall, double singular_exponent) {
+  const double smooth = eigenvalue_error_order(order, exact_geometry, curved_wall);
   if (!(singular_exponent < std::numeric_limits<double>::infinity())) return smooth;
   return std::min(smooth, 2.0 * std::min(double(order), singular_exponent));
 }

@@ -166,10 +166,10 @@ void estimate_mode_errors(TankAnalysis& a) {
     throw NumericalError("error estimate: no second mesh of this liquid could be solved (coarser ones are too "
                          "coarse for the layer and the finer one does not fit)");
   const bool curved_wall = a.problem.shape.kind != ShapeKind::box && a.problem.shape.kind != ShapeKind::surface;
-  const bool exact = a.problem.mesh.order == 2 && (a.problem.mesh.curved || !curved_wall);
+  const bool exact = a.problem.mesh.order >= 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
   const MeshingSummary& m = a.mesh_summary;
-  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.smallest_singular_exponent);
+  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, curved_wall, m.smallest_singular_exponent);
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
@@ -209,10 +209,10 @@ class ThreeDRoute final : public AnalysisRoute {
     const auto start = std::chrono::steady_clock::now();
     report_progress(progress, "assembly (P" + std::to_string(a.problem.mesh.order) + " space)", 0.0);
     check_cancelled(a.cancel, "assembly");
-    const bool curved = a.problem.mesh.order == 2 && a.problem.mesh.curved;
+    const bool curved = a.problem.mesh.order >= 2 && a.problem.mesh.curved;
     a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
     std::future<Eigen::VectorXi> ordering;
-    if (a.space.order == 2)
+    if (a.space.order >= 2)
       ordering = std::async(std::launch::async, [&space = a.space] { return vertex_graph_ordering(space); });
     a.A = stiffness_matrix(a.space);
     a.B = free_surface_mass(a.space);
@@ -291,7 +291,7 @@ class ThreeDRoute final : public AnalysisRoute {
     in.energy = (U.transpose() * (a.A * U)).diagonal();
     in.wall = boundary_gradient_energies(a.space, FacetSelection::wall, U);
     in.surface = boundary_gradient_energies(a.space, FacetSelection::free_surface, U);
-    if (a.space.order == 2) in.hessian = hessian_energies(a.space, U);
+    if (a.space.order >= 2) in.hessian = hessian_energies(a.space, U);
   }
 };
 

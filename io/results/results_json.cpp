@@ -19,7 +19,8 @@ namespace {
 
 double relative_error(double computed, double exact) { return std::abs(computed - exact) / std::abs(exact); }
 
-// Number of Lagrange nodes: vertices (P1), plus one per edge (P2); same count on Gamma0.
+// Number of Lagrange nodes: vertices (P1), plus one per edge (P2), or two per edge and one per
+// face (P3); same count on Gamma0.
 std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
   std::set<std::pair<int, int>> edges, surface_edges;
   std::set<int> surface_vertices;
@@ -36,7 +37,13 @@ std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
   }
   const long nv = long(mesh.vertices.rows());
   if (order == 1) return {nv, long(surface_vertices.size())};
-  return {nv + long(edges.size()), long(surface_vertices.size() + surface_edges.size())};
+  if (order == 2) return {nv + long(edges.size()), long(surface_vertices.size() + surface_edges.size())};
+  // P3: two nodes per edge and one per face (4 T faces, each interior one counted twice: F = 2 T + B / 2).
+  const long faces = 2 * long(mesh.tetrahedra.rows()) + long(mesh.facets.rows()) / 2;
+  long surface_facets = 0;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) surface_facets += mesh.facet_tags[f] == int(BoundaryTag::free_surface);
+  return {nv + 2 * long(edges.size()) + faces,
+          long(surface_vertices.size() + 2 * surface_edges.size()) + surface_facets};
 }
 
 }  // namespace
@@ -142,7 +149,7 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
                      {"boundary_facets", summary.boundary_facets},
                      {"free_surface_facets", summary.free_surface_facets},
                      {"order", problem.mesh.order},
-                     {"curved", problem.mesh.order == 2 && problem.mesh.curved},
+                     {"curved", problem.mesh.order >= 2 && problem.mesh.curved},
                      {"dofs", dofs},
                      {"free_surface_dofs", surface_dofs},
                      {"min_dihedral_deg", summary.min_dihedral_deg},

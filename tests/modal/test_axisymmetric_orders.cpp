@@ -175,10 +175,10 @@ TEST(MeridianOrders, OrdersFromTheTankFileAndTheCommandLine) {
     for (const auto& mode : r.at("modes")) EXPECT_TRUE(mode.at("error_estimate_trusted").get<bool>());
   }
   const std::string box = tmp.write("box.yaml", "tank: {shape: box, size: [1, 1, 1]}\nfill: {height: 0.5}\n"
-                                                "liquid: {density: 1000.0}\nmesh: {order: 3}\n");
+                                                "liquid: {density: 1000.0}\nmesh: {order: 4}\n");
   const test_support::CliOutcome refused = test_support::run_sloshfem({"mesh", box, "--quiet", "--out", tmp.file("b")}, tmp);
   EXPECT_EQ(refused.code, 2);
-  EXPECT_NE(refused.err.find("mesh.order: 3 runs on the meridian path only"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("mesh.order: 4 runs on the meridian path only"), std::string::npos) << refused.err;
 }
 
 }  // namespace
