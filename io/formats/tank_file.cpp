@@ -345,7 +345,7 @@ class TankParser : private yaml::Reader {
         fail("mesh.surface_size", describe(surface) + " is larger than mesh.size " + describe(node["size"]), what);
     }
     if (const YAML::Node order = node["order"]) {
-      const char* what = "auto, 1 or 2 (3-D path), or 2, 3, 4 (meridian path)";
+      const char* what = "auto, 1, 2 or 3 (3-D path), or 2, 3, 4 (meridian path)";
       if (!(is_plain(order) && order.Scalar() == "auto")) {
         const long long o = integer(order, "mesh.order", what);
         if (o < 1 || o > 4) fail("mesh.order", describe(order) + " is not 1, 2, 3 or 4", what);
