@@ -193,6 +193,7 @@ class LiquidDomain final : public TankGeometry {
     axisymmetric_ = tank_->axisymmetric();
   }
   void set_axisymmetric(bool value) { axisymmetric_ = value && tank_->axisymmetric(); }
+  const TankGeometry& tank() const { return *tank_; }
 
   double implicit(const Vector3d& x) const override {
     double f = tank_->implicit(x);
@@ -587,6 +588,11 @@ void check_liquid_connected(const TankGeometry& geometry, const SurfacePlane& pl
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface) {
   const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
   return domain ? domain->size_field(plane, has_free_surface) : SizeField();
+}
+
+const TankGeometry& bare_tank(const TankGeometry& geometry) {
+  const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
+  return domain ? domain->tank() : geometry;
 }
 
 double distance_to_internals(const TankGeometry& geometry, const Eigen::Vector3d& x) {

@@ -32,6 +32,9 @@ inline constexpr double kInternalSizeFraction = 2.0;
 inline constexpr double kInternalSizeGrowth = 1.0;
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface);
 
+// The tank without its internals: the tank of a liquid domain, else `geometry` itself.
+const TankGeometry& bare_tank(const TankGeometry& geometry);
+
 // Distance from x to the nearest internal's surface (the magnitude of its implicit function, a
 // distance near the surface); +infinity for a geometry without internals.
 double distance_to_internals(const TankGeometry& geometry, const Eigen::Vector3d& x);

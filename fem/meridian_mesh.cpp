@@ -11,8 +11,9 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -191,7 +192,7 @@ double locate_corner(const std::function<Eigen::Vector2d(double)>& wall, double 
 // the corner becomes a vertex, listed in `corner_heights`.
 std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(double)>& wall, double z_lo, double z_top,
                                          const MeridianMeshOptions& grading, double level, double turning,
-                                         std::vector<double>& corner_heights) {
+                                         const std::vector<double>& forced, std::vector<double>& corner_heights) {
   std::vector<Eigen::Vector2d> points;
   std::function<void(double, const Eigen::Vector2d&, double, const Eigen::Vector2d&, int)> split =
       [&](double za, const Eigen::Vector2d& a, double zb, const Eigen::Vector2d& b, int depth) {
@@ -216,11 +217,22 @@ std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(dou
         }
       };
   constexpr int kInitial = 16;  // catches features finer than the first chord
+  // Breakpoints: kInitial even ones, each replaced by a forced height (an internal's face meeting
+  // the wall) within a quarter of the spacing, and the forced heights themselves.
+  const double spacing = (z_top - z_lo) / kInitial;
+  std::vector<double> heights;
+  for (int k = 0; k <= kInitial; ++k) {
+    const double z = z_lo + spacing * k;
+    const bool near = std::ranges::any_of(forced, [&](double h) { return std::abs(h - z) < 0.25 * spacing; });
+    if (!near || k == 0 || k == kInitial) heights.push_back(z);
+  }
+  for (double h : forced)
+    if (h > z_lo + 1e-9 * spacing && h < z_top - 1e-9 * spacing) heights.push_back(h);
+  std::sort(heights.begin(), heights.end());
   Eigen::Vector2d a = wall(z_lo);
-  for (int k = 1; k <= kInitial; ++k) {
-    const double za = z_lo + (z_top - z_lo) * (k - 1) / kInitial, zb = z_lo + (z_top - z_lo) * k / kInitial;
-    const Eigen::Vector2d b = wall(zb);
-    split(za, a, zb, b, 0);
+  for (std::size_t k = 1; k < heights.size(); ++k) {
+    const Eigen::Vector2d b = wall(heights[k]);
+    split(heights[k - 1], a, heights[k], b, 0);
     a = b;
   }
   points.push_back(a);
@@ -230,11 +242,54 @@ std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(dou
 // The liquid's meridian half-section {r >= 0} as a closed polygon: bottom face, wall, free
 // surface (or top face) and axis, with chords at most the graded size, and the section's corners
 // off the axis with their interior angles (all of them; mesh_meridian keeps the singular ones).
+// A hole clipped to the liquid's heights, with the sides that are faces of the internal (a side on
+// the bottom, on Gamma0 or on the axis is the section's own boundary; a ring's outer side is the wall).
+struct ClippedHole {
+  double r0 = 0, r1 = 0, z0 = 0, z1 = 0;  // r1 infinite: the wall
+  bool bottom_side = true, top_side = true, inner_side = true, outer_side = true;
+  Eigen::Vector2d seed = Eigen::Vector2d::Zero();  // a point inside, marking it out of the domain
+  double wall0 = 0, wall1 = 0;  // wall radius at z0 and z1
+  double outer0() const { return outer_side ? r1 : wall0; }
+  double outer1() const { return outer_side ? r1 : wall1; }
+  // Whether the segment of midpoint m lies on one of the hole's faces.
+  bool on_face(const Eigen::Vector2d& m, double tol) const {
+    const bool across = m.x() >= r0 - tol;
+    const bool along = m.y() >= z0 - tol && m.y() <= z1 + tol;
+    return (bottom_side && std::abs(m.y() - z0) <= tol && across && m.x() <= outer0() + tol) ||
+           (top_side && std::abs(m.y() - z1) <= tol && across && m.x() <= outer1() + tol) ||
+           (inner_side && std::abs(m.x() - r0) <= tol && along) || (outer_side && std::abs(m.x() - r1) <= tol && along);
+  }
+};
+
 struct SectionPolygon {
   std::vector<Eigen::Vector2d> corners;
   double level = 0.0;  // height of the free surface (or of the top) above the axis origin
   std::vector<MeridianCorner> vertices;  // corners of the boundary off the axis
+  std::vector<ClippedHole> holes;
 };
+
+// options.holes clipped to the liquid between z_lo and level (holes outside it dropped); DataError
+// for a hole through an end of the tank that is not flat and wider than the hole there.
+std::vector<ClippedHole> clip_holes(const MeridianMeshOptions& options, double z_lo, double level, double r_bottom,
+                                    double r_top, bool free_surface, double L) {
+  const double tol = 1e-9 * L;
+  std::vector<ClippedHole> out;
+  for (const MeridianHole& h : options.holes) {
+    ClippedHole c{h.r_inner, h.r_outer, std::max(h.z_bottom, z_lo), std::min(h.z_top, level)};
+    if (!(c.z1 > c.z0 + tol)) continue;
+    c.bottom_side = h.z_bottom > z_lo + tol;
+    c.top_side = h.z_top < level - tol;
+    c.inner_side = h.r_inner > tol;
+    c.outer_side = std::isfinite(h.r_outer);
+    const bool bottom_ok = c.bottom_side || (c.outer_side && r_bottom > h.r_outer + tol);
+    const bool top_ok = c.top_side || free_surface || (c.outer_side && r_top > h.r_outer + tol);
+    if (!bottom_ok || !top_ok)
+      throw DataError("an internal runs through an end of the tank that is not flat and wider than it "
+                      "(expected it to end on a flat end face, or inside the liquid)");
+    out.push_back(c);
+  }
+  return out;
+}
 
 // The corner of the boundary at p with incoming / outgoing directions.
 MeridianCorner section_corner(const Eigen::Vector2d& p, const Eigen::Vector2d& in, const Eigen::Vector2d& out,
@@ -245,6 +300,28 @@ MeridianCorner section_corner(const Eigen::Vector2d& p, const Eigen::Vector2d& i
   c.exponent = std::numbers::pi / c.angle;
   c.kind = kind;
   return c;
+}
+
+// The liquid-side corners of a hole where two of its faces meet (interior angle 270 degrees,
+// exponent 2/3), graded as slit ends (exponent 1/2) when a face at the corner is shorter than the
+// grading zone.
+void add_rim_corners(const ClippedHole& h, double zone, std::vector<MeridianCorner>& out) {
+  auto add = [&](double r, double z, bool a, bool b, double across) {
+    if (!a || !b) return;
+    MeridianCorner c;
+    c.point = {r, z};
+    c.angle = 1.5 * std::numbers::pi;
+    c.exponent = std::numbers::pi / c.angle;
+    c.grading_exponent = across < zone ? 0.5 : c.exponent;
+    c.kind = "rim";
+    out.push_back(c);
+  };
+  const double height = h.z1 - h.z0, width = h.outer_side ? h.r1 - h.r0 : std::numeric_limits<double>::infinity();
+  const double across = std::min(height, width);
+  add(h.r0, h.z0, h.inner_side, h.bottom_side, across);
+  add(h.r0, h.z1, h.inner_side, h.top_side, across);
+  add(h.r1, h.z0, h.outer_side, h.bottom_side, across);
+  add(h.r1, h.z1, h.outer_side, h.top_side, across);
 }
 
 SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, const SurfacePlane& plane,
@@ -266,12 +343,23 @@ SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, co
     if (z >= level) return {r_top, level};
     return {meridian_wall_radius(g, f, z), z};
   };
-  SectionPolygon out{{}, level, {}};
+  SectionPolygon out{{}, level, {}, clip_holes(options, z_lo, level, r_bottom, r_top, has_free_surface, L)};
+  std::vector<double> forced;  // heights where a ring's faces meet the wall
+  for (ClippedHole& h : out.holes) {
+    const double zm = 0.5 * (h.z0 + h.z1);
+    h.seed = {0.5 * (h.r0 + (h.outer_side ? h.r1 : wall(zm).x())), zm};
+    h.wall0 = wall(h.z0).x();
+    h.wall1 = wall(h.z1).x();
+    if (!h.outer_side) {
+      if (h.bottom_side) forced.push_back(h.z0);
+      if (h.top_side) forced.push_back(h.z1);
+    }
+  }
   std::vector<Eigen::Vector2d>& polygon = out.corners;
   if (r_bottom > 0) add_segment(polygon, {0.0, z_lo}, {r_bottom, z_lo}, grading, level);
   std::vector<double> corner_heights;
   std::vector<Eigen::Vector2d> side =
-      wall_points(wall, z_lo, level, grading, level, options.wall_turning, corner_heights);
+      wall_points(wall, z_lo, level, grading, level, options.wall_turning, forced, corner_heights);
   polygon.insert(polygon.end(), side.begin(), side.end() - 1);
   if (r_top > 0) add_segment(polygon, side.back(), {0.0, level}, grading, level);
   add_segment(polygon, {0.0, level}, {0.0, z_lo}, grading, level);
@@ -286,6 +374,13 @@ SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, co
   if (r_top > 0)
     out.vertices.push_back(section_corner(wall(level), tangent(level - delta, level), {-1.0, 0.0},
                                           has_free_surface ? "contact" : "wall"));
+  for (const ClippedHole& h : out.holes) {
+    if (!h.outer_side && h.bottom_side)
+      out.vertices.push_back(section_corner(wall(h.z0), tangent(h.z0 - delta, h.z0), {-1.0, 0.0}, "wall"));
+    if (!h.outer_side && h.top_side)
+      out.vertices.push_back(section_corner(wall(h.z1), {1.0, 0.0}, tangent(h.z1, h.z1 + delta), "wall"));
+    add_rim_corners(h, options.corner_zone, out.vertices);
+  }
   return out;
 }
 
@@ -296,7 +391,8 @@ struct LinearSection {
   std::vector<std::array<int, 3>> edges;
 };
 
-LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level, double tol) {
+LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level, const std::vector<ClippedHole>& holes,
+                             double tol) {
   LinearSection out;
   std::map<Cdt::Vertex_handle, int> index;
   for (auto fit = cdt.finite_faces_begin(); fit != cdt.finite_faces_end(); ++fit) {
@@ -320,8 +416,11 @@ LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level
       const auto n = fit->neighbor(i);
       if (!cdt.is_infinite(n) && n->is_in_domain()) continue;
       const int a = out.triangles[t][Cdt::ccw(i)], b = out.triangles[t][Cdt::cw(i)];
+      const Eigen::Vector2d mid = 0.5 * (out.nodes[a] + out.nodes[b]);
+      const bool internal = std::ranges::any_of(holes, [&](const ClippedHole& h) { return h.on_face(mid, tol); });
       const MeridianEdgeTag tag = on_axis(a) && on_axis(b)           ? MeridianEdgeTag::axis
                                   : on_surface(a) && on_surface(b) ? MeridianEdgeTag::free_surface
+                                  : internal                       ? MeridianEdgeTag::internal
                                                                    : MeridianEdgeTag::wall;
       out.edges.push_back({a, b, int(tag)});
     }
@@ -458,15 +557,38 @@ void grade_corners(const SectionPolygon& polygon, const MeridianMeshOptions& opt
     if (!(c.exponent < kMaxTriangleOrder + 1) || std::abs(c.exponent - std::round(c.exponent)) < kIntegerTolerance)
       continue;
     corners.push_back(c);
-    if (!(options.corner_zone > 0) || !(c.exponent < order)) continue;
+    const double mu = c.grading_exponent > 0 ? c.grading_exponent : c.exponent;
+    if (!(options.corner_zone > 0) || !(mu < order)) continue;
     SizeField::Graded law;
     law.point = c.point;
     law.size = meridian_graded_size(options, field.level - c.point.y());
     law.zone = std::max(options.corner_zone, law.size);
-    law.power = 1.0 - c.exponent / order;
-    law.floor = law.size * std::pow(law.size / law.zone, order / c.exponent - 1.0);
+    law.power = 1.0 - mu / order;
+    law.floor = law.size * std::pow(law.size / law.zone, order / mu - 1.0);
     field.corners.push_back(law);
   }
+}
+
+// The faces of the holes as constraints, split at the graded size; returns a seed point inside
+// each hole (Mesh_2 leaves the regions holding seeds out of the domain).
+std::vector<Point> insert_holes(Cdt& cdt, const std::vector<ClippedHole>& holes, const MeridianMeshOptions& options,
+                                double level) {
+  std::vector<Point> seeds;
+  auto face = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    std::vector<Eigen::Vector2d> points;
+    add_segment(points, a, b, options, level);
+    points.push_back(b);
+    for (std::size_t k = 1; k < points.size(); ++k)
+      cdt.insert_constraint(Point(points[k - 1].x(), points[k - 1].y()), Point(points[k].x(), points[k].y()));
+  };
+  for (const ClippedHole& h : holes) {
+    if (h.bottom_side) face({h.r0, h.z0}, {h.outer0(), h.z0});
+    if (h.top_side) face({h.r0, h.z1}, {h.outer1(), h.z1});
+    if (h.inner_side) face({h.r0, h.z0}, {h.r0, h.z1});
+    if (h.outer_side) face({h.r1, h.z0}, {h.r1, h.z1});
+    seeds.emplace_back(h.seed.x(), h.seed.y());
+  }
+  return seeds;
 }
 
 }  // namespace
@@ -483,14 +605,15 @@ MeridianMesh mesh_meridian(const TankGeometry& g, const MeridianFrame& f, const 
   std::vector<Cdt::Vertex_handle> corners;
   for (const Eigen::Vector2d& p : polygon.corners) corners.push_back(cdt.insert(Point(p.x(), p.y())));
   for (std::size_t k = 0; k < corners.size(); ++k) cdt.insert_constraint(corners[k], corners[(k + 1) % corners.size()]);
-  CGAL::refine_Delaunay_mesh_2(cdt, GradedCriteria(options.aspect_bound, field));
+  const std::vector<Point> seeds = insert_holes(cdt, polygon.holes, options, level);
+  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), GradedCriteria(options.aspect_bound, field), false);
 
   mesh.surface_level = level;
   mesh.has_free_surface = has_free_surface;
   mesh.surface_size = meridian_graded_size(options, 0.0);
   mesh.bulk_size = options.grading.bulk_size;
   const double tol = 1e-12 * g.size_scale();
-  LinearSection section = linear_section(cdt, has_free_surface, level, tol);
+  LinearSection section = linear_section(cdt, has_free_surface, level, polygon.holes, tol);
   std::vector<Eigen::Vector2d>& nodes = section.nodes;
   auto on_axis = [&](int v) { return std::abs(nodes[v].x()) <= tol; };
   auto on_surface = [&](int v) { return has_free_surface && std::abs(nodes[v].y() - level) <= tol; };

@@ -25,7 +25,17 @@ struct MeridianFrame {
 // Frame of a tank of revolution whose axis (through geometry.axis_origin()) is along plane.up.
 MeridianFrame meridian_frame(const TankGeometry& geometry, const Eigen::Vector3d& up);
 
-enum class MeridianEdgeTag : int { wall = 1, free_surface = 2, axis = 3 };
+// internal: a face of an internal of revolution (a wall for the potential, straight, never moved
+// onto the tank wall).
+enum class MeridianEdgeTag : int { wall = 1, free_surface = 2, axis = 3, internal = 4 };
+
+// Cross-section of an internal coaxial with the tank (ring baffle, disc, tube) in the frame: the
+// rectangle r_inner <= r <= r_outer, z_bottom <= z <= z_top. r_outer infinite: it reaches the tank
+// wall; an infinite end: it runs through that end of the tank (which must then be flat and wider
+// than r_outer). The liquid section is the tank's minus these rectangles.
+struct MeridianHole {
+  double r_inner = 0.0, r_outer = 0.0, z_bottom = 0.0, z_top = 0.0;
+};
 
 // A corner of the section where the potential is singular, like rho^exponent at distance rho
 // (exponent = pi / interior angle, not an integer): the mesh is graded towards it.
@@ -33,7 +43,10 @@ struct MeridianCorner {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   double angle = 0.0;     // interior angle [rad]
   double exponent = 0.0;  // pi / angle
-  std::string kind;       // "contact" (Gamma0 meets the wall), "wall" (a corner of the wall)
+  std::string kind;       // "contact" (Gamma0 meets the wall), "wall" (a corner of the wall), "rim" (an internal's edge)
+  // Exponent the grading uses: `exponent`, or 1/2 at the rim of a plate thinner than the grading
+  // zone (seen from farther than its thickness the rim is the end of a slit, rho^(1/2)).
+  double grading_exponent = 0.0;
 };
 
 struct MeridianMesh {
@@ -73,19 +86,22 @@ struct MeridianMeshOptions {
   // never below h_c (h_c / corner_zone)^(order / mu - 1) [0: no corner grading].
   double corner_zone = 0.0;
   int corner_order = 0;  // order the corner grading aims at [0: `order`]
+  std::vector<MeridianHole> holes;  // internals of revolution cut out of the section [none]
 };
 
 // Edge length at depth d >= 0 below Gamma0: min(bulk, min over k in [k_min, k_max] of
 // surface_size (k_max / k) exp(growth k d)); graded_size of fem/mesh_sizing.hpp for growth 1/4.
 double meridian_graded_size(const MeridianMeshOptions& options, double depth);
 
-// Meshes the liquid {x in tank : up . x <= offset} in the half-plane theta = 0 of `frame`. The
+// Meshes the liquid {x in tank : up . x <= offset} minus options.holes in the half-plane theta = 0
+// of `frame` (`geometry` is the bare tank, without its internals). The
 // wall is traced as r = R(z) with the geometry's implicit function (one crossing per height);
 // boundary vertices and the nodes of wall edges land on the exact wall (project_to_wall); the
 // interior nodes of a curved triangle follow the blend of its curved edges' displacements
 // (each edge's displacement times the sum of its two barycentric coordinates), a smooth map
 // that keeps the order's rate. Corners where the potential is singular (the contact of Gamma0
-// with a wall at an interior angle other than 90 degrees, corners of the wall) are listed in
+// with a wall at an interior angle other than 90 degrees, corners of the wall, the liquid-side
+// corners of the holes, 270 degrees) are listed in
 // `corners` and graded as options.corner_zone says. Throws DataError (no file or key: io adds them) when the section is not of that
 // form (the axis leaves the liquid), NumericalError when Mesh_2 gives a degenerate mesh.
 MeridianMesh mesh_meridian(const TankGeometry& geometry, const MeridianFrame& frame, const SurfacePlane& plane,

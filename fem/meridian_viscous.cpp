@@ -106,7 +106,9 @@ MeridianDissipationIntegrals meridian_dissipation_integrals(const MeridianMesh& 
   out.energy = out.wall = out.surface = out.hessian = Eigen::VectorXd::Zero(K);
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) add_triangle(mesh, t, U, m2, out);
   for (Eigen::Index e = 0; e < mesh.boundary_edges.rows(); ++e) {
-    if (mesh.edge_tags[e] == int(MeridianEdgeTag::wall)) add_edge(mesh, e, U, m2, out.wall);
+    // The internals' faces are wetted walls too (as on the 3-D path, whose internal facets are walls).
+    if (mesh.edge_tags[e] == int(MeridianEdgeTag::wall) || mesh.edge_tags[e] == int(MeridianEdgeTag::internal))
+      add_edge(mesh, e, U, m2, out.wall);
     if (mesh.edge_tags[e] == int(MeridianEdgeTag::free_surface)) add_edge(mesh, e, U, m2, out.surface);
   }
   for (Eigen::Index c = 0; c < K; ++c) {

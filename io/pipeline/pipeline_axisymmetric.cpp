@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fem/assembly.hpp"
+#include "fem/liquid_domain.hpp"
 #include "fem/errors.hpp"
 #include "fem/meridian_fe.hpp"
 #include "fem/mesh_sizing.hpp"
@@ -66,11 +67,27 @@ std::string vector_text(const Eigen::Vector3d& v) {
 // never makes the meridian one less accurate). The wall edges turn by at most kWallTurning at the
 // reference accuracy; singular corners are graded for order p + 1 (the error estimate's raised
 // solve keeps its rate); a filled cavity has a uniform bulk size following mesh.accuracy.
+// The internals' cross-sections in the meridian frame (tank-frame heights along the tank axis from
+// tank.origin; the axis is along +-up).
+std::vector<MeridianHole> meridian_holes(const TankAnalysis& a) {
+  const TankShape& shape = a.problem.shape;
+  const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
+  const double base = (shape.origin - frame.origin).dot(frame.up);
+  const double sign = shape.axis.normalized().dot(frame.up) > 0 ? 1.0 : -1.0;
+  std::vector<MeridianHole> holes;
+  for (const Internal& in : a.problem.internals) {
+    const double z0 = base + sign * in.bottom, z1 = base + sign * in.top;
+    holes.push_back({in.inner_radius, in.outer_radius, std::min(z0, z1), std::max(z0, z1)});
+  }
+  return holes;
+}
+
 MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   const MeshOptions& options = a.problem.mesh;
   const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
   const double scale = std::pow(options.accuracy / kReferenceAccuracy, 0.5 / order);
   MeridianMeshOptions m;
+  m.holes = meridian_holes(a);
   m.order = order;
   m.corner_order = order + 1;
   m.corner_zone = std::min(kCornerZoneFraction * a.geometry->size_scale(), 0.5 * depth);
@@ -119,6 +136,37 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
 
 namespace {
 
+// Why the internals keep the tank off the meridian path (empty when every one is a coaxial body
+// of revolution the section can hold): a closed solid given by a surface, or a tube through an end
+// of the tank that is not flat and wider than the tube.
+std::string internals_refusal(const TankAnalysis& a) {
+  for (std::size_t k = 0; k < a.problem.internals.size(); ++k)
+    if (a.problem.internals[k].kind == InternalKind::solid)
+      return "internals[" + std::to_string(k) + "] is a solid given by a surface (the meridian path takes ring "
+             "baffles, discs and tubes)";
+  if (a.problem.internals.empty()) return {};
+  const TankGeometry& tank = bare_tank(*a.geometry);
+  const MeridianFrame frame = meridian_frame(tank, a.plane.up);
+  const double h0 = frame.origin.dot(frame.up), L = tank.size_scale();
+  const double z_lo = tank.support_min(a.plane.up) - h0, z_hi = tank.support_max(a.plane.up) - h0;
+  const double level = std::min(a.plane.offset - h0, z_hi);
+  const std::vector<MeridianHole> holes = meridian_holes(a);
+  // A flat end of at least radius r at height z (probing just inside the end).
+  auto flat_end = [&](double z, double inward, double r) {
+    return meridian_wall_radius(tank, frame, z + inward * 1e-9 * L) > r * (1 + 1e-9) &&
+           std::abs(tank.implicit(frame.point(r, 0.0, z))) <= 1e-9 * L;
+  };
+  for (std::size_t k = 0; k < holes.size(); ++k) {
+    const MeridianHole& h = holes[k];
+    const bool through_bottom = h.z_bottom <= z_lo && h.z_top > z_lo;
+    const bool through_top = h.z_top >= z_hi && h.z_bottom < level && !(a.plane.offset - h0 < z_hi);
+    if ((through_bottom && !flat_end(z_lo, 1.0, h.r_outer)) || (through_top && !flat_end(z_hi, -1.0, h.r_outer)))
+      return "internals[" + std::to_string(k) + "] runs through an end of the tank that is not flat and wider "
+             "than it";
+  }
+  return {};
+}
+
 // The 3-D path has P1 and P2 only: auto means P2 there, and a higher explicit order is refused.
 bool three_d(TankAnalysis& a) {
   if (a.problem.mesh.order == 0) a.problem.mesh.order = 2;
@@ -137,9 +185,8 @@ bool use_axisymmetric_method(TankAnalysis& a) {
     a.method_reason = "analysis.method 3d asked for";
     return three_d(a);
   }
-  const std::string reason = a.problem.internals.empty()
-                           ? axisymmetric_refusal(*a.geometry, a.plane)
-                           : "the tank has internals (the meridian path meshes the bare tank)";
+  std::string reason = axisymmetric_refusal(bare_tank(*a.geometry), a.plane);
+  if (reason.empty()) reason = internals_refusal(a);
   if (!reason.empty()) {
     if (a.problem.method == AnalysisMethod::axisymmetric)
       throw InputError(a.problem.source_file + ": analysis.method: axisymmetric does not apply: " + reason +
@@ -172,7 +219,7 @@ double estimated_meridian_triangles(const TankAnalysis& a, const MeridianFrame& 
   double triangles = 0.0;
   for (int k = 0; k < kEstimateSlices; ++k) {
     const double z = bottom + (k + 0.5) * dz;
-    const double width = meridian_wall_radius(*a.geometry, frame, z);
+    const double width = meridian_wall_radius(bare_tank(*a.geometry), frame, z);
     const double h = a.has_free_surface ? meridian_graded_size(options, std::max(0.0, surface - z))
                                         : options.grading.bulk_size;
     triangles += width * dz / (std::sqrt(3.0) / 4.0 * h * h);
@@ -237,7 +284,8 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
   const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
   const MeridianMeshOptions options = meridian_options(a, meridian_order(a, frame));
   check_meridian_memory(a, frame, options);
-  m->mesh = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, options);
+  const TankGeometry& tank = bare_tank(*a.geometry);
+  m->mesh = mesh_meridian(tank, frame, a.plane, a.has_free_surface, options);
   m->graded_order = options.corner_order;
   m->order_auto = a.problem.mesh.order == 0;
   a.problem.mesh.order = m->mesh.order;
@@ -247,7 +295,10 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
   if (a.picture_mesh) {
     report_progress(progress, "meshing: revolved picture mesh", 0.6);
     const double h = a.geometry->size_scale() / kDisplayEdges;
-    m->display = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, {DepthGrading{h, h, 1.0, 1.0}});
+    MeridianMeshOptions display;
+    display.grading = DepthGrading{h, h, 1.0, 1.0};
+    display.holes = options.holes;
+    m->display = mesh_meridian(tank, frame, a.plane, a.has_free_surface, display);
     const double radius = m->display.nodes.col(0).maxCoeff();
     m->sectors = std::clamp(int(std::ceil(2 * std::numbers::pi * radius / h)), kMinSectors, kMaxSectors);
     m->revolved = revolve_meridian_mesh(m->display, a.plane, m->sectors);
@@ -298,7 +349,7 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
   m.modes = solve_meridian_modes(m.mesh, options);
   report_progress(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
-  m.estimate = estimate_meridian_errors(*a.geometry, m.mesh, m.modes, m.graded_order);
+  m.estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.modes, m.graded_order);
   const Eigen::VectorXd& estimate = m.estimate.relative_error;
   check_estimates_cover(a.problem, m.modes, estimate);
   const double rho = a.problem.density, g = a.problem.gravity.norm();
