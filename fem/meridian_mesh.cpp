@@ -162,6 +162,10 @@ namespace {
 // stops splitting at this fraction of the graded size, and the corner is then located exactly.
 constexpr double kCornerChordFraction = 1.0 / 256.0;
 
+// Smallest element at a graded corner, as a fraction of its zone: coordinates of order one keep
+// about 7 digits of such an element's Jacobian.
+constexpr double kSmallestCornerElement = 1e-9;
+
 // Interior angle at a boundary vertex of the counter-clockwise section polygon, from the incoming
 // and outgoing directions.
 double interior_angle(const Eigen::Vector2d& in, const Eigen::Vector2d& out) {
@@ -565,6 +569,13 @@ void grade_corners(const SectionPolygon& polygon, const MeridianMeshOptions& opt
     law.zone = std::max(options.corner_zone, law.size);
     law.power = 1.0 - mu / order;
     law.floor = law.size * std::pow(law.size / law.zone, order / mu - 1.0);
+    // At a re-entrant corner the element touching it holds a singular energy of about
+    // (its size / zone)^(2 mu) of the mode's, whatever its order: that is held to corner_accuracy
+    // (with the power law's floor a ring baffle's rim kept 1.2e-7 at every request, and the raised
+    // solve gained only (p / (p + 1))^(4 mu) on it).
+    if (mu < 1 && options.corner_accuracy > 0)
+      law.floor = std::max(std::min(law.floor, law.zone * std::pow(options.corner_accuracy, 0.5 / mu)),
+                           kSmallestCornerElement * law.zone);
     field.corners.push_back(law);
   }
 }

@@ -86,6 +86,10 @@ struct MeridianMeshOptions {
   // never below h_c (h_c / corner_zone)^(order / mu - 1) [0: no corner grading].
   double corner_zone = 0.0;
   int corner_order = 0;  // order the corner grading aims at [0: `order`]
+  // Re-entrant corners (exponent below 1): the element touching the corner is at most
+  // corner_zone corner_accuracy^(1 / (2 mu)), so that its own error, about (size / zone)^(2 mu)
+  // relative, stays below this [0: the power law's floor only].
+  double corner_accuracy = 0.0;
   std::vector<MeridianHole> holes;  // internals of revolution cut out of the section [none]
 };
 

@@ -45,6 +45,11 @@ constexpr double kWallTurning = 0.15;
 // 0.1 of the tank size 19,233 dofs and 1.5e-9, 1 / k_N 7,589 dofs but 1.6e-7.
 constexpr double kCornerZoneFraction = 0.1;
 constexpr double kCornerZoneWaves = 3.0;
+// The element touching a re-entrant corner (an internal's rim) is held to this fraction of
+// mesh.accuracy (MeridianMeshOptions::corner_accuracy): its error hardly falls with the order, so
+// where it dominates the order-raised estimate reads only 1 - (p / (p + 1))^(4 mu) of it (0.42 was
+// measured at a ring's rim with it at the request, 0.88 to 1.0 a hundred times below).
+constexpr double kCornerAccuracyFraction = 1e-2;
 // A filled cavity (no eigenvalue to aim at) is meshed as for this fraction of mesh.accuracy: its
 // I_l then comes out within about 1e-3 mesh.accuracy on (a, a, c) ellipsoids of c/a = 0.3 to 2.5
 // (benchmarks/axisymmetric.cpp ellipsoid table), in well under a second.
@@ -90,6 +95,7 @@ MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   m.holes = meridian_holes(a);
   m.order = order;
   m.corner_order = order + 1;
+  m.corner_accuracy = kCornerAccuracyFraction * options.accuracy;
   m.corner_zone = std::min(kCornerZoneFraction * a.geometry->size_scale(), 0.5 * depth);
   double bulk = std::min(kMeridianBulkFraction * 0.5 * order * a.geometry->size_scale(), 0.25 * depth);
   m.wall_turning = kWallTurning * scale;
