@@ -7,8 +7,9 @@
 //    whose own convergence (P4 at 1e-9 and 1e-10, P4 and P5 on the 1e-10 triangulation) is shown,
 //    and the half-full lambda R against McIver's 1.5602 (effectivities where the true error is
 //    above 3 times the reference's own |P4 - P5|);
-//  - the bundled cylinder and capsule (data/tanks, relative to the working directory).
-//   build/bin/meridian_convergence [cylinder] [sphere] [bundled] [orders]
+//  - the bundled cylinder and capsule (data/tanks, relative to the working directory);
+//  - ring baffles: the bundled baffled cylinder by order, and six rings (baffles_table).
+//   build/bin/meridian_convergence [cylinder] [sphere] [bundled] [orders] [baffles]
 // 40 modes per run unless said. Run from the repository root.
 #include <sys/resource.h>
 
@@ -188,6 +189,72 @@ void bundled_table() {
   }
 }
 
+// A reference P4 run at 1e-10 of `p` and its own convergence (max change from P4 at 1e-9, max
+// |P4 - P5| on its triangulation), printed; returns the run.
+Run reference_of(const TankProblem& p, const char* name) {
+  TankProblem fine = p, coarser = p;
+  fine.mesh.order = coarser.mesh.order = 4;
+  fine.mesh.accuracy = 1e-10;
+  coarser.mesh.accuracy = 1e-9;
+  Run reference = analyse(fine);
+  const Run c = analyse(coarser);
+  const MeridianModes& ref = reference.a.meridian->modes;
+  double change = 0;
+  for (Eigen::Index k = 0; k < ref.lambda.size(); ++k)
+    change = std::max(change, std::abs(family(c.a.meridian->modes, ref.m[k], ref.radial_index[k]) / ref.lambda[k] - 1));
+  std::printf("\n%s: reference P4 at 1e-10 (%ld dofs, %.2f s wall, %.2f s cpu): max change from P4 at 1e-9 %.2e, "
+              "max |P4 - P5| on its triangulation %.2e\n",
+              name, long(reference.a.meridian->mesh.nodes.rows()), reference.wall, reference.cpu, change,
+              reference.a.meridian->estimate.relative_error.maxCoeff());
+  return reference;
+}
+
+// Ring baffles (issue 26): the bundled baffled cylinder (40 modes) by order and request, and
+// rings of thickness R / 50 at depths 0.05, 0.15 and 0.5 R below the surface, widths 0.1 and
+// 0.3 R, in a cylinder R = 1 filled to 1 (20 modes), at requests 1e-4, 1e-6 and 1e-8; all against
+// a P4 run at 1e-10.
+void baffles_table() {
+  TankProblem bundled = read_tank_file("data/tanks/baffled_cylinder.yaml");
+  bundled.modes = kModes;
+  const Run reference = reference_of(bundled, "data/tanks/baffled_cylinder.yaml, 40 modes");
+  const MeridianModes& ref = reference.a.meridian->modes;
+  auto exact = [&](int m, int radial) { return family(ref, m, radial); };
+  const double floor = 3 * reference.a.meridian->estimate.relative_error.maxCoeff();
+  header("  by order and request");
+  for (int order : {0, 2, 3, 4})
+    for (double request : {1e-4, 1e-6, 1e-8}) {
+      TankProblem q = bundled;
+      q.mesh.order = order;
+      q.mesh.accuracy = request;
+      char label[32];
+      std::snprintf(label, sizeof label, order ? "baffled P%d" : "baffled auto", order);
+      print_row(label, request, analyse(q), exact, floor);
+    }
+  for (double depth : {0.05, 0.15, 0.5})
+    for (double width : {0.1, 0.3}) {
+      TankProblem p = cylinder(1.0, 0, 1e-4);
+      p.modes = 20;
+      Internal ring;
+      ring.inner_radius = 1.0 - width;
+      ring.outer_radius = std::numeric_limits<double>::infinity();
+      ring.bottom = 1.0 - depth - 0.01;
+      ring.top = 1.0 - depth + 0.01;
+      p.internals.push_back(ring);
+      char name[64];
+      std::snprintf(name, sizeof name, "ring depth %.2f R, width %.1f R, thickness R/50, 20 modes", depth, width);
+      const Run r = reference_of(p, name);
+      auto truth = [&](int m, int radial) { return family(r.a.meridian->modes, m, radial); };
+      const double f = 3 * r.a.meridian->estimate.relative_error.maxCoeff();
+      header("  order auto");
+      for (double request : {1e-4, 1e-6, 1e-8}) {
+        TankProblem q = p;
+        q.mesh.accuracy = request;
+        std::snprintf(name, sizeof name, "ring %.2f/%.1f", depth, width);
+        print_row(name, request, analyse(q), truth, f);
+      }
+    }
+}
+
 }  // namespace
 
 // Arguments name the tables to print; none: all of them.
@@ -201,5 +268,6 @@ int main(int argc, char** argv) {
   run("orders", orders_table);
   run("sphere", sphere_table);
   run("bundled", bundled_table);
+  run("baffles", baffles_table);
   return 0;
 }

@@ -81,6 +81,8 @@ CrossCheck cross_check_methods(const std::string& name, TankProblem problem, int
     c.frequency_tolerance.push_back(td.lambda_error_estimate.size() > n
                                         ? 0.5 * kEstimateSafety * td.lambda_error_estimate[n] + 1e-12
                                         : 1e-4);
+    c.frequency_trusted.push_back(std::size_t(n) < td.lambda_error_trusted.size() && td.lambda_error_trusted[n]);
+    c.frequency_3d.push_back(std::sqrt(groups[k].lambda * problem.gravity.norm()) / (2 * M_PI));
   }
   // m = 1 modes in order on both sides: the groups carrying lateral mass, the meridian m = 1 pairs.
   const double mL = ax.stokes_zhukovsky.liquid_mass;

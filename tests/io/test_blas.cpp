@@ -77,7 +77,7 @@ TEST(Blas, TheFactorisationUsesEveryCoreUnlessTheEnvironmentFixesTheCount) {
   EXPECT_EQ(fixed["modal_solver"]["factor_blas_threads"].get<int>(), 1);
   EXPECT_EQ(fixed["software"]["blas"]["threads"].get<int>(), 1);
   const std::string baffled = std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml";
-  const std::string command = quiet_env + "'" + bin + "' modes '" + baffled + "' --size 0.5 --modes 2 --out '" +
+  const std::string command = quiet_env + "'" + bin + "' modes '" + baffled + "' --method 3d --size 0.5 --modes 2 --out '" +
                               dir.file("internals") + "' --quiet";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream file(dir.file("internals") + "/results.json");

@@ -95,7 +95,7 @@ TEST(MemoryGuard, ABaffledTankIsRefusedBeforeMeshing) {
   // without it the estimate was 7 000 tetrahedra and the tank meshed in 12 s under this limit.
   const std::string tank = std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml";
   const fs::path out = fresh("baffled");
-  const Outcome r = run("mesh '" + tank + "' --max-memory 200M --out '" + out.string() + "' --quiet");
+  const Outcome r = run("mesh '" + tank + "' --method 3d --max-memory 200M --out '" + out.string() + "' --quiet");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("mesh.accuracy: 0.001 needs about"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("before meshing"), std::string::npos) << r.output;

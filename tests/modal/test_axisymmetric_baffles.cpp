@@ -139,5 +139,48 @@ TEST(MeridianInternals, FreeSurfaceCrossingATube) {
     EXPECT_TRUE(a.meridian->estimate.trusted[k]) << a.meridian->estimate.reason[k];
 }
 
+// The bundled baffled cylinder takes the meridian path under auto (its file sets no method).
+TEST(MeridianInternals, BundledBaffledCylinderTakesTheMeridianPath) {
+  TankProblem p = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml");
+  ASSERT_EQ(p.method, AnalysisMethod::automatic);
+  const TankAnalysis a = run(p, Stage::mesh, AnalysisMethod::automatic);
+  EXPECT_EQ(a.method, AnalysisMethod::axisymmetric) << a.method_reason;
+  int rims = 0;
+  for (const MeridianCorner& c : a.meridian->mesh.corners) rims += c.kind == "rim";
+  EXPECT_EQ(rims, 4);
+}
+
+double family(const MeridianModes& modes, int m, int radial) {
+  for (Eigen::Index k = 0; k < modes.m.size(); ++k)
+    if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
+  return std::nan("");
+}
+
+// A ring R/50 thick, 0.3 R wide, 0.15 R below the surface: against P4 at 1e-10, the request is
+// met and every estimate is within a factor 3 of the true error. Before the corner element was
+// held to a hundredth of the request the rim's error hardly fell with the order and the estimate
+// read 0.42 of it.
+TEST(MeridianInternals, EffectivityOnARingBaffle) {
+  TankProblem reference_problem = ring_tank(0.15, 0.3, 0.02, 1e-10, 8);
+  reference_problem.mesh.order = 4;
+  const TankAnalysis reference = run(reference_problem, Stage::modes);
+  const double floor = 3 * reference.meridian->estimate.relative_error.maxCoeff();
+  for (double request : {1e-4, 1e-6}) {
+    const TankAnalysis a = run(ring_tank(0.15, 0.3, 0.02, request, 6), Stage::modes);
+    const MeridianModes& mm = a.meridian->modes;
+    for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
+      const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
+      ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
+      const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
+      ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
+      EXPECT_LE(error, request) << "request " << request << ", mode " << k;
+      if (error > floor) {
+        EXPECT_GT(estimate, error / 3) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
+        EXPECT_LT(estimate, 3 * error) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sloshfem
