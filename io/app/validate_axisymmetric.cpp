@@ -25,8 +25,10 @@ TankAnalysis analyse(const TankProblem& problem, AnalysisMethod method, double& 
   a.problem.method = method;
   a.estimate_errors = true;
   a.picture_mesh = false;
-  if (method == AnalysisMethod::axisymmetric)
+  if (method == AnalysisMethod::axisymmetric) {
     a.problem.mesh.accuracy = std::min(a.problem.mesh.accuracy, kMeridianReferenceAccuracy);
+    a.problem.mesh.order = 0;  // the meridian's own choice (P4 at this accuracy); the order given is the 3-D one
+  }
   run_analysis(a, Stage::coupling);
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
@@ -75,7 +77,8 @@ CrossCheck cross_check_methods(const std::string& name, TankProblem problem, int
   c.seconds_3d = seconds;
   const std::vector<Group> groups = groups_of(td);
   for (int k = 0; k < distinct && k < int(groups.size()); ++k) {
-    c.frequency_difference.push_back(std::abs(std::sqrt(groups[k].lambda / mm.lambda[k]) - 1.0));
+    c.frequency_change.push_back(std::sqrt(groups[k].lambda / mm.lambda[k]) - 1.0);
+    c.frequency_difference.push_back(std::abs(c.frequency_change.back()));
     const int n = groups[k].first;
     // |df| / f = |dl| / (2 l): the eigenvalue estimate, with its safety factor, in frequency terms.
     c.frequency_tolerance.push_back(td.lambda_error_estimate.size() > n

@@ -16,6 +16,7 @@ struct CrossCheck {
   std::vector<double> frequency_tolerance;   // the 3-D run's own estimate for that mode (x2), 1e-4 without one
   std::vector<char> frequency_trusted;       // whether the 3-D run trusts that estimate
   std::vector<double> frequency_3d;          // the 3-D frequencies compared (group means) [Hz]
+  std::vector<double> frequency_change;      // f_3d / f_ax - 1, signed (conforming 3-D frequencies lie above)
   std::vector<double> slosh_mass_difference;  // first m = 1 modes: |m_3d - m_ax| / m_L (pair totals)
   double inertia_difference = 0.0;            // |I_3d - I_ax|_F / |I_ax|_F
   double dynamic_mass_difference = 0.0;       // max over the fit grid of |S (D_3d - D_ax) S|_F / |S D_ax S|_F
