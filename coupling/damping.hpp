@@ -30,7 +30,7 @@ struct ModeDampingEstimate {
   double zeta_interior = 0.0;   // irrotational bulk dissipation (Lamb's dissipation integral)
   double zeta_surface_film = 0.0;  // extra Stokes layer under an inextensible (contaminated) free surface
   std::string method;           // "boundary_layer"
-  std::string interior_method;  // "fe_hessian" (P2) or "lamb_deep_water" (P1: 2 nu lambda^2 / omega)
+  std::string interior_method;  // "fe_hessian" (P2) or "lamb_deep_water" (P1, or a meridian section with re-entrant corners: 2 nu lambda^2 / omega)
   double boundary_layer_thickness = 0.0;  // delta = sqrt(2 nu / omega) [m]
   std::optional<double> stephens;  // Stephens et al. (1962) correlation, upright cylinders, m = 1 first mode
   std::optional<double> mikishev;  // Mikishev & Dorozhkin (1961), upright cylinders, deep liquid, first mode

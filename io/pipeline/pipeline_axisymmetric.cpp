@@ -449,7 +449,13 @@ class MeridianRoute final : public AnalysisRoute {
     in.energy = c2.cwiseProduct(per.energy(e.meridian_index));
     in.wall = c2.cwiseProduct(per.wall(e.meridian_index));
     in.surface = c2.cwiseProduct(per.surface(e.meridian_index));
-    in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
+    // int |grad grad phi|^2 diverges at a re-entrant corner (phi ~ rho^mu, mu < 1: the integrand
+    // rho^(2 mu - 4) rho is not integrable), so on a mesh graded towards an internal's rim it grows
+    // without bound with the refinement (the first mode of data/tanks/baffled_cylinder.yaml gave
+    // 7.4e-3 at the default accuracy and 6.7e-2 at 1e-8): there the interior term falls back to
+    // Lamb's deep-water estimate (coupling/damping.cpp), and results.json says so in interior_method.
+    const bool reentrant = std::ranges::any_of(m.mesh.corners, [](const MeridianCorner& c) { return c.exponent < 1; });
+    if (!reentrant) in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
   }
 };
 

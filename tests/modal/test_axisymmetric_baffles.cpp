@@ -150,6 +150,28 @@ TEST(MeridianInternals, BundledBaffledCylinderTakesTheMeridianPath) {
   EXPECT_EQ(rims, 4);
 }
 
+// Damping of the bundled baffled cylinder (water) on the meridian path: Miles' ring term as on the
+// 3-D path, and a total that does not grow with the refinement. Before, the FE Hessian integral,
+// divergent at the rims, made the interior term 7.4e-3 at the default accuracy and 6.7e-2 at 1e-8
+// (3-D, coarse: 8.6e-6); now the interior term is Lamb's estimate there.
+TEST(MeridianInternals, BaffleDampingDoesNotGrowWithTheRefinement) {
+  TankProblem p = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml");
+  p.modes = 2;
+  double zeta[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    p.mesh.accuracy = k == 0 ? 1e-3 : 1e-6;
+    const TankAnalysis a = run(p, Stage::modes);
+    ASSERT_TRUE(a.damping.has_value());
+    ASSERT_FALSE(a.damping->modes.empty());
+    const auto& d = a.damping->modes[0];
+    EXPECT_EQ(d.interior_method, "lamb_deep_water");
+    ASSERT_TRUE(d.ring_baffle.has_value());
+    EXPECT_GT(*d.ring_baffle, 0.0);
+    zeta[k] = d.zeta;
+  }
+  EXPECT_NEAR(zeta[1], zeta[0], 1e-3 * zeta[0]);
+}
+
 double family(const MeridianModes& modes, int m, int radial) {
   for (Eigen::Index k = 0; k < modes.m.size(); ++k)
     if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
