@@ -193,8 +193,13 @@ TEST(Axisymmetric, AutoPicksTheMeridianPathOnlyForTanksOfRevolutionAlongGravity)
             "axisymmetric: auto: a body of revolution with its axis along the apparent gravity");
   EXPECT_EQ(choose("tank: {shape: cylinder, radius: 1.0, length: 3.0}\nfill: {height: 1.0}\n"
                    "liquid: {density: 1000.0}\ninternals:\n  - {type: ring_baffle, height: 0.5, inner_radius: 0.8, "
-                   "thickness: 0.03}\n")
-                .rfind("3d: auto: the tank has internals", 0),
+                   "thickness: 0.03}\n"),
+            "axisymmetric: auto: a body of revolution with its axis along the apparent gravity");
+  // Issue 26: coaxial rings, discs and tubes run on the meridian path, except a tube through a
+  // curved end (the section would need the wall's crossing of the tube).
+  EXPECT_EQ(choose("tank: {shape: sphere, radius: 1.0}\nfill: {fraction: 0.5}\nliquid: {density: 1000.0}\n"
+                   "internals:\n  - {type: tube, outer_radius: 0.2, inner_radius: 0.1, top: 0.0}\n")
+                .rfind("3d: auto: internals[0] runs through an end of the tank that is not flat", 0),
             0u);
   try {
     choose("tank: {shape: cylinder, radius: 1.0, length: 3.0}\nfill: {height: 1.0}\nliquid: {density: 1000.0}\n"
