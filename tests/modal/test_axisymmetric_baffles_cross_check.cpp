@@ -10,9 +10,11 @@
 // conforming solve on the exact domain lies above: the 3-D mesh's faceted internals give it more
 // liquid), and the 3-D estimates (marked trusted) read 0.29 to 1.16 of those differences: the
 // 3-D estimate is therefore not the tolerance here (for the 3-D issue).
-// The tube case is disabled: there the first distinct frequencies differ by 4.6e-3 and 1.0e-3 and
-// I_l by 1.55e-3, beyond the 3-D request, and which side is wrong was not found before the deadline
-// (the meridian side converges: its order-raised estimate is trusted and at 1e-9).
+// The tube case is disabled: there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
+// I_l by 1.55e-3, beyond the 3-D request. The first mode is the m = 0 "manometer" mode (the column
+// inside the tube against the annulus, 0.571055 Hz on the meridian path, 0.568430 Hz in 3-D),
+// which depends on the column's and the annulus' areas; the meridian section has them exactly,
+// the 3-D mesh has faceted tube faces. That the faceting explains it is a guess, not checked.
 // ctest label: slow
 #include <gtest/gtest.h>
 
