@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "fem/errors.hpp"
+#include "fem/meridian_holes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -246,54 +247,12 @@ std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(dou
 // The liquid's meridian half-section {r >= 0} as a closed polygon: bottom face, wall, free
 // surface (or top face) and axis, with chords at most the graded size, and the section's corners
 // off the axis with their interior angles (all of them; mesh_meridian keeps the singular ones).
-// A hole clipped to the liquid's heights, with the sides that are faces of the internal (a side on
-// the bottom, on Gamma0 or on the axis is the section's own boundary; a ring's outer side is the wall).
-struct ClippedHole {
-  double r0 = 0, r1 = 0, z0 = 0, z1 = 0;  // r1 infinite: the wall
-  bool bottom_side = true, top_side = true, inner_side = true, outer_side = true;
-  Eigen::Vector2d seed = Eigen::Vector2d::Zero();  // a point inside, marking it out of the domain
-  double wall0 = 0, wall1 = 0;  // wall radius at z0 and z1
-  double outer0() const { return outer_side ? r1 : wall0; }
-  double outer1() const { return outer_side ? r1 : wall1; }
-  // Whether the segment of midpoint m lies on one of the hole's faces.
-  bool on_face(const Eigen::Vector2d& m, double tol) const {
-    const bool across = m.x() >= r0 - tol;
-    const bool along = m.y() >= z0 - tol && m.y() <= z1 + tol;
-    return (bottom_side && std::abs(m.y() - z0) <= tol && across && m.x() <= outer0() + tol) ||
-           (top_side && std::abs(m.y() - z1) <= tol && across && m.x() <= outer1() + tol) ||
-           (inner_side && std::abs(m.x() - r0) <= tol && along) || (outer_side && std::abs(m.x() - r1) <= tol && along);
-  }
-};
-
 struct SectionPolygon {
   std::vector<Eigen::Vector2d> corners;
   double level = 0.0;  // height of the free surface (or of the top) above the axis origin
   std::vector<MeridianCorner> vertices;  // corners of the boundary off the axis
   std::vector<ClippedHole> holes;
 };
-
-// options.holes clipped to the liquid between z_lo and level (holes outside it dropped); DataError
-// for a hole through an end of the tank that is not flat and wider than the hole there.
-std::vector<ClippedHole> clip_holes(const MeridianMeshOptions& options, double z_lo, double level, double r_bottom,
-                                    double r_top, bool free_surface, double L) {
-  const double tol = 1e-9 * L;
-  std::vector<ClippedHole> out;
-  for (const MeridianHole& h : options.holes) {
-    ClippedHole c{h.r_inner, h.r_outer, std::max(h.z_bottom, z_lo), std::min(h.z_top, level)};
-    if (!(c.z1 > c.z0 + tol)) continue;
-    c.bottom_side = h.z_bottom > z_lo + tol;
-    c.top_side = h.z_top < level - tol;
-    c.inner_side = h.r_inner > tol;
-    c.outer_side = std::isfinite(h.r_outer);
-    const bool bottom_ok = c.bottom_side || (c.outer_side && r_bottom > h.r_outer + tol);
-    const bool top_ok = c.top_side || free_surface || (c.outer_side && r_top > h.r_outer + tol);
-    if (!bottom_ok || !top_ok)
-      throw DataError("an internal runs through an end of the tank that is not flat and wider than it "
-                      "(expected it to end on a flat end face, or inside the liquid)");
-    out.push_back(c);
-  }
-  return out;
-}
 
 // The corner of the boundary at p with incoming / outgoing directions.
 MeridianCorner section_corner(const Eigen::Vector2d& p, const Eigen::Vector2d& in, const Eigen::Vector2d& out,
@@ -304,28 +263,6 @@ MeridianCorner section_corner(const Eigen::Vector2d& p, const Eigen::Vector2d& i
   c.exponent = std::numbers::pi / c.angle;
   c.kind = kind;
   return c;
-}
-
-// The liquid-side corners of a hole where two of its faces meet (interior angle 270 degrees,
-// exponent 2/3), graded as slit ends (exponent 1/2) when a face at the corner is shorter than the
-// grading zone.
-void add_rim_corners(const ClippedHole& h, double zone, std::vector<MeridianCorner>& out) {
-  auto add = [&](double r, double z, bool a, bool b, double across) {
-    if (!a || !b) return;
-    MeridianCorner c;
-    c.point = {r, z};
-    c.angle = 1.5 * std::numbers::pi;
-    c.exponent = std::numbers::pi / c.angle;
-    c.grading_exponent = across < zone ? 0.5 : c.exponent;
-    c.kind = "rim";
-    out.push_back(c);
-  };
-  const double height = h.z1 - h.z0, width = h.outer_side ? h.r1 - h.r0 : std::numeric_limits<double>::infinity();
-  const double across = std::min(height, width);
-  add(h.r0, h.z0, h.inner_side, h.bottom_side, across);
-  add(h.r0, h.z1, h.inner_side, h.top_side, across);
-  add(h.r1, h.z0, h.outer_side, h.bottom_side, across);
-  add(h.r1, h.z1, h.outer_side, h.top_side, across);
 }
 
 SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, const SurfacePlane& plane,
