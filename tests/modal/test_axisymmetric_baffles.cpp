@@ -131,6 +131,8 @@ TEST(MeridianInternals, FreeSurfaceCrossingATube) {
   }
   EXPECT_NEAR(left, 0.3, 1e-12);
   EXPECT_NEAR(right, 0.35, 1e-12);
+  // The tube's wall, 0.4 <= z <= 1, is cut out exactly.
+  EXPECT_NEAR(revolved_volume(mesh), std::numbers::pi * (1.0 - (0.35 * 0.35 - 0.3 * 0.3) * 0.6), 1e-12);
   int rims = 0;
   for (const MeridianCorner& c : mesh.corners) rims += c.kind == "rim";
   EXPECT_EQ(rims, 2);
