@@ -11,13 +11,15 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 
 #include "fem/errors.hpp"
+#include "fem/meridian_holes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -161,6 +163,10 @@ namespace {
 // stops splitting at this fraction of the graded size, and the corner is then located exactly.
 constexpr double kCornerChordFraction = 1.0 / 256.0;
 
+// Smallest element at a graded corner, as a fraction of its zone: coordinates of order one keep
+// about 7 digits of such an element's Jacobian.
+constexpr double kSmallestCornerElement = 1e-9;
+
 // Interior angle at a boundary vertex of the counter-clockwise section polygon, from the incoming
 // and outgoing directions.
 double interior_angle(const Eigen::Vector2d& in, const Eigen::Vector2d& out) {
@@ -191,7 +197,7 @@ double locate_corner(const std::function<Eigen::Vector2d(double)>& wall, double 
 // the corner becomes a vertex, listed in `corner_heights`.
 std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(double)>& wall, double z_lo, double z_top,
                                          const MeridianMeshOptions& grading, double level, double turning,
-                                         std::vector<double>& corner_heights) {
+                                         const std::vector<double>& forced, std::vector<double>& corner_heights) {
   std::vector<Eigen::Vector2d> points;
   std::function<void(double, const Eigen::Vector2d&, double, const Eigen::Vector2d&, int)> split =
       [&](double za, const Eigen::Vector2d& a, double zb, const Eigen::Vector2d& b, int depth) {
@@ -216,11 +222,22 @@ std::vector<Eigen::Vector2d> wall_points(const std::function<Eigen::Vector2d(dou
         }
       };
   constexpr int kInitial = 16;  // catches features finer than the first chord
+  // Breakpoints: kInitial even ones, each replaced by a forced height (an internal's face meeting
+  // the wall) within a quarter of the spacing, and the forced heights themselves.
+  const double spacing = (z_top - z_lo) / kInitial;
+  std::vector<double> heights;
+  for (int k = 0; k <= kInitial; ++k) {
+    const double z = z_lo + spacing * k;
+    const bool near = std::ranges::any_of(forced, [&](double h) { return std::abs(h - z) < 0.25 * spacing; });
+    if (!near || k == 0 || k == kInitial) heights.push_back(z);
+  }
+  for (double h : forced)
+    if (h > z_lo + 1e-9 * spacing && h < z_top - 1e-9 * spacing) heights.push_back(h);
+  std::sort(heights.begin(), heights.end());
   Eigen::Vector2d a = wall(z_lo);
-  for (int k = 1; k <= kInitial; ++k) {
-    const double za = z_lo + (z_top - z_lo) * (k - 1) / kInitial, zb = z_lo + (z_top - z_lo) * k / kInitial;
-    const Eigen::Vector2d b = wall(zb);
-    split(za, a, zb, b, 0);
+  for (std::size_t k = 1; k < heights.size(); ++k) {
+    const Eigen::Vector2d b = wall(heights[k]);
+    split(heights[k - 1], a, heights[k], b, 0);
     a = b;
   }
   points.push_back(a);
@@ -234,6 +251,7 @@ struct SectionPolygon {
   std::vector<Eigen::Vector2d> corners;
   double level = 0.0;  // height of the free surface (or of the top) above the axis origin
   std::vector<MeridianCorner> vertices;  // corners of the boundary off the axis
+  std::vector<ClippedHole> holes;
 };
 
 // The corner of the boundary at p with incoming / outgoing directions.
@@ -266,12 +284,23 @@ SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, co
     if (z >= level) return {r_top, level};
     return {meridian_wall_radius(g, f, z), z};
   };
-  SectionPolygon out{{}, level, {}};
+  SectionPolygon out{{}, level, {}, clip_holes(options, z_lo, level, r_bottom, r_top, has_free_surface, L)};
+  std::vector<double> forced;  // heights where a ring's faces meet the wall
+  for (ClippedHole& h : out.holes) {
+    const double zm = 0.5 * (h.z0 + h.z1);
+    h.seed = {0.5 * (h.r0 + (h.outer_side ? h.r1 : wall(zm).x())), zm};
+    h.wall0 = wall(h.z0).x();
+    h.wall1 = wall(h.z1).x();
+    if (!h.outer_side) {
+      if (h.bottom_side) forced.push_back(h.z0);
+      if (h.top_side) forced.push_back(h.z1);
+    }
+  }
   std::vector<Eigen::Vector2d>& polygon = out.corners;
   if (r_bottom > 0) add_segment(polygon, {0.0, z_lo}, {r_bottom, z_lo}, grading, level);
   std::vector<double> corner_heights;
   std::vector<Eigen::Vector2d> side =
-      wall_points(wall, z_lo, level, grading, level, options.wall_turning, corner_heights);
+      wall_points(wall, z_lo, level, grading, level, options.wall_turning, forced, corner_heights);
   polygon.insert(polygon.end(), side.begin(), side.end() - 1);
   if (r_top > 0) add_segment(polygon, side.back(), {0.0, level}, grading, level);
   add_segment(polygon, {0.0, level}, {0.0, z_lo}, grading, level);
@@ -286,6 +315,13 @@ SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, co
   if (r_top > 0)
     out.vertices.push_back(section_corner(wall(level), tangent(level - delta, level), {-1.0, 0.0},
                                           has_free_surface ? "contact" : "wall"));
+  for (const ClippedHole& h : out.holes) {
+    if (!h.outer_side && h.bottom_side)
+      out.vertices.push_back(section_corner(wall(h.z0), tangent(h.z0 - delta, h.z0), {-1.0, 0.0}, "wall"));
+    if (!h.outer_side && h.top_side)
+      out.vertices.push_back(section_corner(wall(h.z1), {1.0, 0.0}, tangent(h.z1, h.z1 + delta), "wall"));
+    add_rim_corners(h, options.corner_zone, out.vertices);
+  }
   return out;
 }
 
@@ -296,7 +332,8 @@ struct LinearSection {
   std::vector<std::array<int, 3>> edges;
 };
 
-LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level, double tol) {
+LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level, const std::vector<ClippedHole>& holes,
+                             double tol) {
   LinearSection out;
   std::map<Cdt::Vertex_handle, int> index;
   for (auto fit = cdt.finite_faces_begin(); fit != cdt.finite_faces_end(); ++fit) {
@@ -320,8 +357,11 @@ LinearSection linear_section(const Cdt& cdt, bool has_free_surface, double level
       const auto n = fit->neighbor(i);
       if (!cdt.is_infinite(n) && n->is_in_domain()) continue;
       const int a = out.triangles[t][Cdt::ccw(i)], b = out.triangles[t][Cdt::cw(i)];
+      const Eigen::Vector2d mid = 0.5 * (out.nodes[a] + out.nodes[b]);
+      const bool internal = std::ranges::any_of(holes, [&](const ClippedHole& h) { return h.on_face(mid, tol); });
       const MeridianEdgeTag tag = on_axis(a) && on_axis(b)           ? MeridianEdgeTag::axis
                                   : on_surface(a) && on_surface(b) ? MeridianEdgeTag::free_surface
+                                  : internal                       ? MeridianEdgeTag::internal
                                                                    : MeridianEdgeTag::wall;
       out.edges.push_back({a, b, int(tag)});
     }
@@ -458,15 +498,45 @@ void grade_corners(const SectionPolygon& polygon, const MeridianMeshOptions& opt
     if (!(c.exponent < kMaxTriangleOrder + 1) || std::abs(c.exponent - std::round(c.exponent)) < kIntegerTolerance)
       continue;
     corners.push_back(c);
-    if (!(options.corner_zone > 0) || !(c.exponent < order)) continue;
+    const double mu = c.grading_exponent > 0 ? c.grading_exponent : c.exponent;
+    if (!(options.corner_zone > 0) || !(mu < order)) continue;
     SizeField::Graded law;
     law.point = c.point;
     law.size = meridian_graded_size(options, field.level - c.point.y());
     law.zone = std::max(options.corner_zone, law.size);
-    law.power = 1.0 - c.exponent / order;
-    law.floor = law.size * std::pow(law.size / law.zone, order / c.exponent - 1.0);
+    law.power = 1.0 - mu / order;
+    law.floor = law.size * std::pow(law.size / law.zone, order / mu - 1.0);
+    // At a re-entrant corner the element touching it holds a singular energy of about
+    // (its size / zone)^(2 mu) of the mode's, whatever its order: that is held to corner_accuracy
+    // (with the power law's floor a ring baffle's rim kept 1.2e-7 at every request, and the raised
+    // solve gained only (p / (p + 1))^(4 mu) on it).
+    if (mu < 1 && options.corner_accuracy > 0)
+      law.floor = std::max(std::min(law.floor, law.zone * std::pow(options.corner_accuracy, 0.5 / mu)),
+                           kSmallestCornerElement * law.zone);
     field.corners.push_back(law);
   }
+}
+
+// The faces of the holes as constraints, split at the graded size; returns a seed point inside
+// each hole (Mesh_2 leaves the regions holding seeds out of the domain).
+std::vector<Point> insert_holes(Cdt& cdt, const std::vector<ClippedHole>& holes, const MeridianMeshOptions& options,
+                                double level) {
+  std::vector<Point> seeds;
+  auto face = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    std::vector<Eigen::Vector2d> points;
+    add_segment(points, a, b, options, level);
+    points.push_back(b);
+    for (std::size_t k = 1; k < points.size(); ++k)
+      cdt.insert_constraint(Point(points[k - 1].x(), points[k - 1].y()), Point(points[k].x(), points[k].y()));
+  };
+  for (const ClippedHole& h : holes) {
+    if (h.bottom_side) face({h.r0, h.z0}, {h.outer0(), h.z0});
+    if (h.top_side) face({h.r0, h.z1}, {h.outer1(), h.z1});
+    if (h.inner_side) face({h.r0, h.z0}, {h.r0, h.z1});
+    if (h.outer_side) face({h.r1, h.z0}, {h.r1, h.z1});
+    seeds.emplace_back(h.seed.x(), h.seed.y());
+  }
+  return seeds;
 }
 
 }  // namespace
@@ -483,14 +553,15 @@ MeridianMesh mesh_meridian(const TankGeometry& g, const MeridianFrame& f, const 
   std::vector<Cdt::Vertex_handle> corners;
   for (const Eigen::Vector2d& p : polygon.corners) corners.push_back(cdt.insert(Point(p.x(), p.y())));
   for (std::size_t k = 0; k < corners.size(); ++k) cdt.insert_constraint(corners[k], corners[(k + 1) % corners.size()]);
-  CGAL::refine_Delaunay_mesh_2(cdt, GradedCriteria(options.aspect_bound, field));
+  const std::vector<Point> seeds = insert_holes(cdt, polygon.holes, options, level);
+  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), GradedCriteria(options.aspect_bound, field), false);
 
   mesh.surface_level = level;
   mesh.has_free_surface = has_free_surface;
   mesh.surface_size = meridian_graded_size(options, 0.0);
   mesh.bulk_size = options.grading.bulk_size;
   const double tol = 1e-12 * g.size_scale();
-  LinearSection section = linear_section(cdt, has_free_surface, level, tol);
+  LinearSection section = linear_section(cdt, has_free_surface, level, polygon.holes, tol);
   std::vector<Eigen::Vector2d>& nodes = section.nodes;
   auto on_axis = [&](int v) { return std::abs(nodes[v].x()) <= tol; };
   auto on_surface = [&](int v) { return has_free_surface && std::abs(nodes[v].y() - level) <= tol; };

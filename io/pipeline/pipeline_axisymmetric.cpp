@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fem/assembly.hpp"
+#include "fem/liquid_domain.hpp"
 #include "fem/errors.hpp"
 #include "fem/meridian_fe.hpp"
 #include "fem/mesh_sizing.hpp"
@@ -44,6 +45,11 @@ constexpr double kWallTurning = 0.15;
 // 0.1 of the tank size 19,233 dofs and 1.5e-9, 1 / k_N 7,589 dofs but 1.6e-7.
 constexpr double kCornerZoneFraction = 0.1;
 constexpr double kCornerZoneWaves = 3.0;
+// The element touching a re-entrant corner (an internal's rim) is held to this fraction of
+// mesh.accuracy (MeridianMeshOptions::corner_accuracy): its error hardly falls with the order, so
+// where it dominates the order-raised estimate reads only 1 - (p / (p + 1))^(4 mu) of it (0.42 was
+// measured at a ring's rim with it at the request, 0.88 to 1.0 a hundred times below).
+constexpr double kCornerAccuracyFraction = 1e-2;
 // A filled cavity (no eigenvalue to aim at) is meshed as for this fraction of mesh.accuracy: its
 // I_l then comes out within about 1e-3 mesh.accuracy on (a, a, c) ellipsoids of c/a = 0.3 to 2.5
 // (benchmarks/axisymmetric.cpp ellipsoid table), in well under a second.
@@ -66,13 +72,30 @@ std::string vector_text(const Eigen::Vector3d& v) {
 // never makes the meridian one less accurate). The wall edges turn by at most kWallTurning at the
 // reference accuracy; singular corners are graded for order p + 1 (the error estimate's raised
 // solve keeps its rate); a filled cavity has a uniform bulk size following mesh.accuracy.
+// The internals' cross-sections in the meridian frame (tank-frame heights along the tank axis from
+// tank.origin; the axis is along +-up).
+std::vector<MeridianHole> meridian_holes(const TankAnalysis& a) {
+  const TankShape& shape = a.problem.shape;
+  const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
+  const double base = (shape.origin - frame.origin).dot(frame.up);
+  const double sign = shape.axis.normalized().dot(frame.up) > 0 ? 1.0 : -1.0;
+  std::vector<MeridianHole> holes;
+  for (const Internal& in : a.problem.internals) {
+    const double z0 = base + sign * in.bottom, z1 = base + sign * in.top;
+    holes.push_back({in.inner_radius, in.outer_radius, std::min(z0, z1), std::max(z0, z1)});
+  }
+  return holes;
+}
+
 MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   const MeshOptions& options = a.problem.mesh;
   const double depth = a.plane.offset - a.geometry->support_min(a.plane.up);
   const double scale = std::pow(options.accuracy / kReferenceAccuracy, 0.5 / order);
   MeridianMeshOptions m;
+  m.holes = meridian_holes(a);
   m.order = order;
   m.corner_order = order + 1;
+  m.corner_accuracy = kCornerAccuracyFraction * options.accuracy;
   m.corner_zone = std::min(kCornerZoneFraction * a.geometry->size_scale(), 0.5 * depth);
   double bulk = std::min(kMeridianBulkFraction * 0.5 * order * a.geometry->size_scale(), 0.25 * depth);
   m.wall_turning = kWallTurning * scale;
@@ -119,18 +142,42 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
 
 namespace {
 
-// mesh.order auto on the 3-D path: P3 where it needs fewer unknowns than P2 for mesh.accuracy
-// (at or below kThreeDCubicAccuracy, measured on the cylinder: docs/performance.md, "P3 on the
-// 3-D path"), else P2. An explicit mesh.surface_size or an ungraded mesh keeps P2.
-constexpr double kThreeDCubicAccuracy = 3e-5;
-int three_d_auto_order(const MeshOptions& mesh) {
-  if (mesh.surface_size > 0 || !mesh.graded) return 2;
-  return mesh.accuracy <= kThreeDCubicAccuracy ? 3 : 2;
+// Why the internals keep the tank off the meridian path (empty when every one is a coaxial body
+// of revolution the section can hold): a closed solid given by a surface, or a tube through an end
+// of the tank that is not flat and wider than the tube.
+std::string internals_refusal(const TankAnalysis& a) {
+  for (std::size_t k = 0; k < a.problem.internals.size(); ++k)
+    if (a.problem.internals[k].kind == InternalKind::solid)
+      return "internals[" + std::to_string(k) + "] is a solid given by a surface (the meridian path takes ring "
+             "baffles, discs and tubes)";
+  if (a.problem.internals.empty()) return {};
+  const TankGeometry& tank = bare_tank(*a.geometry);
+  const MeridianFrame frame = meridian_frame(tank, a.plane.up);
+  const double h0 = frame.origin.dot(frame.up), L = tank.size_scale();
+  const double z_lo = tank.support_min(a.plane.up) - h0, z_hi = tank.support_max(a.plane.up) - h0;
+  const double level = std::min(a.plane.offset - h0, z_hi);
+  const std::vector<MeridianHole> holes = meridian_holes(a);
+  // A flat end of at least radius r at height z (probing just inside the end).
+  auto flat_end = [&](double z, double inward, double r) {
+    return meridian_wall_radius(tank, frame, z + inward * 1e-9 * L) > r * (1 + 1e-9) &&
+           std::abs(tank.implicit(frame.point(r, 0.0, z))) <= 1e-9 * L;
+  };
+  for (std::size_t k = 0; k < holes.size(); ++k) {
+    const MeridianHole& h = holes[k];
+    const bool through_bottom = h.z_bottom <= z_lo && h.z_top > z_lo;
+    const bool through_top = h.z_top >= z_hi && h.z_bottom < level && !(a.plane.offset - h0 < z_hi);
+    if ((through_bottom && !flat_end(z_lo, 1.0, h.r_outer)) || (through_top && !flat_end(z_hi, -1.0, h.r_outer)))
+      return "internals[" + std::to_string(k) + "] runs through an end of the tank that is not flat and wider "
+             "than it";
+  }
+  return {};
 }
 
-// The 3-D path has P1, P2 and P3: auto picks three_d_auto_order, and order 4 is refused.
+// The 3-D path has P1, P2 and P3: auto means P2 there (P3, asked for explicitly, is faster at tight
+// accuracies, but its error estimate on curved walls is not yet one to trust: route_3d.cpp), and
+// order 4 is refused.
 bool three_d(TankAnalysis& a) {
-  if (a.problem.mesh.order == 0) a.problem.mesh.order = three_d_auto_order(a.problem.mesh);
+  if (a.problem.mesh.order == 0) a.problem.mesh.order = 2;
   if (a.problem.mesh.order > 3)
     throw InputError(a.problem.source_file + ": mesh.order: " + std::to_string(a.problem.mesh.order) +
                      " runs on the meridian path only, and this tank takes the 3-D path (" + a.method_reason +
@@ -146,9 +193,8 @@ bool use_axisymmetric_method(TankAnalysis& a) {
     a.method_reason = "analysis.method 3d asked for";
     return three_d(a);
   }
-  const std::string reason = a.problem.internals.empty()
-                           ? axisymmetric_refusal(*a.geometry, a.plane)
-                           : "the tank has internals (the meridian path meshes the bare tank)";
+  std::string reason = axisymmetric_refusal(bare_tank(*a.geometry), a.plane);
+  if (reason.empty()) reason = internals_refusal(a);
   if (!reason.empty()) {
     if (a.problem.method == AnalysisMethod::axisymmetric)
       throw InputError(a.problem.source_file + ": analysis.method: axisymmetric does not apply: " + reason +
@@ -181,7 +227,7 @@ double estimated_meridian_triangles(const TankAnalysis& a, const MeridianFrame& 
   double triangles = 0.0;
   for (int k = 0; k < kEstimateSlices; ++k) {
     const double z = bottom + (k + 0.5) * dz;
-    const double width = meridian_wall_radius(*a.geometry, frame, z);
+    const double width = meridian_wall_radius(bare_tank(*a.geometry), frame, z);
     const double h = a.has_free_surface ? meridian_graded_size(options, std::max(0.0, surface - z))
                                         : options.grading.bulk_size;
     triangles += width * dz / (std::sqrt(3.0) / 4.0 * h * h);
@@ -246,7 +292,8 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
   const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
   const MeridianMeshOptions options = meridian_options(a, meridian_order(a, frame));
   check_meridian_memory(a, frame, options);
-  m->mesh = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, options);
+  const TankGeometry& tank = bare_tank(*a.geometry);
+  m->mesh = mesh_meridian(tank, frame, a.plane, a.has_free_surface, options);
   m->graded_order = options.corner_order;
   m->order_auto = a.problem.mesh.order == 0;
   a.problem.mesh.order = m->mesh.order;
@@ -256,7 +303,10 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
   if (a.picture_mesh) {
     report_progress(progress, "meshing: revolved picture mesh", 0.6);
     const double h = a.geometry->size_scale() / kDisplayEdges;
-    m->display = mesh_meridian(*a.geometry, frame, a.plane, a.has_free_surface, {DepthGrading{h, h, 1.0, 1.0}});
+    MeridianMeshOptions display;
+    display.grading = DepthGrading{h, h, 1.0, 1.0};
+    display.holes = options.holes;
+    m->display = mesh_meridian(tank, frame, a.plane, a.has_free_surface, display);
     const double radius = m->display.nodes.col(0).maxCoeff();
     m->sectors = std::clamp(int(std::ceil(2 * std::numbers::pi * radius / h)), kMinSectors, kMaxSectors);
     m->revolved = revolve_meridian_mesh(m->display, a.plane, m->sectors);
@@ -307,7 +357,7 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
   m.modes = solve_meridian_modes(m.mesh, options);
   report_progress(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
-  m.estimate = estimate_meridian_errors(*a.geometry, m.mesh, m.modes, m.graded_order);
+  m.estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.modes, m.graded_order);
   const Eigen::VectorXd& estimate = m.estimate.relative_error;
   check_estimates_cover(a.problem, m.modes, estimate);
   const double rho = a.problem.density, g = a.problem.gravity.norm();
@@ -438,7 +488,13 @@ class MeridianRoute final : public AnalysisRoute {
     in.energy = c2.cwiseProduct(per.energy(e.meridian_index));
     in.wall = c2.cwiseProduct(per.wall(e.meridian_index));
     in.surface = c2.cwiseProduct(per.surface(e.meridian_index));
-    in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
+    // int |grad grad phi|^2 diverges at a re-entrant corner (phi ~ rho^mu, mu < 1: the integrand
+    // rho^(2 mu - 4) rho is not integrable), so on a mesh graded towards an internal's rim it grows
+    // without bound with the refinement (the first mode of data/tanks/baffled_cylinder.yaml gave
+    // 7.4e-3 at the default accuracy and 6.7e-2 at 1e-8): there the interior term falls back to
+    // Lamb's deep-water estimate (coupling/damping.cpp), and results.json says so in interior_method.
+    const bool reentrant = std::ranges::any_of(m.mesh.corners, [](const MeridianCorner& c) { return c.exponent < 1; });
+    if (!reentrant) in.hessian = c2.cwiseProduct(per.hessian(e.meridian_index));
   }
 };
 
