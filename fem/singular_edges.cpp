@@ -40,6 +40,18 @@ double interior_angle(const TriangleSurface& s, Eigen::Index f, Eigen::Index g, 
   return convex ? kPi - turn : kPi + turn;
 }
 
+// Twice the area over the longest edge squared (the height over the base, about 0.87 for an
+// equilateral triangle). The normal of a needle or cap face of the tessellation is unreliable: a
+// face folded over its neighbour made a plain cylinder's cap edge look like a knife edge (2 pi,
+// exponent 0.5), and the estimate then extrapolated with order 1.
+double face_shape(const TriangleSurface& s, Eigen::Index f) {
+  const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+  const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return longest > 0.0 ? (b - a).cross(c - a).norm() / longest : 0.0;
+}
+// Faces flatter than this do not decide an edge's angle.
+constexpr double kReliableFaceShape = 0.02;
+
 bool near_integer(double x) { return std::abs(x - std::round(x)) < kIntegerExponentTolerance; }
 
 }  // namespace
@@ -59,6 +71,7 @@ std::vector<SingularEdge> find_singular_edges(const TriangleSurface& s, const Su
       const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
       if (plane.offset - plane.up.dot(mid) > max_depth) continue;
       const Eigen::Index g = it->second;
+      if (face_shape(s, f) < kReliableFaceShape || face_shape(s, g) < kReliableFaceShape) continue;
       e.contact_line = has_free_surface && on_plane(s, f, plane, tol) != on_plane(s, g, plane, tol);
       e.angle = interior_angle(s, g, f, mid);
       e.exponent = kPi / e.angle;

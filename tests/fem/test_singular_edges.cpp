@@ -70,6 +70,15 @@ TEST(SingularEdges, NoneOnAnUprightCylinderOrABox) {
   EXPECT_EQ(meshed(box).singular_edges, 0);
 }
 
+// At the default accuracy the boundary tessellation has needle faces at the cap, one of them folded
+// over its neighbour: five cap edges read as knife edges (exponent 0.5) and the estimate of a plain
+// cylinder extrapolated with order 1, 13 to 15 times the true error.
+TEST(SingularEdges, NoneOnTheDefaultCylinderMesh) {
+  TankProblem p = cylinder_problem(1.0);
+  p.mesh.accuracy = 1e-4;
+  EXPECT_EQ(meshed(p).singular_edges, 0);
+}
+
 TEST(SingularEdges, TheSquareRimsOfARingBaffle) {
   const MeshingSummary s = meshed(baffled_problem(0.15, 0.3, 0.05));
   EXPECT_GT(s.singular_edges, 0);
