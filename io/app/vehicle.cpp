@@ -249,8 +249,13 @@ void write_vehicle_outputs(OutputDirectory& out, const VehicleSpec& spec, const 
   }
   for (std::size_t i = 0; i < spec.tanks.size(); ++i) {
     const std::string stem = "equivalent_" + spec.tanks[i].name;
-    if (v.tanks[i].spring_mass) out.write(stem + "_spring_mass.csv", equivalent_model_csv(v.tanks[i].spring_mass->model));
-    if (v.tanks[i].pendulum) out.write(stem + "_pendulum.csv", equivalent_model_csv(v.tanks[i].pendulum->model));
+    // The bars of the tank's own fits: placing a model moves and turns it whole, so its heights,
+    // masses and planes (their axes turned with it) keep their bars.
+    const auto& bars = v.tanks[i].analysis.equivalent_errors;
+    const EquivalentErrorBars* errors = bars ? &*bars : nullptr;
+    if (v.tanks[i].spring_mass)
+      out.write(stem + "_spring_mass.csv", equivalent_model_csv(v.tanks[i].spring_mass->model, errors));
+    if (v.tanks[i].pendulum) out.write(stem + "_pendulum.csv", equivalent_model_csv(v.tanks[i].pendulum->model, errors));
   }
   if (v.state_space) out.write("sloshfem_model.m", matlab_vehicle_script(*v.state_space, results));
   out.write("vehicle_report.html", vehicle_report_html(results));

@@ -66,6 +66,7 @@ TEST(InternalsMeshing, ThinInternalsMeshAndGiveFiniteModes) {
     a.problem.mesh.graded = false;
     a.problem.mesh.order = 1;
     a.problem.modes = 3;
+    a.problem.method = AnalysisMethod::three_d;  // the 3-D mesher of internals (auto takes rings to the meridian path)
     a.picture_mesh = false;
     try {
       run_analysis(a, Stage::modes);

@@ -363,6 +363,9 @@ TEST(ExportedVehicle, OctaveAndPythonReproduceVehicleResults) {
   }
   const auto springs = read_csv_columns(out + "/equivalent_hydrazine_spring_mass.csv");
   ASSERT_TRUE(springs.count("damper_c_estimate [N s/m]"));
+  // The tank's own error bars travel with its placed model (they were left out before).
+  ASSERT_TRUE(springs.count("mass_error [kg]"));
+  EXPECT_EQ(springs.at("mass_error [kg]").size(), springs.at("mass [kg]").size());
   EXPECT_LE(relative(std::stod(springs.at("damper_c_estimate [N s/m]")[0]), o.at("damper_c_estimate").get<double>()), 1e-10);
 }
 

@@ -1,6 +1,5 @@
 // The meridian path against the 3-D path on baffled cylinders (issue 26, point 5): a ring baffle
-// R/25 thick, 0.3 R wide, 0.15 R below the surface, and a tube through the free surface (Gamma0 in
-// two pieces). The 3-D side runs on a coarse automatic mesh (mesh.accuracy 3e-3) graded towards
+// R/25 thick, 0.3 R wide, 0.15 R below the surface. The 3-D side runs on a coarse automatic mesh (mesh.accuracy 3e-3) graded towards
 // the internals' rims (mesh.singular_edge_ratio); the meridian side is the reference
 // (mesh.accuracy 1e-7, order auto; its section has the liquid's exact volume,
 // MeridianInternals.RingFacesRimsAndVolume). For the first four distinct frequencies the two agree
@@ -10,7 +9,8 @@
 // conforming solve on the exact domain lies above: the 3-D mesh's faceted internals give it more
 // liquid), and the 3-D estimates (marked trusted) read 0.29 to 1.16 of those differences: the
 // 3-D estimate is therefore not the tolerance here (for the 3-D issue).
-// The tube case is disabled: there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
+// A tube through the free surface is not asserted here (an open finding, docs/axisymmetric.md "Not
+// done"): there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
 // I_l by 1.55e-3, beyond the 3-D request. The first mode is the m = 0 "manometer" mode (the column
 // inside the tube against the annulus, 0.571055 Hz on the meridian path, 0.568430 Hz in 3-D),
 // which depends on the column's and the annulus' areas; the meridian section has them exactly,
@@ -75,16 +75,6 @@ TEST(AxisymmetricCrossCheck, RingBaffle) {
   ring.bottom = 0.83;
   ring.top = 0.87;
   expect_agreement("ring 0.15 R deep", baffled(ring));
-}
-
-TEST(AxisymmetricCrossCheck, DISABLED_TubeThroughTheFreeSurface) {
-  Internal tube;
-  tube.kind = InternalKind::tube;
-  tube.inner_radius = 0.3;
-  tube.outer_radius = 0.35;
-  tube.bottom = 0.4;
-  tube.top = kInf;
-  expect_agreement("tube through Gamma0", baffled(tube));
 }
 
 }  // namespace
