@@ -443,7 +443,11 @@ void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progre
   a.stokes_zhukovsky = m.stokes_zhukovsky.sz;
   a.coupling = meridian_liquid_coupling(m.stokes_zhukovsky, m.modes, m.expansion, m.mesh, a.problem.gravity.norm(),
                                         a.problem.body);
-  set_meridian_shape_reference(a, xi);
+  // A filled cavity has no modes, so no order-raised solve to compare with.
+  if (m.estimate.raised.nodes.rows() > 0)
+    set_meridian_shape_reference(a, xi);
+  else
+    a.shape_reference_note = "no sloshing modes: no second discretisation to compare with";
   a.timings["stokes_zhukovsky"] = seconds_since(start);
 }
 
