@@ -15,20 +15,6 @@ namespace {
 
 [[noreturn]] void fail(int index, const std::string& problem) { throw InternalError(index, problem); }
 
-std::string kind_text(InternalKind kind) {
-  switch (kind) {
-    case InternalKind::ring_baffle:
-      return "ring baffle";
-    case InternalKind::disc:
-      return "disc";
-    case InternalKind::tube:
-      return "tube";
-    case InternalKind::solid:
-      return "solid";
-  }
-  return "internal";
-}
-
 // Distance from the liquid-facing edges and faces of an annular internal to the tank wall, at 16
 // azimuths on its finite circles (edges) and mid-faces; points outside the tank are left to the
 // inside checks of make_liquid_domain. Infinite when no point is inside.
@@ -100,7 +86,7 @@ void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& o
     const Internal& in = internals[k];
     if (in.kind == InternalKind::solid) continue;
     check_consistent(in, int(k));
-    const std::string what = "the " + kind_text(in.kind) + "'s ";
+    const std::string what = "the " + internal_kind_name(in.kind) + "'s ";
     if (const auto [size, name] = smallest_dimension(in); size < least)
       fail(int(k), what + name + " " + format_number(size) + " m is too small next to the tank" + expected);
     if (const double gap = gap_to_wall(tank, in, origin, rot); gap < least)
@@ -111,9 +97,9 @@ void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& o
       const double gap = annular_separation(internals[j], in);
       const std::string other = "internal " + std::to_string(j);
       const std::string apart = " (expected separate internals, at least " + format_number(least) + " m apart)";
-      if (gap < 0.0) fail(int(k), "the " + kind_text(in.kind) + " overlaps " + other + apart);
-      if (gap == 0.0) fail(int(k), "the " + kind_text(in.kind) + " touches " + other + apart);
-      if (gap < least) fail(int(k), "the " + kind_text(in.kind) + " comes within " + format_number(gap) + " m of " + other + apart);
+      if (gap < 0.0) fail(int(k), "the " + internal_kind_name(in.kind) + " overlaps " + other + apart);
+      if (gap == 0.0) fail(int(k), "the " + internal_kind_name(in.kind) + " touches " + other + apart);
+      if (gap < least) fail(int(k), "the " + internal_kind_name(in.kind) + " comes within " + format_number(gap) + " m of " + other + apart);
     }
   }
 }

@@ -483,20 +483,6 @@ std::vector<Vector3d> anchor_points(const Internal& in, const Extent& e, const V
   return points;
 }
 
-std::string kind_name(InternalKind kind) {
-  switch (kind) {
-    case InternalKind::ring_baffle:
-      return "ring baffle";
-    case InternalKind::disc:
-      return "disc";
-    case InternalKind::tube:
-      return "tube";
-    case InternalKind::solid:
-      return "solid";
-  }
-  return "internal";
-}
-
 [[noreturn]] void stuck_out(std::size_t k, const std::string& what, const Vector3d& p) {
   fail(k, "the " + what + " sticks out of the tank at " + geometry::vec(p) +
               " (expected it inside the tank; a ring baffle without outer_radius reaches the wall)");
@@ -507,7 +493,7 @@ std::string kind_name(InternalKind kind) {
 Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, const Extent& extent,
                const Vector3d& origin, const Eigen::Matrix3d& rot, double h) {
   Part part;
-  const std::string what = kind_name(in.kind);
+  const std::string what = internal_kind_name(in.kind);
   const double tol = 1e-9 * tank.size_scale();
   if (in.kind == InternalKind::solid) {
     try {
@@ -541,8 +527,8 @@ void check_anchors(const TankGeometry& tank, const std::vector<Internal>& intern
     const bool inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
     for (const Vector3d& p : anchor_points(in, extent, origin, rot)) {
       if (tank.implicit(p) < -tol) continue;
-      if (inside) stuck_out(k, kind_name(in.kind), p);
-      fail(k, "the " + kind_name(in.kind) + "'s edge at " + geometry::vec(p) +
+      if (inside) stuck_out(k, internal_kind_name(in.kind), p);
+      fail(k, "the " + internal_kind_name(in.kind) + "'s edge at " + geometry::vec(p) +
                   " is not inside the tank (expected its inner edge, or a tube's outer surface, inside)");
     }
   }
@@ -595,13 +581,13 @@ std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> t
       const TriangleSurface& a = parts[j].inside ? parts[j].surface : parts[j].wetted;
       const TriangleSurface& b = part.inside ? part.surface : part.wetted;
       if (enclosed_volume(boolean_intersection(a, b)) > 1e-12 * std::pow(tank->size_scale(), 3))
-        fail(k, "the " + kind_name(internals[k].kind) + " overlaps internal " + std::to_string(j) +
+        fail(k, "the " + internal_kind_name(internals[k].kind) + " overlaps internal " + std::to_string(j) +
                     " (expected separate internals)");
     }
     liquid = boolean_difference(liquid, part.surface);
     const int pieces = outer_shell_count(liquid);
     if (pieces > 1)
-      fail(k, "the " + kind_name(internals[k].kind) + " cuts the liquid into " + std::to_string(pieces) +
+      fail(k, "the " + internal_kind_name(internals[k].kind) + " cuts the liquid into " + std::to_string(pieces) +
                   " separate pieces (expected a liquid domain in one piece: leave a gap or an opening)");
   }
   auto domain = std::make_unique<LiquidDomain>(std::move(tank), std::move(parts), std::move(liquid));

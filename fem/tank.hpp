@@ -51,6 +51,21 @@ struct TankShape {
 // the distance to that axis.
 enum class InternalKind { ring_baffle, disc, tube, solid };
 
+// The kind as messages name it ("ring baffle", "disc", "tube", "solid").
+inline std::string internal_kind_name(InternalKind kind) {
+  switch (kind) {
+    case InternalKind::ring_baffle:
+      return "ring baffle";
+    case InternalKind::disc:
+      return "disc";
+    case InternalKind::tube:
+      return "tube";
+    case InternalKind::solid:
+      return "solid";
+  }
+  return "internal";
+}
+
 struct Internal {
   InternalKind kind = InternalKind::ring_baffle;
   // ring_baffle, disc, tube: the annular solid inner_radius <= r <= outer_radius, bottom <= z <= top.
