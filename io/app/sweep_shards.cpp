@@ -62,8 +62,7 @@ void write_atomically(const std::string& path, const std::string& content) {
   }
 }
 
-// What reading a file of a run's output directory found. Links, FIFOs and devices are never
-// opened through (O_NOFOLLOW | O_NONBLOCK, then fstat), and a file over the limit is not read.
+// What reading a JSON file of a run's output directory found (read_output_file's rules).
 struct OutputRead {
   std::optional<nlohmann::json> json;
   std::string problem;  // empty with json; else "missing", "not a regular file", ...
@@ -72,28 +71,9 @@ struct OutputRead {
 constexpr std::uintmax_t kMaxLevelFileBytes = 64u << 20;
 
 OutputRead read_json(const std::string& path, std::uintmax_t max_bytes = kMaxLevelFileBytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return {std::nullopt, errno == ENOENT ? "missing" : errno == ELOOP ? "a symbolic link" : std::strerror(errno)};
-  struct stat info {};
-  std::string text, problem;
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    problem = "not a regular file";
-  } else if (std::uintmax_t(info.st_size) > max_bytes) {
-    problem = "over the limit of " + std::to_string(max_bytes) + " bytes";
-  } else {
-    text.resize(std::size_t(info.st_size));
-    std::size_t got = 0;
-    while (got < text.size()) {
-      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      got += std::size_t(n);
-    }
-    text.resize(got);
-  }
-  ::close(fd);
-  if (!problem.empty()) return {std::nullopt, problem};
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  const OutputFileRead read = read_output_file(path, max_bytes);
+  if (!read.problem.empty()) return {std::nullopt, read.problem};
+  nlohmann::json j = nlohmann::json::parse(read.text, nullptr, false);
   if (j.is_discarded()) return {std::nullopt, "not JSON"};
   return {std::move(j), ""};
 }

@@ -40,27 +40,12 @@ bool is_old_temporary(const std::string& name) {
          std::all_of(name.begin() + static_cast<std::ptrdiff_t>(at + 4), name.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-// The previous run's manifest: names, one per line. Read only when it is a regular file of at most
-// 1 MiB, never through a link, and without waiting on a FIFO: anything else is no manifest.
+// The previous run's manifest: names, one per line. Anything but a regular file of at most 1 MiB
+// is no manifest.
 std::vector<std::string> read_manifest(const fs::path& path) {
   std::vector<std::string> names;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return names;
-  struct stat info {};
-  std::string text;
-  if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size <= (1 << 20)) {
-    text.resize(std::size_t(info.st_size));
-    std::size_t got = 0;
-    while (got < text.size()) {
-      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      got += std::size_t(n);
-    }
-    text.resize(got);
-  }
-  ::close(fd);
-  std::istringstream lines(text);
+  const OutputFileRead read = read_output_file(path.string(), 1u << 20);
+  std::istringstream lines(read.text);
   for (std::string name; std::getline(lines, name);) names.push_back(name);
   return names;
 }
@@ -76,6 +61,30 @@ void write_all(int fd, const std::string& content, const std::string& file) {
 }
 
 }  // namespace
+
+OutputFileRead read_output_file(const std::string& path, std::uintmax_t max_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return {"", errno == ENOENT ? "missing" : errno == ELOOP ? "a symbolic link" : std::strerror(errno)};
+  struct stat info {};
+  OutputFileRead read;
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    read.problem = "not a regular file";
+  } else if (std::uintmax_t(info.st_size) > max_bytes) {
+    read.problem = "over the limit of " + std::to_string(max_bytes) + " bytes";
+  } else {
+    read.text.resize(std::size_t(info.st_size));
+    std::size_t got = 0;
+    while (got < read.text.size()) {
+      const ssize_t n = ::read(fd, read.text.data() + got, read.text.size() - got);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    read.text.resize(got);
+  }
+  ::close(fd);
+  return read;
+}
 
 OutputDirectory::OutputDirectory(std::string directory) : directory_(std::move(directory)) {
   if (directory_.empty()) fail("", "the directory name is empty");

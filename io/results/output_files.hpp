@@ -2,10 +2,21 @@
 // files are written into a private staging directory (mkdtemp, created exclusively, never through
 // a link) and renamed into place only by commit(); a lock file keeps a second run out meanwhile.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace sloshfem {
+
+// What reading one file of an output directory found: its text, or why it was not read.
+struct OutputFileRead {
+  std::string text;
+  std::string problem;  // empty when read; else "missing", "a symbolic link", "not a regular file", ...
+};
+
+// Reads `path` when it is a regular file of at most `max_bytes`. Links, FIFOs and devices are never
+// opened through (O_NOFOLLOW | O_NONBLOCK, then fstat), and a file over the limit is not read.
+OutputFileRead read_output_file(const std::string& path, std::uintmax_t max_bytes);
 
 class OutputDirectory {
  public:

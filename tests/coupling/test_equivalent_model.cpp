@@ -83,6 +83,16 @@ double worst_entry_error(const EquivalentModel& m, const DynamicMassModel& dm, c
   return worst;
 }
 
+// The fit of a model of `type` started 2 % off the exact parameters, pivot at the origin: the
+// optimiser, not the start, has to find the answer.
+EquivalentModelFit fit_from_perturbed_start(const ReducedModel& r, EquivalentModelType type) {
+  EquivalentModelOptions o;
+  o.type = type;
+  o.initial_perturbation = 0.02;
+  o.bottom = Eigen::Vector3d::Zero();
+  return fit_equivalent_model(r, o);
+}
+
 const std::vector<std::pair<int, int>> kLateralPitch = {{0, 0}, {1, 1}, {0, 4}, {1, 3}, {3, 3}, {4, 4}, {2, 2}};
 
 TEST(EquivalentModel, CylinderFitRecoversDodgeFromPerturbedStart) {
@@ -91,11 +101,7 @@ TEST(EquivalentModel, CylinderFitRecoversDodgeFromPerturbedStart) {
     const ReducedModel r = build_reduced_model(c, 6, true);
     const DynamicMassModel dm = dynamic_mass_model(r);
     for (EquivalentModelType type : {EquivalentModelType::spring_mass, EquivalentModelType::pendulum}) {
-      EquivalentModelOptions o;
-      o.type = type;
-      o.initial_perturbation = 0.02;
-      o.bottom = Eigen::Vector3d::Zero();
-      const EquivalentModelFit fit = fit_equivalent_model(r, o);
+      const EquivalentModelFit fit = fit_from_perturbed_start(r, type);
       const EquivalentModel& m = fit.model;
       const EquivalentModelSummary& s = fit.summary;
       ASSERT_EQ(m.oscillators.size(), 3u);
@@ -428,11 +434,7 @@ TEST(EquivalentModel, BoxFitsTwoIndependentDirections) {
   const ReducedModel r = build_reduced_model(c, 4, true);
   const DynamicMassModel dm = dynamic_mass_model(r);
   for (EquivalentModelType type : {EquivalentModelType::spring_mass, EquivalentModelType::pendulum}) {
-    EquivalentModelOptions o;
-    o.type = type;
-    o.initial_perturbation = 0.02;
-    o.bottom = Eigen::Vector3d::Zero();
-    const EquivalentModelFit fit = fit_equivalent_model(r, o);
+    const EquivalentModelFit fit = fit_from_perturbed_start(r, type);
     const EquivalentModel& m = fit.model;
     ASSERT_EQ(m.oscillators.size(), 4u);
     EXPECT_EQ(fit.summary.pairs, 0);

@@ -18,6 +18,7 @@
 #include "fem/errors.hpp"
 #include "fem/geometry.hpp"
 #include "io/formats/geometry_input.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -28,64 +29,12 @@ using Eigen::MatrixX3i;
 using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 
-TankShape cylinder(double R, double L, const Vector3d& origin = Vector3d::Zero(),
-                   const Vector3d& axis = Vector3d::UnitZ()) {
-  TankShape s;
-  s.kind = ShapeKind::cylinder;
-  s.radius = R;
-  s.length = L;
-  s.origin = origin;
-  s.axis = axis;
-  return s;
-}
-
-TankShape sphere(double R, const Vector3d& origin = Vector3d::Zero()) {
-  TankShape s;
-  s.kind = ShapeKind::sphere;
-  s.radius = R;
-  s.origin = origin;
-  return s;
-}
-
-TankShape ellipsoid(const Vector3d& abc, const Vector3d& origin = Vector3d::Zero(),
-                    const Vector3d& axis = Vector3d::UnitZ()) {
-  TankShape s;
-  s.kind = ShapeKind::ellipsoid;
-  s.semi_axes = abc;
-  s.origin = origin;
-  s.axis = axis;
-  return s;
-}
-
-TankShape box(const Vector3d& size, const Vector3d& origin = Vector3d::Zero(),
-              const Vector3d& axis = Vector3d::UnitZ()) {
-  TankShape s;
-  s.kind = ShapeKind::box;
-  s.size = size;
-  s.origin = origin;
-  s.axis = axis;
-  return s;
-}
-
-Dome dome(DomeKind kind, double k = 0.0) {
-  Dome d;
-  d.kind = kind;
-  d.height_ratio = k;
-  return d;
-}
-
-TankShape capsule(double R, double L, const Dome& bottom, const Dome& top, const Vector3d& origin = Vector3d::Zero(),
-                  const Vector3d& axis = Vector3d::UnitZ()) {
-  TankShape s;
-  s.kind = ShapeKind::capsule;
-  s.radius = R;
-  s.length = L;
-  s.bottom = bottom;
-  s.top = top;
-  s.origin = origin;
-  s.axis = axis;
-  return s;
-}
+using test_support::box;
+using test_support::capsule;
+using test_support::cylinder;
+using test_support::dome;
+using test_support::ellipsoid;
+using test_support::sphere;
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 

@@ -52,13 +52,7 @@ using test_support::sphere;
 
 // Capsule with a hemispherical bottom and an ellipsoidal top (dome height = k R).
 TankShape capsule(double R, double L, double k) {
-  TankShape s;
-  s.kind = ShapeKind::capsule;
-  s.radius = R;
-  s.length = L;
-  s.bottom = {DomeKind::hemispherical, 1.0};
-  s.top = {DomeKind::ellipsoidal, k};
-  return s;
+  return test_support::capsule(R, L, test_support::dome(DomeKind::hemispherical, 1.0), test_support::dome(DomeKind::ellipsoidal, k));
 }
 
 // Closed outward triangle surface of a torus about the tank z axis: ring radius R, tube radius

@@ -15,6 +15,7 @@
 
 #include "fem/geometry.hpp"
 #include "io/pipeline/pipeline.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -25,13 +26,7 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 
-TankShape cylinder(double R, double L) {
-  TankShape s;
-  s.kind = ShapeKind::cylinder;
-  s.radius = R;
-  s.length = L;
-  return s;
-}
+using test_support::cylinder;
 
 TankShape revolution(std::vector<Vector2d> zr, bool spline = false) {
   TankShape s;
