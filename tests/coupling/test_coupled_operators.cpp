@@ -26,6 +26,8 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "modal/sloshing_modes.hpp"
+#include "tests/meshed_liquid.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -36,13 +38,7 @@ using Eigen::VectorXd;
 constexpr double kRho = 1000.0, kG = 9.81;
 
 // Upright cylinder R = 1 (length 2) filled to h = 1, curved P2, with a rigid body whose cg is xi.
-struct CylinderCase {
-  std::unique_ptr<TankGeometry> geometry;
-  SurfacePlane plane;
-  LiquidMesh mesh;
-  FeSpace space;
-  Eigen::SparseMatrix<double> A;
-  std::unique_ptr<NeumannSolver> solver;
+struct CylinderCase : test_support::MeshedLiquid {
   RigidBody body;
   StokesZhukovsky sz;
   SloshModes modes;
@@ -51,19 +47,7 @@ struct CylinderCase {
 const CylinderCase& cylinder_setup() {
   static const std::unique_ptr<CylinderCase> setup = [] {
     auto s = std::make_unique<CylinderCase>();
-    TankShape shape;
-    shape.kind = ShapeKind::cylinder;
-    shape.radius = 1.0;
-    shape.length = 2.0;
-    s->geometry = TankGeometry::create(shape);
-    s->plane = free_surface_plane(*s->geometry, Vector3d(0, 0, -kG), FillSpec{false, 1.0});
-    MeshingOptions options;
-    options.size = 0.25;
-    MeshingSummary summary;
-    s->mesh = mesh_liquid(*s->geometry, s->plane, true, options, summary);
-    s->space = build_fe_space(s->mesh, 2, s->geometry.get());
-    s->A = stiffness_matrix(s->space);
-    s->solver = std::make_unique<NeumannSolver>(s->space, s->A);
+    test_support::mesh_and_factor(*s, test_support::cylinder(1.0, 2.0), Vector3d(0, 0, -kG), FillSpec{false, 1.0}, 0.25, 2);
     s->body.mass = 500.0;
     s->body.cg = Vector3d(0.05, -0.02, 0.8);
     s->body.inertia << 300.0, 5.0, -3.0, 5.0, 280.0, 2.0, -3.0, 2.0, 200.0;

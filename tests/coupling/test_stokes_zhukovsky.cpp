@@ -27,6 +27,7 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "modal/sloshing_modes.hpp"
+#include "tests/meshed_liquid.hpp"
 #include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
@@ -47,14 +48,8 @@ TankShape tilted_capsule() {
                                Vector3d(std::sin(0.7) * std::cos(0.3), std::sin(0.7) * std::sin(0.3), std::cos(0.7)));
 }
 
-// One meshed liquid with its FE space, stiffness and Neumann solver (cached: meshing is the slow part).
-struct Liquid {
-  std::unique_ptr<TankGeometry> geometry;
-  SurfacePlane plane;
-  LiquidMesh mesh;
-  FeSpace space;
-  Eigen::SparseMatrix<double> A;
-  std::unique_ptr<NeumannSolver> solver;
+// One meshed liquid under its gravity (cached: meshing is the slow part).
+struct Liquid : test_support::MeshedLiquid {
   Vector3d gravity;
 };
 
@@ -65,16 +60,7 @@ const Liquid& liquid(const std::string& key, const TankShape& shape, const FillS
   if (!entry) {
     auto l = std::make_unique<Liquid>();
     l->gravity = gravity;
-    l->geometry = TankGeometry::create(shape);
-    l->plane = free_surface_plane(*l->geometry, gravity, fill);
-    const bool has_free_surface = l->plane.offset < l->geometry->support_max(l->plane.up);
-    MeshingOptions options;
-    options.size = size;
-    MeshingSummary summary;
-    l->mesh = mesh_liquid(*l->geometry, l->plane, has_free_surface, options, summary);
-    l->space = build_fe_space(l->mesh, order, curved ? l->geometry.get() : nullptr);
-    l->A = stiffness_matrix(l->space);
-    l->solver = std::make_unique<NeumannSolver>(l->space, l->A);
+    test_support::mesh_and_factor(*l, shape, gravity, fill, size, order, curved);
     entry = std::move(l);
   }
   return *entry;
