@@ -16,6 +16,7 @@
 #include "fem/liquid_mesh.hpp"
 #include "io/formats/geometry_input.hpp"
 #include "io/pipeline/pipeline.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -117,10 +118,7 @@ TEST(InternalsMeshing, EstimateCountsTheRefinementNearInternals) {
 // wall next to an R/50 ring follows the exact wall to 2.5 % of the local bound 2 t + distance, and
 // the whole surface has a fraction of the triangles of the uniform tessellation at 2 t it replaced.
 TEST(InternalsMeshing, WallIsTessellatedFinelyOnlyNearTheInternals) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 1.5;
+  TankShape shape = test_support::cylinder(1.0, 1.5);
   const auto tank = TankGeometry::create(shape);
   const auto g = make_liquid_domain(TankGeometry::create(shape), shape, {annulus(InternalKind::ring_baffle, 1.05, 0.8)});
   constexpr double h = 0.15, fine = kInternalSizeFraction * kThickness;
@@ -146,10 +144,7 @@ TEST(InternalsMeshing, WallIsTessellatedFinelyOnlyNearTheInternals) {
 // The size field: on a thin ring it is a fraction of the ring's thickness, and it grows with the
 // distance from the ring; without internals there is none.
 TEST(InternalsMeshing, SizeFieldFollowsTheThickness) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const SurfacePlane plane{Eigen::Vector3d::UnitZ(), 1.5};
   EXPECT_FALSE(internals_size_field(*TankGeometry::create(shape), plane, true));
   for (const double t : {0.02, 0.05}) {

@@ -10,6 +10,7 @@
 #include "fem/fe_space.hpp"
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -18,10 +19,7 @@ namespace {
 // rounded point, the clipped surface had zero-length edges and Mesh_3 aborted on a
 // zero-length feature segment (CGAL assertion in Mesh_domain_with_polyline_features_3).
 TEST(MeshRegression, ClipLeavesNoZeroLengthEdges) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const auto geometry = TankGeometry::create(shape);
   const SurfacePlane plane{Eigen::Vector3d::UnitZ(), 1.0};
   TriangleSurface wall;
@@ -45,10 +43,7 @@ TEST(MeshRegression, ClipLeavesNoZeroLengthEdges) {
 // two runs of a filled cylinder at size 0.4 gave 978 and 979 tetrahedra, and at size 0.3 the
 // curved P2 space had folded elements.
 TEST(MeshRegression, OptimisedMeshIsDeterministicAndCurvable) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const auto geometry = TankGeometry::create(shape);
   const SurfacePlane plane = free_surface_plane(*geometry, {0, 0, -9.81}, FillSpec{true, 1.0});
   for (double size : {0.4, 0.3}) {
@@ -74,10 +69,7 @@ TEST(MeshRegression, RandomSliverPerturbationStaysWithinItsBudget) {
   torus.kind = ShapeKind::torus;
   torus.major_radius = 1.2;
   torus.minor_semi_axes = {0.3, 0.3};
-  TankShape cylinder;
-  cylinder.kind = ShapeKind::cylinder;
-  cylinder.radius = 1.0;
-  cylinder.length = 2.0;
+  TankShape cylinder = test_support::cylinder(1.0, 2.0);
   for (const auto& [shape, size, binds] : {std::tuple{torus, 0.075, true}, std::tuple{cylinder, 0.1, false}}) {
     const auto geometry = TankGeometry::create(shape);
     const SurfacePlane plane = free_surface_plane(*geometry, {0, 0, -9.81}, FillSpec{true, 0.5});

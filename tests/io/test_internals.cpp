@@ -18,6 +18,7 @@
 #include "io/pipeline/pipeline.hpp"
 #include "io/formats/tank_file.hpp"
 #include "tests/temp_dir.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -138,10 +139,7 @@ TEST(InternalsDomain, BadInternalsNameTheInternal) {
 }
 
 TEST(InternalsDomain, InconsistentInternalsAreInternalErrors) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const auto message = [&](const Internal& in) {
     try {
       make_liquid_domain(TankGeometry::create(shape), shape, {ring(1.0, 0.5, 0.1), in});
@@ -167,10 +165,7 @@ TEST(InternalsDomain, InconsistentInternalsAreInternalErrors) {
 }
 
 TEST(InternalsDomain, VolumesAreTheTankMinusTheInternals) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const double R = 1.0, L = 2.0;
   const SurfacePlane top{Vector3d::UnitZ(), 10.0};
   // A floating annular disc: exact.
@@ -291,10 +286,7 @@ TEST(InternalsDomain, SolidThroughATorusHoleSticksOut) {
 }
 
 TEST(InternalsDomain, ProjectionKeepsBafflePointsOnTheBaffle) {
-  TankShape shape;
-  shape.kind = ShapeKind::cylinder;
-  shape.radius = 1.0;
-  shape.length = 2.0;
+  TankShape shape = test_support::cylinder(1.0, 2.0);
   const auto g = make_liquid_domain(TankGeometry::create(shape), shape, {ring(1.0, 0.8, 0.02)});
   // On the baffle's top face near the wall: stays there (not onto the wall 0.05 away).
   const Vector3d on_top(0.95, 0.0, 1.01);
