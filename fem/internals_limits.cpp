@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fem/errors.hpp"
+#include "fem/geometry/numerics.hpp"
 #include "fem/number_format.hpp"
 
 namespace sloshfem {
@@ -73,7 +74,65 @@ std::pair<double, std::string> smallest_dimension(const Internal& in) {
   return least;
 }
 
+// Points of an annular internal that must lie inside the tank: the circles where its finite faces
+// meet (the baffle's inner edges; a tube's outer edge at a finite end, or half-way up the tank).
+std::vector<Eigen::Vector3d> anchor_points(const Internal& in, const TankExtent& e, const Eigen::Vector3d& origin,
+                                    const Eigen::Matrix3d& rot) {
+  std::vector<Eigen::Vector2d> rz;
+  const double zmid = 0.5 * (std::max(in.bottom, e.bottom) + std::min(in.top, e.top));
+  const std::vector<double> heights = {std::isinf(in.bottom) ? zmid : in.bottom, std::isinf(in.top) ? zmid : in.top};
+  for (const double z : heights) {
+    if (in.inner_radius > 0.0) rz.emplace_back(in.inner_radius, z);
+    if (std::isfinite(in.outer_radius)) rz.emplace_back(in.outer_radius, z);
+    if (in.inner_radius == 0.0 && std::isinf(in.outer_radius)) rz.emplace_back(0.0, z);
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector2d& p : rz)
+    for (int j = 0; j < 16; ++j) {
+      const double a = 2.0 * std::numbers::pi * j / 16;
+      points.push_back(origin + rot * Eigen::Vector3d(p.x() * std::cos(a), p.x() * std::sin(a), p.y()));
+    }
+  return points;
+}
+
+// The edge circles of every annular internal inside the tank, checked for all of them before any
+// is tessellated: 100 rings with the last above the top took 25 s to be refused.
+void check_anchors(const TankGeometry& tank, const std::vector<Internal>& internals, const TankExtent& extent,
+                   const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot) {
+  const double tol = 1e-9 * tank.size_scale();
+  for (std::size_t k = 0; k < internals.size(); ++k) {
+    const Internal& in = internals[k];
+    if (in.kind == InternalKind::solid) continue;
+    const bool inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
+    for (const Eigen::Vector3d& p : anchor_points(in, extent, origin, rot)) {
+      if (tank.implicit(p) < -tol) continue;
+      if (inside) refuse_sticking_out(int(k), in.kind, p);
+      fail(int(k), "the " + internal_kind_name(in.kind) + "'s edge at " + geometry::vec(p) +
+                       " is not inside the tank (expected its inner edge, or a tube's outer surface, inside)");
+    }
+  }
+}
+
 }  // namespace
+
+TankExtent tank_extent(const TankGeometry& tank, const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot) {
+  TankExtent e;
+  double rx = 0.0, ry = 0.0;
+  for (const double s : {1.0, -1.0}) {
+    rx = std::max(rx, tank.support_max(s * rot.col(0)) - s * rot.col(0).dot(origin));
+    ry = std::max(ry, tank.support_max(s * rot.col(1)) - s * rot.col(1).dot(origin));
+  }
+  e.radius = std::hypot(rx, ry);
+  e.bottom = tank.support_min(rot.col(2)) - rot.col(2).dot(origin);
+  e.top = tank.support_max(rot.col(2)) - rot.col(2).dot(origin);
+  e.margin = 0.05 * tank.size_scale();
+  return e;
+}
+
+[[noreturn]] void refuse_sticking_out(int index, InternalKind kind, const Eigen::Vector3d& p) {
+  fail(index, "the " + internal_kind_name(kind) + " sticks out of the tank at " + geometry::vec(p) +
+                  " (expected it inside the tank; a ring baffle without outer_radius reaches the wall)");
+}
 
 void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot,
                               const std::vector<Internal>& internals) {
@@ -102,6 +161,7 @@ void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& o
       if (gap < least) fail(int(k), "the " + internal_kind_name(in.kind) + " comes within " + format_number(gap) + " m of " + other + apart);
     }
   }
+  check_anchors(tank, internals, tank_extent(tank, origin, rot), origin, rot);
 }
 
 }  // namespace sloshfem

@@ -21,10 +21,22 @@ inline constexpr std::size_t kMaxInternals = 32;
 // holds; the mesh-size estimate then decides the cost of what this admits.
 inline constexpr double kMinFeatureRatio = 1e-3;
 
+// Tank-frame extent of a tank placed by `origin` and `rot`: the radius of a cylinder about the axis
+// holding it, its axial range, and the margin by which an internal's infinite radius or end is
+// carried past it.
+struct TankExtent {
+  double radius = 0.0, bottom = 0.0, top = 0.0, margin = 0.0;
+};
+TankExtent tank_extent(const TankGeometry& tank, const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot);
+
+// Throws InternalError for internal `index` of kind `kind`, whose point `p` lies outside the tank.
+[[noreturn]] void refuse_sticking_out(int index, InternalKind kind, const Eigen::Vector3d& p);
+
 // Throws InternalError (index -1 for the count) when there are more than kMaxInternals internals,
 // when an annular internal of `tank` (placed by `origin` and the tank-frame rotation `rot`) has a
 // feature below kMinFeatureRatio * tank.size_scale(), or when two annular internals overlap, touch
-// or come closer than that. Analytic and sampled at 16 azimuths: no tessellation.
+// or come closer than that, or when an annular internal's edge circles are not inside the tank.
+// Analytic and sampled at 16 azimuths: no tessellation.
 void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot,
                               const std::vector<Internal>& internals);
 

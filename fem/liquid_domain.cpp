@@ -427,28 +427,9 @@ class LiquidDomain final : public TankGeometry {
 
 [[noreturn]] void fail(std::size_t index, const std::string& problem) { throw InternalError(int(index), problem); }
 
-// Tank-frame extent: radius of a cylinder about the axis holding the tank, and its axial range.
-struct Extent {
-  double radius = 0.0, bottom = 0.0, top = 0.0, margin = 0.0;
-};
-
-Extent tank_extent(const TankGeometry& tank, const Vector3d& origin, const Eigen::Matrix3d& rot) {
-  Extent e;
-  double rx = 0.0, ry = 0.0;
-  for (const double s : {1.0, -1.0}) {
-    rx = std::max(rx, tank.support_max(s * rot.col(0)) - s * rot.col(0).dot(origin));
-    ry = std::max(ry, tank.support_max(s * rot.col(1)) - s * rot.col(1).dot(origin));
-  }
-  e.radius = std::hypot(rx, ry);
-  e.bottom = tank.support_min(rot.col(2)) - rot.col(2).dot(origin);
-  e.top = tank.support_max(rot.col(2)) - rot.col(2).dot(origin);
-  e.margin = 0.05 * tank.size_scale();
-  return e;
-}
-
 // Exact solid of an annular internal, with an infinite outer radius or end replaced by one past
 // the tank; its sizes were checked by check_internals_up_front.
-std::unique_ptr<TankGeometry> annular_solid(const Internal& in, const Extent& e, const Vector3d& origin,
+std::unique_ptr<TankGeometry> annular_solid(const Internal& in, const TankExtent& e, const Vector3d& origin,
                                             const Eigen::Matrix3d& rot) {
   const double r0 = in.inner_radius;
   const double r1 = std::isinf(in.outer_radius) ? e.radius + e.margin : in.outer_radius;
@@ -462,38 +443,11 @@ std::unique_ptr<TankGeometry> annular_solid(const Internal& in, const Extent& e,
   return geometry::make_revolution(zr, false, origin, rot);
 }
 
-// Points of an annular internal that must lie inside the tank: the circles where its finite faces
-// meet (the baffle's inner edges; a tube's outer edge at a finite end, or half-way up the tank).
-std::vector<Vector3d> anchor_points(const Internal& in, const Extent& e, const Vector3d& origin,
-                                    const Eigen::Matrix3d& rot) {
-  std::vector<Vector2d> rz;
-  const double zmid = 0.5 * (std::max(in.bottom, e.bottom) + std::min(in.top, e.top));
-  const std::vector<double> heights = {std::isinf(in.bottom) ? zmid : in.bottom, std::isinf(in.top) ? zmid : in.top};
-  for (const double z : heights) {
-    if (in.inner_radius > 0.0) rz.emplace_back(in.inner_radius, z);
-    if (std::isfinite(in.outer_radius)) rz.emplace_back(in.outer_radius, z);
-    if (in.inner_radius == 0.0 && std::isinf(in.outer_radius)) rz.emplace_back(0.0, z);
-  }
-  std::vector<Vector3d> points;
-  for (const Vector2d& p : rz)
-    for (int j = 0; j < 16; ++j) {
-      const double a = 2.0 * geometry::kPi * j / 16;
-      points.push_back(origin + rot * Vector3d(p.x() * std::cos(a), p.x() * std::sin(a), p.y()));
-    }
-  return points;
-}
-
-[[noreturn]] void stuck_out(std::size_t k, const std::string& what, const Vector3d& p) {
-  fail(k, "the " + what + " sticks out of the tank at " + geometry::vec(p) +
-              " (expected it inside the tank; a ring baffle without outer_radius reaches the wall)");
-}
-
 // The exact solid of internal k, its tessellation and thickness, checked to lie inside the tank
 // where it must: everything about it that needs no boolean with the tank or the other internals.
-Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, const Extent& extent,
+Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, const TankExtent& extent,
                const Vector3d& origin, const Eigen::Matrix3d& rot, double h) {
   Part part;
-  const std::string what = internal_kind_name(in.kind);
   const double tol = 1e-9 * tank.size_scale();
   if (in.kind == InternalKind::solid) {
     try {
@@ -512,26 +466,9 @@ Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, cons
                                  [](const Vector3d&) { return true; });
   if (part.inside)
     for (Eigen::Index v = 0; v < part.surface.V.rows(); ++v)
-      if (!(tank.implicit(part.surface.V.row(v).transpose()) < -tol)) stuck_out(k, what, part.surface.V.row(v));
+      if (!(tank.implicit(part.surface.V.row(v).transpose()) < -tol))
+        refuse_sticking_out(int(k), in.kind, part.surface.V.row(v));
   return part;
-}
-
-// The edge circles of every annular internal inside the tank, checked for all of them before any
-// is tessellated: 100 rings with the last above the top took 25 s to be refused.
-void check_anchors(const TankGeometry& tank, const std::vector<Internal>& internals, const Extent& extent,
-                   const Vector3d& origin, const Eigen::Matrix3d& rot) {
-  const double tol = 1e-9 * tank.size_scale();
-  for (std::size_t k = 0; k < internals.size(); ++k) {
-    const Internal& in = internals[k];
-    if (in.kind == InternalKind::solid) continue;
-    const bool inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
-    for (const Vector3d& p : anchor_points(in, extent, origin, rot)) {
-      if (tank.implicit(p) < -tol) continue;
-      if (inside) stuck_out(k, internal_kind_name(in.kind), p);
-      fail(k, "the " + internal_kind_name(in.kind) + "'s edge at " + geometry::vec(p) +
-                  " is not inside the tank (expected its inner edge, or a tube's outer surface, inside)");
-    }
-  }
 }
 
 // The wetted part of a part that reaches outside the tank (a ring baffle through the wall, a
@@ -562,11 +499,10 @@ std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> t
   if (internals.empty()) return tank;
   const Eigen::Matrix3d rot = tank_frame_rotation(shape.axis);
   const Vector3d& origin = shape.origin;
-  check_internals_up_front(*tank, origin, rot, internals);
-  const Extent extent = tank_extent(*tank, origin, rot);
-  const double h = kCheckSpacing * tank->size_scale();
   // Every internal's own checks first, so that a bad last one is refused before any boolean.
-  check_anchors(*tank, internals, extent, origin, rot);
+  check_internals_up_front(*tank, origin, rot, internals);
+  const TankExtent extent = tank_extent(*tank, origin, rot);
+  const double h = kCheckSpacing * tank->size_scale();
   std::vector<Part> parts;
   for (std::size_t k = 0; k < internals.size(); ++k)
     parts.push_back(make_part(*tank, internals[k], k, extent, origin, rot, h));
