@@ -19,6 +19,7 @@
 #include "fem/meridian_viscous.hpp"
 #include "io/pipeline/analysis_route.hpp"
 #include "io/pipeline/memory_guard.hpp"
+#include "io/pipeline/meridian_time.hpp"
 #include "io/pipeline/stage_guard.hpp"
 
 namespace sloshfem {
@@ -292,6 +293,7 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
   const MeridianFrame frame = meridian_frame(*a.geometry, a.plane.up);
   const MeridianMeshOptions options = meridian_options(a, meridian_order(a, frame));
   check_meridian_memory(a, frame, options);
+  check_meridian_time(a, meridian_work(a, frame, options, estimated_meridian_triangles(a, frame, options)));
   const TankGeometry& tank = bare_tank(*a.geometry);
   m->mesh = mesh_meridian(tank, frame, a.plane, a.has_free_surface, options);
   m->graded_order = options.corner_order;
