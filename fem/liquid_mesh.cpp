@@ -293,39 +293,6 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
   return pull_back_inverting_snaps(mesh, unsnapped, wall, surface);
 }
 
-// The tagged boundary must be a closed, oriented 2-manifold: every edge in two facets with
-// opposite directions and the facets around every vertex one connected fan. Mesh_3 breaks this
-// (pockets at a vertex) when the liquid is thinner than the mesh size.
-void check_boundary_manifold(const LiquidMesh& mesh) {
-  const auto fail = [](const std::string& what) {
-    throw NumericalError("the liquid boundary mesh is not a closed manifold surface (" + what +
-                         "); the liquid is probably thinner than the mesh edges somewhere (a thin layer, or a narrow gap next to "
-                         "an internal): set mesh.size below the thinnest part of the liquid");
-  };
-  std::map<std::pair<int, int>, int> directed;
-  std::map<int, std::vector<Eigen::Index>> around;
-  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.facets(f, k), b = mesh.facets(f, (k + 1) % 3);
-      if (++directed[{a, b}] > 1) fail("an edge is used twice in the same direction");
-      around[a].push_back(f);
-    }
-  for (const auto& [edge, count] : directed)
-    if (!directed.count({edge.second, edge.first})) fail("an open edge");
-  for (const auto& [v, facets] : around) {
-    DisjointSets fan(int(facets.size()));
-    for (std::size_t i = 0; i < facets.size(); ++i)
-      for (std::size_t j = i + 1; j < facets.size(); ++j) {
-        int shared = 0;
-        for (int p = 0; p < 3; ++p)
-          for (int q = 0; q < 3; ++q) shared += mesh.facets(facets[i], p) == mesh.facets(facets[j], q);
-        if (shared == 2) fan.unite(int(i), int(j));
-      }
-    for (std::size_t i = 1; i < facets.size(); ++i)
-      if (fan.find(int(i)) != fan.find(0)) fail("a non-manifold vertex");
-  }
-}
-
 void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
   const int nv = int(mesh.vertices.rows());
   DisjointSets volume(nv), boundary(nv);
@@ -363,6 +330,39 @@ void compute_topology(const LiquidMesh& mesh, MeshingSummary& summary) {
 }
 
 }  // namespace
+
+// The tagged boundary must be a closed, oriented 2-manifold: every edge in two facets with
+// opposite directions and the facets around every vertex one connected fan. Mesh_3 breaks this
+// (pockets at a vertex) when the liquid is thinner than the mesh size.
+void check_boundary_manifold(const LiquidMesh& mesh) {
+  const auto fail = [](const std::string& what) {
+    throw NumericalError("the liquid boundary mesh is not a closed manifold surface (" + what +
+                         "); the liquid is probably thinner than the mesh edges somewhere (a thin layer, or a narrow gap next to "
+                         "an internal): set mesh.size below the thinnest part of the liquid");
+  };
+  std::map<std::pair<int, int>, int> directed;
+  std::map<int, std::vector<Eigen::Index>> around;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.facets(f, k), b = mesh.facets(f, (k + 1) % 3);
+      if (++directed[{a, b}] > 1) fail("an edge is used twice in the same direction");
+      around[a].push_back(f);
+    }
+  for (const auto& [edge, count] : directed)
+    if (!directed.count({edge.second, edge.first})) fail("an open edge");
+  for (const auto& [v, facets] : around) {
+    DisjointSets fan(int(facets.size()));
+    for (std::size_t i = 0; i < facets.size(); ++i)
+      for (std::size_t j = i + 1; j < facets.size(); ++j) {
+        int shared = 0;
+        for (int p = 0; p < 3; ++p)
+          for (int q = 0; q < 3; ++q) shared += mesh.facets(facets[i], p) == mesh.facets(facets[j], q);
+        if (shared == 2) fan.unite(int(i), int(j));
+      }
+    for (std::size_t i = 1; i < facets.size(); ++i)
+      if (fan.find(int(i)) != fan.find(0)) fail("a non-manifold vertex");
+  }
+}
 
 void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary) { compute_topology(mesh, summary); }
 

@@ -102,6 +102,12 @@ struct MeshEstimate {
 MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, int order);
 
+// Throws NumericalError unless the boundary facets of `mesh` form a closed, oriented 2-manifold
+// (every edge in two facets of opposite directions, one fan of facets around every vertex). The
+// message says the liquid is probably thinner than the mesh edges and asks for a mesh.size below
+// its thinnest part (mesh_liquid checks Mesh_3's output with it).
+void check_boundary_manifold(const LiquidMesh& mesh);
+
 // Connected components, boundary components and first Betti number of the mesh, into the summary.
 void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary);
 
