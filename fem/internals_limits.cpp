@@ -164,4 +164,24 @@ void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& o
   check_anchors(tank, internals, tank_extent(tank, origin, rot), origin, rot);
 }
 
+void check_clearance(const TankGeometry& tank, const std::vector<Internal>& internals, std::size_t j, std::size_t k,
+                     const TankGeometry& solid_j, const Eigen::MatrixX3d& points_j, const TankGeometry& solid_k,
+                     const Eigen::MatrixX3d& points_k) {
+  if (internals[j].kind != InternalKind::solid && internals[k].kind != InternalKind::solid) return;
+  double clearance = std::numeric_limits<double>::infinity();
+  const auto sample = [&](const TankGeometry& solid, const Eigen::MatrixX3d& points) {
+    for (Eigen::Index v = 0; v < points.rows(); ++v)
+      if (tank.implicit(points.row(v).transpose()) < 0.0)
+        clearance = std::min(clearance, solid.implicit(points.row(v).transpose()));
+  };
+  sample(solid_j, points_k);
+  sample(solid_k, points_j);
+  const double least = kMinFeatureRatio * tank.size_scale();
+  if (clearance >= least) return;
+  const std::string what = "the " + internal_kind_name(internals[k].kind), other = "internal " + std::to_string(j);
+  const std::string apart = " (expected separate internals, at least " + format_number(least) + " m apart)";
+  if (clearance <= 1e-9 * tank.size_scale()) fail(int(k), what + " touches " + other + apart);
+  fail(int(k), what + " comes within " + format_number(clearance) + " m of " + other + apart);
+}
+
 }  // namespace sloshfem

@@ -40,4 +40,13 @@ TankExtent tank_extent(const TankGeometry& tank, const Eigen::Vector3d& origin, 
 void check_internals_up_front(const TankGeometry& tank, const Eigen::Vector3d& origin, const Eigen::Matrix3d& rot,
                               const std::vector<Internal>& internals);
 
+// Throws InternalError for internal k when internal j < k or k is a `solid` and the two come
+// within kMinFeatureRatio * tank.size_scale() of each other, as two annular internals may not
+// (check_internals_up_front): "touches" at a clearance of 1e-9 of the tank's size or less. The
+// clearance is sampled: each solid's exact signed distance at the other's tessellation vertices
+// `points_j`, `points_k` (those inside the tank). Overlaps are refused before, by their volume.
+void check_clearance(const TankGeometry& tank, const std::vector<Internal>& internals, std::size_t j, std::size_t k,
+                     const TankGeometry& solid_j, const Eigen::MatrixX3d& points_j, const TankGeometry& solid_k,
+                     const Eigen::MatrixX3d& points_k);
+
 }  // namespace sloshfem

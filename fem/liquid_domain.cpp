@@ -519,6 +519,7 @@ std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> t
       if (enclosed_volume(boolean_intersection(a, b)) > 1e-12 * std::pow(tank->size_scale(), 3))
         fail(k, "the " + internal_kind_name(internals[k].kind) + " overlaps internal " + std::to_string(j) +
                     " (expected separate internals)");
+      check_clearance(*tank, internals, j, k, *parts[j].solid, parts[j].surface.V, *part.solid, part.surface.V);
     }
     liquid = boolean_difference(liquid, part.surface);
     const int pieces = outer_shell_count(liquid);

@@ -192,20 +192,25 @@ TEST(InternalsDomain, VolumesAreTheTankMinusTheInternals) {
   }
 }
 
-TEST(InternalsDomain, SolidFromASurfaceFile) {
-  // A cube of edge 0.4 centred at (0.2, 0, 0.8), outward triangles, written as OFF.
-  test_support::TempDir tmp("sloshfem_internals");
+// A cube of half-edge `half` centred at `centre`, outward triangles, as an OFF file's text.
+std::string cube_off(const Vector3d& centre, double half) {
   std::string off = "OFF\n8 12 0\n";
   for (int i = 0; i < 8; ++i)
-    off += std::to_string(0.2 * ((i & 1) ? 1 : -1) + 0.2) + " " + std::to_string(0.2 * ((i & 2) ? 1 : -1)) + " " +
-           std::to_string(0.2 * ((i & 4) ? 1 : -1) + 0.8) + "\n";
+    off += std::to_string(centre.x() + ((i & 1) ? half : -half)) + " " + std::to_string(centre.y() + ((i & 2) ? half : -half)) +
+           " " + std::to_string(centre.z() + ((i & 4) ? half : -half)) + "\n";
   for (const char* face : {"0 2 3 1", "4 5 7 6", "0 1 5 4", "2 6 7 3", "0 4 6 2", "1 3 7 5"}) {
     int a, b, c, d;
     std::sscanf(face, "%d %d %d %d", &a, &b, &c, &d);
     off += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n3 " + std::to_string(a) +
            " " + std::to_string(c) + " " + std::to_string(d) + "\n";
   }
-  tmp.write("cube.off", off);
+  return off;
+}
+
+TEST(InternalsDomain, SolidFromASurfaceFile) {
+  // A cube of edge 0.4 centred at (0.2, 0, 0.8).
+  test_support::TempDir tmp("sloshfem_internals");
+  tmp.write("cube.off", cube_off({0.2, 0.0, 0.8}, 0.2));
   const std::string tank = tmp.write("tank.yaml", kCylinder + "internals:\n  - {type: solid, file: cube.off}\n");
   const TankProblem p = read_tank_file(tank);
   const auto g = tank_geometry(p);
@@ -221,6 +226,32 @@ TEST(InternalsDomain, SolidFromASurfaceFile) {
   } catch (const InternalError& e) {
     EXPECT_NE(std::string(e.what()).find("the solid sticks out of the tank"), std::string::npos) << e.what();
   }
+}
+
+// A solid resting on a ring baffle, or closer to it than the feature limit, is refused as two
+// annular internals are (issue 29: the boolean overlap volume alone let touching solids through).
+TEST(InternalsDomain, SolidTouchingARingIsRefused) {
+  test_support::TempDir tmp("sloshfem_internals");
+  tmp.write("cube.off", cube_off({0.2, 0.0, 0.8}, 0.2));  // bottom face at z = 0.6, out to r = 0.45
+  const auto error = [&](double ring_top) {
+    const std::string ring = "  - {type: ring_baffle, height: " + std::to_string(ring_top - 0.015) +
+                             ", inner_radius: 0.3, thickness: 0.03}\n";
+    const std::string tank = tmp.write("tank.yaml", kCylinder + "internals:\n  - {type: solid, file: cube.off}\n" + ring);
+    try {
+      tank_geometry(read_tank_file(tank));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string touching = error(0.6), near = error(0.599);
+  EXPECT_NE(touching.find("tank.yaml: internals[1]: the ring baffle touches internal 0 (expected separate internals, "
+                          "at least 0.00346"),
+            std::string::npos)
+      << touching;
+  EXPECT_NE(near.find("tank.yaml: internals[1]: the ring baffle comes within 0.001"), std::string::npos) << near;
+  EXPECT_NE(near.find(" m of internal 0 (expected separate internals"), std::string::npos) << near;
+  EXPECT_EQ(error(0.55), "no error");
 }
 
 // The count, the smallest feature next to the tank's size and the gaps between annular internals
