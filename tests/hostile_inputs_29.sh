@@ -239,6 +239,8 @@ bar = 'OFF\n8 12 0\n' + ''.join('%g %g %g\n' % ((1.3 if i & 1 else -1.3), (0.05 
 for q in ['0 2 3 1', '4 5 7 6', '0 1 5 4', '2 6 7 3', '0 4 6 2', '1 3 7 5']:
     a, b, c, d = q.split(); bar += '3 %s %s %s\n3 %s %s %s\n' % (a, b, c, a, c, d)
 open('bar.off', 'w').write(bar)
+cv, cf = cube((0, -0.2, 0.6), 0.4, False)
+open('cube.off', 'w').write('OFF\n8 12 0\n' + ''.join('%g %g %g\n' % v for v in cv) + ''.join('3 %d %d %d\n' % t for t in cf))
 open('rings100.txt', 'w').write(''.join('  - {type: ring_baffle, height: %g, inner_radius: 0.8, thickness: 0.005}\n' % (0.02 * i) for i in range(1, 100)) + '  - {type: ring_baffle, height: 5, inner_radius: 0.8, thickness: 0.005}\n')
 open('discs300.txt', 'w').write(''.join('  - {type: disc, height: %g, outer_radius: 0.5, thickness: 0.004}\n' % (0.008 * i) for i in range(1, 301)))
 PY
@@ -263,6 +265,10 @@ tank '{shape: ellipsoid, semi_axes: [1, 1, 0.001]}' '{fraction: 0.5}' ell.yaml
 row 2 "oblate ellipsoid 1:1000" -- modes ell.yaml --quiet --out edir
 tank '{shape: ellipsoid, semi_axes: [0.001, 0.002, 1]}' '{fraction: 0.5}' ell2.yaml
 row 2 "prolate ellipsoid 1:1000" -- modes ell2.yaml --quiet --out edir
+row 2 "900 modes on the meridian sphere, 20 s budget" -- modes "$here/data/tanks/sphere.yaml" --modes 900 --time-limit 20 --quiet --out mdir
+row 2 "300 modes at 1e-7 on the meridian cylinder" -- modes "$here/data/tanks/cylinder.yaml" --modes 300 --accuracy 1e-7 --quiet --out mdir
+printf 'tank: {shape: cylinder, radius: 1, length: 2}\ninternals:\n  - {type: solid, file: cube.off}\n  - {type: ring_baffle, height: 0.585, inner_radius: 0.3, thickness: 0.03}\nfill: {height: 1.5}\n%s\n' "$liquid" > cube_ring.yaml
+row 2 "a solid cube resting on a ring baffle" -- mesh cube_ring.yaml --quiet
 
 # --- shallow and nearly full fills on every shape (mesh only; exit 0: meshed) ---
 if [ "${HOSTILE_FILLS:-1}" = 1 ]; then
