@@ -157,6 +157,16 @@ std::optional<double> column_depth(const TankGeometry& geometry, const SurfacePl
 double tet_volume6(const std::array<Vector3d, 4>& x) { return (x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0]); }
 
 // Free-surface triangulation lifted into the plane: vertices, triangles, rim flags.
+// Edge bound of the free surface's 2-D triangulation over the surface size h_s. The sizing behind
+// h_s (fem/mesh_sizing.hpp, its error model included) is that of Mesh_3's meshes, whose free
+// surface holds about 1.6 triangles per h_s^2 (box 2 x 1 m at fills 0.33, 0.5 and 0.8: 1.62); CGAL's
+// 2-D mesher under an edge bound b gives about 5.0 per b^2 (box fills 0.12 and 0.30: 4.97 to 5.0), its
+// edges lying between b / 2 and b. At b = h_s the layered meshes had 3.1 times Mesh_3's triangles
+// and eigenvalue errors 5 to 10 times below those of the isotropic mesh just past the switch, and
+// cost 4.5 times as much (box fill 0.30: 160k tetrahedra, 23 s; fill 0.33: 25k, 5 s): the sweep's
+// cost jumped with the fill. sqrt(5.0 / 1.62) gives Mesh_3's density.
+constexpr double kPlaneEdgeBoundRatio = 1.75;
+
 struct Surface {
   std::vector<Vector3d> top;
   std::vector<std::array<int, 3>> triangles;
@@ -171,7 +181,7 @@ std::optional<Surface> free_surface_triangulation(const TankGeometry& geometry, 
   Eigen::MatrixX2d points(Eigen::Index(outline.points.size()), 2);
   for (std::size_t i = 0; i < outline.points.size(); ++i)
     points.row(Eigen::Index(i)) << (outline.points[i] - origin).dot(e1), (outline.points[i] - origin).dot(e2);
-  const PlaneTriangulation flat = mesh_planar_region(points, outline.segments, h);
+  const PlaneTriangulation flat = mesh_planar_region(points, outline.segments, kPlaneEdgeBoundRatio * h);
   Surface s;
   std::vector<Vector3d> lifted(flat.V.rows());
   for (Eigen::Index v = 0; v < flat.V.rows(); ++v) {
@@ -412,11 +422,12 @@ std::optional<LiquidMesh> mesh_thin_layer(const TankGeometry& geometry, const Su
 }
 
 MeshEstimate estimate_thin_layer(const ThinLayerPlan& plan, int order) {
-  // Triangles of fem/cgal_plane_mesher.cpp per h^2 of free surface (edge bound h, shape bound 0.125),
+  // Triangles of fem/cgal_plane_mesher.cpp per h^2 of free surface (edge bound kPlaneEdgeBoundRatio h,
+  // shape bound 0.125: Mesh_3's density, see kPlaneEdgeBoundRatio),
   // and the counts of a prism column mesh: V2 ~ T2 / 2 vertices per layer, T2 N prisms of three
   // tetrahedra; P2 nodes (N + 1) V2 vertices + (N + 1) E2 horizontal + N V2 vertical + N E2 side
   // diagonals + N T2 inner diagonals = (10 N + 4) V2 with E2 ~ 3 V2.
-  constexpr double kTrianglesPerSquare = 2.3;
+  constexpr double kTrianglesPerSquare = 5.0 / (kPlaneEdgeBoundRatio * kPlaneEdgeBoundRatio);
   const double triangles = kTrianglesPerSquare * plan.area / (plan.surface_size * plan.surface_size);
   const double vertices = 0.5 * triangles;
   const int n = plan.layers;
