@@ -162,6 +162,39 @@ TEST(ThinLayers, ErrorEstimateOfALayeredBoxIsWithinAFactorThree) {
   }
 }
 
+// The layered free surface has Mesh_3's triangle density at the same surface size, and the mesh
+// estimate counts it (issue 29: at the 2-D mesher's edge bound h_s it had 3.1 times Mesh_3's
+// triangles, which made the box sweep's layered levels cost 4.5 times the isotropic level past the
+// switch, and the estimate read 2.2 times too few tetrahedra).
+TEST(ThinLayers, LayeredFreeSurfaceHasTheIsotropicDensity) {
+  const auto meshed = [](const char* fill) {
+    TankAnalysis a;
+    a.problem = parse_tank_text("box.yaml", std::string("tank: {shape: box, size: [2, 1, 1]}\nfill: {fraction: ") + fill +
+                                                "}\nliquid: {density: 1000}\nmesh: {order: 2, accuracy: 1e-3}\n"
+                                                "analysis: {modes: 6, method: 3d}\n");
+    run_analysis(a, Stage::mesh);
+    return a;
+  };
+  const TankAnalysis layered = meshed("0.06"), isotropic = meshed("0.9");
+  const MeshingSummary& l = layered.mesh_summary;
+  ASSERT_GT(l.thin_layer_layers, 0);
+  ASSERT_EQ(isotropic.mesh_summary.thin_layer_layers, 0);
+  EXPECT_NEAR(l.surface_size / isotropic.mesh_summary.surface_size, 1.0, 1e-9);
+  const double ratio = double(l.free_surface_facets) / isotropic.mesh_summary.free_surface_facets;
+  EXPECT_GT(ratio, 0.75) << l.free_surface_facets << " layered, " << isotropic.mesh_summary.free_surface_facets;
+  EXPECT_LT(ratio, 1.33) << l.free_surface_facets << " layered, " << isotropic.mesh_summary.free_surface_facets;
+  MeshingOptions options;
+  options.size = layered.problem.mesh.size;
+  options.graded_modes = kAccuracyModes;
+  options.accuracy = 1e-3;
+  options.order = 2;
+  const std::optional<ThinLayerPlan> plan = thin_layer_plan(*layered.geometry, layered.plane, true, options);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_EQ(plan->layers, l.thin_layer_layers);
+  const double predicted = estimate_thin_layer(*plan, 2).tetrahedra;
+  EXPECT_NEAR(predicted / l.tetrahedra, 1.0, 0.2) << predicted << " predicted, " << l.tetrahedra << " meshed";
+}
+
 // A sloping wall meets the free surface at the rim of a shallow sphere: those columns collapse, and
 // the layered 3-D mesh's first eigenvalue (a degenerate pair) agrees with the meridian path's.
 TEST(ThinLayers, ShallowSphereColumnsCollapseAtTheRimAndMatchTheMeridianPath) {
