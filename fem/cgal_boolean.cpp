@@ -5,7 +5,12 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/boost/graph/Euler_operations.h>
+// GCC 12 -O2 reports a false -Wmaybe-uninitialized inside CGAL 5.5's face-intersection callback
+// (self_intersections.h, a temporary it constructs before use).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#pragma GCC diagnostic pop
 #include <CGAL/Surface_mesh.h>
 
 #include <queue>
