@@ -147,6 +147,11 @@ struct CholmodFactor::Impl {
         if (p[k] != k)
           throw NumericalError("CholmodFactor: CHOLMOD did not keep the fixed tail last");
     }
+    numeric(full);
+  }
+
+  // Numeric factorisation of `full` into the analysed `factor`.
+  void numeric(const SparseHandle& full) {
     cholmod_l_factorize(full.matrix, factor, &common);
     if (common.status == CHOLMOD_NOT_POSDEF) {
       const auto column = static_cast<Long>(factor->minor);
@@ -192,6 +197,15 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::
 CholmodFactor::~CholmodFactor() = default;
 CholmodFactor::CholmodFactor(CholmodFactor&&) noexcept = default;
 CholmodFactor& CholmodFactor::operator=(CholmodFactor&&) noexcept = default;
+
+void CholmodFactor::refactorise(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != impl_->n || A.cols() != impl_->n)
+    throw NumericalError("CholmodFactor::refactorise: matrix is " + std::to_string(A.rows()) + " x " +
+                         std::to_string(A.cols()) + ", factor has " + std::to_string(impl_->n));
+  SparseHandle full;
+  upper_block(A, impl_->n, &impl_->common, full);
+  impl_->numeric(full);
+}
 
 int CholmodFactor::size() const { return impl_->n; }
 int CholmodFactor::fixed_tail() const { return impl_->tail; }

@@ -40,6 +40,12 @@ class CholmodFactor {
   CholmodFactor(CholmodFactor&&) noexcept;
   CholmodFactor& operator=(CholmodFactor&&) noexcept;
 
+  // Numeric refactorisation of a matrix with the nonzero pattern of the one this factor was built
+  // from (or a subset of it): the ordering and symbolic analysis are kept, so a family of matrices
+  // on one pattern (the meridian problems of every azimuthal number m) pays for them once.
+  // Throws NumericalError if A is not SPD or not of this factor's size.
+  void refactorise(const Eigen::SparseMatrix<double>& A);
+
   int size() const;
   int fixed_tail() const;
   // nnz(L) of the fundamental supernodes (CHOLMOD's Common.lnz), for summaries.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -40,12 +41,26 @@ struct AzimuthalSolve {
 
 // The unknowns of m = 0 (every node) or of m >= 1 (off the axis), interior ones first and the
 // free-surface ones last, with the restricted parts of a_m and the surface mass: the same for
-// every m of the class, so built once.
+// every m of the class, so built once. The three matrices share one nonzero pattern (explicit
+// zeros where only another has an entry), so the shifted operators of every m of the class have
+// it too: the factor's ordering and symbolic analysis are done for the first m and reused.
 struct AzimuthalSystem {
   std::vector<int> order;  // node of each unknown
   Eigen::Index surface = 0;
   SparseMatrix gradient, azimuthal, mass;
+  std::unique_ptr<CholmodFactor> factor;  // of the last m solved
 };
+
+// A - sigma B for the parts of `s` at azimuthal number m, on the shared pattern.
+SparseMatrix shifted_operator(const AzimuthalSystem& s, int m, double sigma) {
+  SparseMatrix K = s.gradient;
+  const Eigen::Index nnz = K.nonZeros();
+  Eigen::Map<Eigen::VectorXd>(K.valuePtr(), nnz) =
+      Eigen::Map<const Eigen::VectorXd>(s.gradient.valuePtr(), nnz) +
+      double(m) * m * Eigen::Map<const Eigen::VectorXd>(s.azimuthal.valuePtr(), nnz) -
+      sigma * Eigen::Map<const Eigen::VectorXd>(s.mass.valuePtr(), nnz);
+  return K;
+}
 
 AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffnessParts& parts, const SparseMatrix& B_all,
                                  int m) {
@@ -60,9 +75,17 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffne
   std::vector<int> index(mesh.nodes.rows(), -1);
   for (std::size_t k = 0; k < s.order.size(); ++k) index[s.order[k]] = int(k);
   const Eigen::Index n = Eigen::Index(s.order.size());
-  s.gradient = restricted(parts.gradient, index, n);
-  s.azimuthal = restricted(parts.azimuthal, index, n);
-  s.mass = restricted(B_all, index, n);
+  const SparseMatrix G = restricted(parts.gradient, index, n), Z = restricted(parts.azimuthal, index, n),
+                     M = restricted(B_all, index, n);
+  // Sums of sparse matrices keep the union of the patterns (zero times a matrix keeps its entries).
+  s.gradient = G + 0.0 * Z + 0.0 * M;
+  s.azimuthal = 0.0 * G + Z + 0.0 * M;
+  s.mass = 0.0 * G + 0.0 * Z + M;
+  s.gradient.makeCompressed();
+  s.azimuthal.makeCompressed();
+  s.mass.makeCompressed();
+  if (s.azimuthal.nonZeros() != s.gradient.nonZeros() || s.mass.nonZeros() != s.gradient.nonZeros())
+    throw NumericalError("meridian modes: the stiffness parts and the surface mass do not share a pattern");
   return s;
 }
 
@@ -73,7 +96,7 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffne
 // (S - sigma M_G) zeta = (lambda - sigma) M_G zeta gives every mode of the section at once (a
 // few hundred surface unknowns: cheaper and more robust than Lanczos restarts). The potentials
 // follow from one solve with all the surface loads.
-AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& system, int m, int wanted,
+AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system, int m, int wanted,
                                bool potentials) {
   const std::vector<int>& order = system.order;
   const Eigen::Index n = Eigen::Index(order.size()), nG = system.surface;
@@ -82,8 +105,12 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& 
   const double radius = mesh.nodes(mesh.surface_nodes[mesh.surface_nodes.size() - 1], 0);
   const double sigma = -1.0 / radius;
   const SparseMatrix& B = system.mass;
-  const SparseMatrix A = m == 0 ? system.gradient : SparseMatrix(system.gradient + double(m) * m * system.azimuthal);
-  const CholmodFactor factor(SparseMatrix(A - sigma * B), int(nG));
+  const SparseMatrix K = shifted_operator(system, m, sigma);
+  if (system.factor)
+    system.factor->refactorise(K);
+  else
+    system.factor = std::make_unique<CholmodFactor>(K, int(nG));
+  const CholmodFactor& factor = *system.factor;
   const Eigen::MatrixXd L = factor.trailing_factor();
   const Eigen::MatrixXd S = L * L.transpose();
   const Eigen::MatrixXd M_G = Eigen::MatrixXd(B.bottomRightCorner(nG, nG));
@@ -112,7 +139,8 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& 
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), k);
   for (Eigen::Index j = 0; j < k; ++j) {
     const Eigen::VectorXd u = U.col(j), Bu = B * u;
-    out.residual = std::max(out.residual, (A * u - out.lambda[j] * Bu).norm() / (out.lambda[j] * Bu.norm()));
+    // A u = (A - sigma B) u + sigma B u.
+    out.residual = std::max(out.residual, (K * u + (sigma - out.lambda[j]) * Bu).norm() / (out.lambda[j] * Bu.norm()));
     for (Eigen::Index i = 0; i < n; ++i) out.u(order[std::size_t(i)], j) = u[i];
   }
   return out;
@@ -131,7 +159,7 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
     throw NumericalError("meridian modes: the section has no free surface");
   const SparseMatrix B = meridian_surface_mass(mesh);
   const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
   std::vector<Candidate> all;
   MeridianModes out;
   // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
@@ -180,7 +208,7 @@ MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianMo
     throw NumericalError("meridian modes: the section has no free surface");
   const SparseMatrix B = meridian_surface_mass(mesh);
   const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
   const int max_m = like.m.size() ? like.m.maxCoeff() : -1;
   std::vector<int> wanted(std::size_t(max_m + 1), 0);
   for (Eigen::Index k = 0; k < like.m.size(); ++k)

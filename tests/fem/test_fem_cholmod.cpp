@@ -1,4 +1,5 @@
-// CholmodFactor: solves, the fixed-tail Schur property of the trailing block, failure modes.
+// CholmodFactor: solves, the fixed-tail Schur property of the trailing block, refactorisation on
+// one pattern, failure modes.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -69,6 +70,22 @@ TEST(FemCholmod, WholeMatrixAsTailGivesTheDenseCholeskyFactor) {
   const Eigen::MatrixXd L = Eigen::MatrixXd(A).llt().matrixL();
   EXPECT_LT((F.trailing_factor() - L).norm() / L.norm(), 1e-14);
   EXPECT_EQ(CholmodFactor(A).trailing_factor().size(), 0);
+}
+
+TEST(FemCholmod, RefactorisationOnTheSamePatternKeepsTheTailAndSolves) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(12, 0.01), B = grid_laplacian(12, 2.5);
+  const int n = static_cast<int>(A.rows()), t = 30, r = n - t;
+  CholmodFactor F(A, t);
+  F.refactorise(B);
+  const Eigen::MatrixXd D(B);
+  const Eigen::MatrixXd schur = D.bottomRightCorner(t, t) -
+                                D.bottomLeftCorner(t, r) * D.topLeftCorner(r, r).llt().solve(D.topRightCorner(r, t));
+  const Eigen::MatrixXd L = F.trailing_factor();
+  EXPECT_LT((L * L.transpose() - schur).norm() / schur.norm(), 1e-13);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
+  EXPECT_LT((B * F.solve(b) - b).norm() / b.norm(), 1e-13);
+  EXPECT_THROW(F.refactorise(-B), NumericalError);
+  EXPECT_THROW(F.refactorise(grid_laplacian(5, 1.0)), NumericalError);
 }
 
 TEST(FemCholmod, IndefiniteMatrixThrowsNamingTheColumn) {
