@@ -54,4 +54,45 @@ void add_rim_corners(const ClippedHole& h, double zone, std::vector<MeridianCorn
   add(h.r1, h.z1, h.outer_side, h.top_side, across);
 }
 
+HoleEnds hole_ends(const std::vector<ClippedHole>& holes, double z_lo, double level) {
+  HoleEnds out;
+  for (const ClippedHole& h : holes) {
+    auto across = [&](std::vector<Eigen::Vector2d>& where, double z) {
+      if (h.inner_side) where.emplace_back(h.r0, z);
+      if (h.outer_side) where.emplace_back(h.r1, z);
+    };
+    if (!h.bottom_side) across(out.bottom, z_lo);
+    if (!h.top_side) across(out.top, level);
+    if (!h.inner_side) {
+      if (h.bottom_side) out.axis.emplace_back(0.0, h.z0);
+      if (h.top_side) out.axis.emplace_back(0.0, h.z1);
+    }
+  }
+  return out;
+}
+
+void add_segment(std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                 const MeridianMeshOptions& grading, double level) {
+  const double h = meridian_graded_size(grading, level - std::max(a.y(), b.y()));
+  const int n = std::max(1, int(std::ceil((b - a).norm() / h)));
+  for (int k = 0; k < n; ++k) polygon.push_back(a + (b - a) * (double(k) / n));
+}
+
+// (Mesh_2 refined Gamma0 of a tube through the free surface down to spacings of 1e-17 at the
+// tube's inner face, and the m = 0 surface eigenproblem then lost its zero eigenvalue.)
+void add_segment_through(std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                         std::vector<Eigen::Vector2d> stops, const MeridianMeshOptions& grading, double level,
+                         double tol) {
+  const double length = (b - a).norm();
+  auto at = [&](const Eigen::Vector2d& p) { return (p - a).dot(b - a) / length; };
+  std::sort(stops.begin(), stops.end(), [&](const Eigen::Vector2d& p, const Eigen::Vector2d& q) { return at(p) < at(q); });
+  Eigen::Vector2d from = a;
+  for (const Eigen::Vector2d& p : stops)
+    if (at(p) > at(from) + tol && at(p) < length - tol) {
+      add_segment(polygon, from, p, grading, level);
+      from = p;
+    }
+  add_segment(polygon, from, b, grading, level);
+}
+
 }  // namespace sloshfem

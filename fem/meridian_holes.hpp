@@ -1,5 +1,7 @@
 // The internals' cross-sections in the meridian section (fem/meridian_mesh.hpp, holes): clipped
-// to the liquid's heights, their faces, and the rim corners they add. Used by fem/meridian_mesh.cpp.
+// to the liquid's heights, their faces, the rim corners they add, and the section boundary's
+// straight segments split at the graded size through the points where the holes' faces end on
+// them. Used by fem/meridian_mesh.cpp.
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
@@ -37,5 +39,25 @@ std::vector<ClippedHole> clip_holes(const MeridianMeshOptions& options, double z
 // exponent 2/3), graded as slit ends (exponent 1/2) when a face at the corner is shorter than the
 // grading zone.
 void add_rim_corners(const ClippedHole& h, double zone, std::vector<MeridianCorner>& out);
+
+// Where the holes' faces end on the section's own boundary: on the bottom (z_lo), on Gamma0 or the
+// top end (level) and on the axis.
+struct HoleEnds {
+  std::vector<Eigen::Vector2d> bottom, top, axis;
+};
+HoleEnds hole_ends(const std::vector<ClippedHole>& holes, double z_lo, double level);
+
+// Points of the segment a -> b, b excluded, spaced at most the graded size at the depth of its
+// higher end below `level`.
+void add_segment(std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                 const MeridianMeshOptions& grading, double level);
+
+// add_segment with the given points of the segment (`stops`; those within tol of a or b, or off
+// the segment, ignored) among the points exactly: where an internal's face ends on the section's
+// boundary, a split point of the bare segment would otherwise fall a rounding error beside the
+// face's end (1 - 7/10 is not 0.3) and leave Mesh_2 an edge of that length to resolve.
+void add_segment_through(std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                         std::vector<Eigen::Vector2d> stops, const MeridianMeshOptions& grading, double level,
+                         double tol);
 
 }  // namespace sloshfem

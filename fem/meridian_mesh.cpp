@@ -105,14 +105,6 @@ Eigen::Vector2d project_wall(const TankGeometry& g, const MeridianFrame& f, cons
   return to_meridian(f, g.project_to_wall(f.point(p.x(), 0.0, p.y())));
 }
 
-// Points of the segment a -> b, b excluded, spaced at most the graded size.
-void add_segment(std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                 const MeridianMeshOptions& grading, double level) {
-  const double h = meridian_graded_size(grading, level - std::max(a.y(), b.y()));
-  const int n = std::max(1, int(std::ceil((b - a).norm() / h)));
-  for (int k = 0; k < n; ++k) polygon.push_back(a + (b - a) * (double(k) / n));
-}
-
 }  // namespace
 
 double meridian_graded_size(const MeridianMeshOptions& o, double depth) {
@@ -296,14 +288,16 @@ SectionPolygon section_polygon(const TankGeometry& g, const MeridianFrame& f, co
       if (h.top_side) forced.push_back(h.z1);
     }
   }
+  const HoleEnds ends = hole_ends(out.holes, z_lo, level);
+  const double tol = 1e-9 * L;
   std::vector<Eigen::Vector2d>& polygon = out.corners;
-  if (r_bottom > 0) add_segment(polygon, {0.0, z_lo}, {r_bottom, z_lo}, grading, level);
+  if (r_bottom > 0) add_segment_through(polygon, {0.0, z_lo}, {r_bottom, z_lo}, ends.bottom, grading, level, tol);
   std::vector<double> corner_heights;
   std::vector<Eigen::Vector2d> side =
       wall_points(wall, z_lo, level, grading, level, options.wall_turning, forced, corner_heights);
   polygon.insert(polygon.end(), side.begin(), side.end() - 1);
-  if (r_top > 0) add_segment(polygon, side.back(), {0.0, level}, grading, level);
-  add_segment(polygon, {0.0, level}, {0.0, z_lo}, grading, level);
+  if (r_top > 0) add_segment_through(polygon, side.back(), {0.0, level}, ends.top, grading, level, tol);
+  add_segment_through(polygon, {0.0, level}, {0.0, z_lo}, ends.axis, grading, level, tol);
   // Wall tangents one part in 1e7 of the depth either side of a vertex (the wall is smooth between
   // its corners, so this is the one-sided tangent to about 1e-7).
   const double delta = 1e-7 * std::max(level - z_lo, 1e-300);

@@ -141,6 +141,37 @@ TEST(MeridianInternals, FreeSurfaceCrossingATube) {
     EXPECT_TRUE(a.meridian->estimate.trusted[k]) << a.meridian->estimate.reason[k];
 }
 
+// Smallest spacing of consecutive free-surface nodes.
+double smallest_surface_spacing(const MeridianMesh& mesh) {
+  double h = std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 1; k < mesh.surface_nodes.size(); ++k)
+    h = std::min(h, mesh.nodes(mesh.surface_nodes[k], 0) - mesh.nodes(mesh.surface_nodes[k - 1], 0));
+  return h;
+}
+
+// Where a tube's faces end on Gamma0 or on the bottom, the boundary's split points are its ends
+// exactly. At P2 and 1e-7, Gamma0 of the tube above is split in tenths, and 1 - 7/10 fell a
+// rounding error beside the tube's inner face at 0.3: Mesh_2 refined Gamma0 there down to
+// spacings of 1e-17 and the m = 0 problem lost its zero eigenvalue (exit 3). The rims lie far
+// below Gamma0, so no surface edge is graded.
+TEST(MeridianInternals, TubeFacesEndingOnTheBoundaryLeaveNoSlivers) {
+  TankProblem through_surface = tube_tank(1e-7, 8), through_bottom = tube_tank(1e-7, 8);
+  through_surface.mesh.order = through_bottom.mesh.order = 2;
+  through_bottom.internals[0].bottom = -kInf;
+  through_bottom.internals[0].top = 0.6;
+  for (const TankProblem& p : {through_surface, through_bottom}) {
+    const TankAnalysis a = run(p, Stage::mesh);
+    const MeridianMesh& mesh = a.meridian->mesh;
+    EXPECT_GT(smallest_surface_spacing(mesh), 1e-3 * mesh.surface_size);
+    double bottom_edge = std::numeric_limits<double>::infinity();
+    for (Eigen::Index k = 0; k < mesh.boundary_edges.rows(); ++k) {
+      const Eigen::Vector2d a = mesh.nodes.row(mesh.boundary_edges(k, 0)), b = mesh.nodes.row(mesh.boundary_edges(k, 1));
+      if (std::abs(a.y()) < 1e-12 && std::abs(b.y()) < 1e-12) bottom_edge = std::min(bottom_edge, (b - a).norm());
+    }
+    EXPECT_GT(bottom_edge, 1e-3 * mesh.surface_size);
+  }
+}
+
 // The bundled baffled cylinder takes the meridian path under auto (its file sets no method).
 TEST(MeridianInternals, BundledBaffledCylinderTakesTheMeridianPath) {
   TankProblem p = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml");
