@@ -18,18 +18,51 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// The rows and columns of A (#N x #N) of the nodes with index[node] >= 0, renumbered by index.
-SparseMatrix restricted(const SparseMatrix& A, const std::vector<int>& index, Eigen::Index n) {
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(std::size_t(A.nonZeros()));
-  for (int c = 0; c < A.outerSize(); ++c) {
-    if (index[c] < 0) continue;
-    for (SparseMatrix::InnerIterator it(A, c); it; ++it)
-      if (index[it.row()] >= 0) t.emplace_back(index[it.row()], index[c], it.value());
+// The two parts of a_m and the surface mass on the union of their nonzero patterns (explicit zeros
+// where only another has an entry), so that every restriction of them shares one pattern too.
+struct SharedPattern {
+  SparseMatrix gradient, azimuthal, mass;
+};
+
+SharedPattern shared_pattern(const MeridianStiffnessParts& parts, const SparseMatrix& B) {
+  // Sums of sparse matrices keep the union of the patterns (zero times a matrix keeps its entries).
+  SharedPattern s{parts.gradient + 0.0 * parts.azimuthal + 0.0 * B, 0.0 * parts.gradient + parts.azimuthal + 0.0 * B,
+                  0.0 * parts.gradient + 0.0 * parts.azimuthal + B};
+  s.gradient.makeCompressed();
+  s.azimuthal.makeCompressed();
+  s.mass.makeCompressed();
+  if (s.azimuthal.nonZeros() != s.gradient.nonZeros() || s.mass.nonZeros() != s.gradient.nonZeros())
+    throw NumericalError("meridian modes: the stiffness parts and the surface mass do not share a pattern");
+  return s;
+}
+
+// The rows and columns of the nodes order[0..n-1] of the three matrices of `full`, renumbered in
+// that order (index[node]: its position, -1 for the nodes left out), built column by column on the
+// shared pattern (no triplets: the restriction was a tenth of a baffled tank's run).
+void restrict_shared(const SharedPattern& full, const std::vector<int>& order, const std::vector<int>& index,
+                     SparseMatrix& gradient, SparseMatrix& azimuthal, SparseMatrix& mass) {
+  const Eigen::Index n = Eigen::Index(order.size());
+  const SparseMatrix& P = full.gradient;
+  std::vector<int> outer(std::size_t(n) + 1, 0);
+  std::vector<std::pair<int, int>> entries;  // (new row, position in the full value arrays)
+  entries.reserve(std::size_t(P.nonZeros()));
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const int c = order[std::size_t(j)];
+    const std::size_t first = entries.size();
+    for (int k = P.outerIndexPtr()[c]; k < P.outerIndexPtr()[c + 1]; ++k)
+      if (index[std::size_t(P.innerIndexPtr()[k])] >= 0) entries.emplace_back(index[std::size_t(P.innerIndexPtr()[k])], k);
+    std::sort(entries.begin() + std::ptrdiff_t(first), entries.end());
+    outer[std::size_t(j) + 1] = int(entries.size());
   }
-  SparseMatrix R(n, n);
-  R.setFromTriplets(t.begin(), t.end());
-  return R;
+  for (auto [R, F] : {std::pair{&gradient, &full.gradient}, std::pair{&azimuthal, &full.azimuthal}, std::pair{&mass, &full.mass}}) {
+    R->resize(n, n);
+    R->resizeNonZeros(Eigen::Index(entries.size()));
+    std::copy(outer.begin(), outer.end(), R->outerIndexPtr());
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      R->innerIndexPtr()[e] = entries[e].first;
+      R->valuePtr()[e] = F->valuePtr()[entries[e].second];
+    }
+  }
 }
 
 struct AzimuthalSolve {
@@ -62,8 +95,7 @@ SparseMatrix shifted_operator(const AzimuthalSystem& s, int m, double sigma) {
   return K;
 }
 
-AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffnessParts& parts, const SparseMatrix& B_all,
-                                 int m) {
+AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const SharedPattern& full, int m) {
   const Eigen::VectorXi free = meridian_free_nodes(mesh, m);
   std::vector<char> is_surface(mesh.nodes.rows(), 0);
   for (Eigen::Index k = 0; k < mesh.surface_nodes.size(); ++k) is_surface[mesh.surface_nodes[k]] = 1;
@@ -74,18 +106,7 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffne
   s.surface = Eigen::Index(std::count_if(s.order.begin(), s.order.end(), [&](int v) { return is_surface[v]; }));
   std::vector<int> index(mesh.nodes.rows(), -1);
   for (std::size_t k = 0; k < s.order.size(); ++k) index[s.order[k]] = int(k);
-  const Eigen::Index n = Eigen::Index(s.order.size());
-  const SparseMatrix G = restricted(parts.gradient, index, n), Z = restricted(parts.azimuthal, index, n),
-                     M = restricted(B_all, index, n);
-  // Sums of sparse matrices keep the union of the patterns (zero times a matrix keeps its entries).
-  s.gradient = G + 0.0 * Z + 0.0 * M;
-  s.azimuthal = 0.0 * G + Z + 0.0 * M;
-  s.mass = 0.0 * G + 0.0 * Z + M;
-  s.gradient.makeCompressed();
-  s.azimuthal.makeCompressed();
-  s.mass.makeCompressed();
-  if (s.azimuthal.nonZeros() != s.gradient.nonZeros() || s.mass.nonZeros() != s.gradient.nonZeros())
-    throw NumericalError("meridian modes: the stiffness parts and the surface mass do not share a pattern");
+  restrict_shared(full, s.order, index, s.gradient, s.azimuthal, s.mass);
   return s;
 }
 
@@ -157,9 +178,8 @@ struct Candidate {
 MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeOptions& options) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
-  const SparseMatrix B = meridian_surface_mass(mesh);
-  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   std::vector<Candidate> all;
   MeridianModes out;
   // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
@@ -206,9 +226,8 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
 MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
-  const SparseMatrix B = meridian_surface_mass(mesh);
-  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   const int max_m = like.m.size() ? like.m.maxCoeff() : -1;
   std::vector<int> wanted(std::size_t(max_m + 1), 0);
   for (Eigen::Index k = 0; k < like.m.size(); ++k)
