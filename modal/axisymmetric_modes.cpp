@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -17,18 +18,51 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// The rows and columns of A (#N x #N) of the nodes with index[node] >= 0, renumbered by index.
-SparseMatrix restricted(const SparseMatrix& A, const std::vector<int>& index, Eigen::Index n) {
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(std::size_t(A.nonZeros()));
-  for (int c = 0; c < A.outerSize(); ++c) {
-    if (index[c] < 0) continue;
-    for (SparseMatrix::InnerIterator it(A, c); it; ++it)
-      if (index[it.row()] >= 0) t.emplace_back(index[it.row()], index[c], it.value());
+// The two parts of a_m and the surface mass on the union of their nonzero patterns (explicit zeros
+// where only another has an entry), so that every restriction of them shares one pattern too.
+struct SharedPattern {
+  SparseMatrix gradient, azimuthal, mass;
+};
+
+SharedPattern shared_pattern(const MeridianStiffnessParts& parts, const SparseMatrix& B) {
+  // Sums of sparse matrices keep the union of the patterns (zero times a matrix keeps its entries).
+  SharedPattern s{parts.gradient + 0.0 * parts.azimuthal + 0.0 * B, 0.0 * parts.gradient + parts.azimuthal + 0.0 * B,
+                  0.0 * parts.gradient + 0.0 * parts.azimuthal + B};
+  s.gradient.makeCompressed();
+  s.azimuthal.makeCompressed();
+  s.mass.makeCompressed();
+  if (s.azimuthal.nonZeros() != s.gradient.nonZeros() || s.mass.nonZeros() != s.gradient.nonZeros())
+    throw NumericalError("meridian modes: the stiffness parts and the surface mass do not share a pattern");
+  return s;
+}
+
+// The rows and columns of the nodes order[0..n-1] of the three matrices of `full`, renumbered in
+// that order (index[node]: its position, -1 for the nodes left out), built column by column on the
+// shared pattern (no triplets: the restriction was a tenth of a baffled tank's run).
+void restrict_shared(const SharedPattern& full, const std::vector<int>& order, const std::vector<int>& index,
+                     SparseMatrix& gradient, SparseMatrix& azimuthal, SparseMatrix& mass) {
+  const Eigen::Index n = Eigen::Index(order.size());
+  const SparseMatrix& P = full.gradient;
+  std::vector<int> outer(std::size_t(n) + 1, 0);
+  std::vector<std::pair<int, int>> entries;  // (new row, position in the full value arrays)
+  entries.reserve(std::size_t(P.nonZeros()));
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const int c = order[std::size_t(j)];
+    const std::size_t first = entries.size();
+    for (int k = P.outerIndexPtr()[c]; k < P.outerIndexPtr()[c + 1]; ++k)
+      if (index[std::size_t(P.innerIndexPtr()[k])] >= 0) entries.emplace_back(index[std::size_t(P.innerIndexPtr()[k])], k);
+    std::sort(entries.begin() + std::ptrdiff_t(first), entries.end());
+    outer[std::size_t(j) + 1] = int(entries.size());
   }
-  SparseMatrix R(n, n);
-  R.setFromTriplets(t.begin(), t.end());
-  return R;
+  for (auto [R, F] : {std::pair{&gradient, &full.gradient}, std::pair{&azimuthal, &full.azimuthal}, std::pair{&mass, &full.mass}}) {
+    R->resize(n, n);
+    R->resizeNonZeros(Eigen::Index(entries.size()));
+    std::copy(outer.begin(), outer.end(), R->outerIndexPtr());
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+      R->innerIndexPtr()[e] = entries[e].first;
+      R->valuePtr()[e] = F->valuePtr()[entries[e].second];
+    }
+  }
 }
 
 struct AzimuthalSolve {
@@ -40,15 +74,28 @@ struct AzimuthalSolve {
 
 // The unknowns of m = 0 (every node) or of m >= 1 (off the axis), interior ones first and the
 // free-surface ones last, with the restricted parts of a_m and the surface mass: the same for
-// every m of the class, so built once.
+// every m of the class, so built once. The three matrices share one nonzero pattern (explicit
+// zeros where only another has an entry), so the shifted operators of every m of the class have
+// it too: the factor's ordering and symbolic analysis are done for the first m and reused.
 struct AzimuthalSystem {
   std::vector<int> order;  // node of each unknown
   Eigen::Index surface = 0;
   SparseMatrix gradient, azimuthal, mass;
+  std::unique_ptr<CholmodFactor> factor;  // of the last m solved
 };
 
-AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffnessParts& parts, const SparseMatrix& B_all,
-                                 int m) {
+// A - sigma B for the parts of `s` at azimuthal number m, on the shared pattern.
+SparseMatrix shifted_operator(const AzimuthalSystem& s, int m, double sigma) {
+  SparseMatrix K = s.gradient;
+  const Eigen::Index nnz = K.nonZeros();
+  Eigen::Map<Eigen::VectorXd>(K.valuePtr(), nnz) =
+      Eigen::Map<const Eigen::VectorXd>(s.gradient.valuePtr(), nnz) +
+      double(m) * m * Eigen::Map<const Eigen::VectorXd>(s.azimuthal.valuePtr(), nnz) -
+      sigma * Eigen::Map<const Eigen::VectorXd>(s.mass.valuePtr(), nnz);
+  return K;
+}
+
+AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const SharedPattern& full, int m) {
   const Eigen::VectorXi free = meridian_free_nodes(mesh, m);
   std::vector<char> is_surface(mesh.nodes.rows(), 0);
   for (Eigen::Index k = 0; k < mesh.surface_nodes.size(); ++k) is_surface[mesh.surface_nodes[k]] = 1;
@@ -59,10 +106,7 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffne
   s.surface = Eigen::Index(std::count_if(s.order.begin(), s.order.end(), [&](int v) { return is_surface[v]; }));
   std::vector<int> index(mesh.nodes.rows(), -1);
   for (std::size_t k = 0; k < s.order.size(); ++k) index[s.order[k]] = int(k);
-  const Eigen::Index n = Eigen::Index(s.order.size());
-  s.gradient = restricted(parts.gradient, index, n);
-  s.azimuthal = restricted(parts.azimuthal, index, n);
-  s.mass = restricted(B_all, index, n);
+  restrict_shared(full, s.order, index, s.gradient, s.azimuthal, s.mass);
   return s;
 }
 
@@ -73,7 +117,7 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const MeridianStiffne
 // (S - sigma M_G) zeta = (lambda - sigma) M_G zeta gives every mode of the section at once (a
 // few hundred surface unknowns: cheaper and more robust than Lanczos restarts). The potentials
 // follow from one solve with all the surface loads.
-AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& system, int m, int wanted,
+AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system, int m, int wanted,
                                bool potentials) {
   const std::vector<int>& order = system.order;
   const Eigen::Index n = Eigen::Index(order.size()), nG = system.surface;
@@ -82,8 +126,12 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& 
   const double radius = mesh.nodes(mesh.surface_nodes[mesh.surface_nodes.size() - 1], 0);
   const double sigma = -1.0 / radius;
   const SparseMatrix& B = system.mass;
-  const SparseMatrix A = m == 0 ? system.gradient : SparseMatrix(system.gradient + double(m) * m * system.azimuthal);
-  const CholmodFactor factor(SparseMatrix(A - sigma * B), int(nG));
+  const SparseMatrix K = shifted_operator(system, m, sigma);
+  if (system.factor)
+    system.factor->refactorise(K);
+  else
+    system.factor = std::make_unique<CholmodFactor>(K, int(nG));
+  const CholmodFactor& factor = *system.factor;
   const Eigen::MatrixXd L = factor.trailing_factor();
   const Eigen::MatrixXd S = L * L.transpose();
   const Eigen::MatrixXd M_G = Eigen::MatrixXd(B.bottomRightCorner(nG, nG));
@@ -112,7 +160,8 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& 
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), k);
   for (Eigen::Index j = 0; j < k; ++j) {
     const Eigen::VectorXd u = U.col(j), Bu = B * u;
-    out.residual = std::max(out.residual, (A * u - out.lambda[j] * Bu).norm() / (out.lambda[j] * Bu.norm()));
+    // A u = (A - sigma B) u + sigma B u.
+    out.residual = std::max(out.residual, (K * u + (sigma - out.lambda[j]) * Bu).norm() / (out.lambda[j] * Bu.norm()));
     for (Eigen::Index i = 0; i < n; ++i) out.u(order[std::size_t(i)], j) = u[i];
   }
   return out;
@@ -129,9 +178,8 @@ struct Candidate {
 MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeOptions& options) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
-  const SparseMatrix B = meridian_surface_mass(mesh);
-  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   std::vector<Candidate> all;
   MeridianModes out;
   // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
@@ -178,9 +226,8 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
 MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
-  const SparseMatrix B = meridian_surface_mass(mesh);
-  const MeridianStiffnessParts parts = meridian_stiffness_parts(mesh);
-  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, parts, B, 0), lateral = azimuthal_system(mesh, parts, B, 1);
+  const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
+  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   const int max_m = like.m.size() ? like.m.maxCoeff() : -1;
   std::vector<int> wanted(std::size_t(max_m + 1), 0);
   for (Eigen::Index k = 0; k < like.m.size(); ++k)
