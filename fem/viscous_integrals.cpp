@@ -59,6 +59,18 @@ Eigen::VectorXd boundary_gradient_energies(const FeSpace& space, FacetSelection 
 
 namespace {
 
+// The Jacobian determinant det and inverse Jinv of element t's vertex (affine) map; false when the
+// map is degenerate or inverted. Both Hessian energies are taken on this map.
+bool vertex_map(const FeSpace& space, Eigen::Index t, double& det, Eigen::Matrix3d& Jinv) {
+  const Eigen::Vector3d x0 = space.nodes.row(space.elements(t, 0)).transpose();
+  Eigen::Matrix3d J;
+  for (int k = 0; k < 3; ++k) J.col(k) = space.nodes.row(space.elements(t, k + 1)).transpose() - x0;
+  det = J.determinant();
+  if (!(det > 0.0)) return false;
+  Jinv = J.inverse();
+  return true;
+}
+
 // Reference Hessians of the P3 basis (fe_space.hpp node order) at barycentric coordinates l, with
 // the barycentric gradients g: vertex (27 l_i - 9) g_i g_i^T; edge node nearer a
 // 27 l_b g_a g_a^T + 9/2 (6 l_a - 1) sym(g_a g_b^T); face 27 sum l_c sym(g_a g_b^T), sym(M) = M + M^T.
@@ -89,12 +101,9 @@ Eigen::VectorXd cubic_hessian_energies(const FeSpace& space, const Eigen::Matrix
   }
   Eigen::VectorXd energy = Eigen::VectorXd::Zero(U.cols());
   for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
-    const Eigen::Vector3d x0 = space.nodes.row(space.elements(t, 0)).transpose();
-    Eigen::Matrix3d J;
-    for (int k = 0; k < 3; ++k) J.col(k) = space.nodes.row(space.elements(t, k + 1)).transpose() - x0;
-    const double det = J.determinant();
-    if (!(det > 0.0)) continue;  // assembly has already rejected inverted elements
-    const Eigen::Matrix3d Jinv = J.inverse();
+    double det = 0.0;
+    Eigen::Matrix3d Jinv;
+    if (!vertex_map(space, t, det, Jinv)) continue;  // assembly has already rejected inverted elements
     for (Eigen::Index k = 0; k < U.cols(); ++k)
       for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
         Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -128,12 +137,9 @@ Eigen::VectorXd hessian_energies(const FeSpace& space, const Eigen::MatrixXd& U)
   }
   Eigen::VectorXd energy = Eigen::VectorXd::Zero(U.cols());
   for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
-    const Eigen::Vector3d x0 = space.nodes.row(space.elements(t, 0)).transpose();
-    Eigen::Matrix3d J;
-    for (int k = 0; k < 3; ++k) J.col(k) = space.nodes.row(space.elements(t, k + 1)).transpose() - x0;
-    const double det = J.determinant();
-    if (!(det > 0.0)) continue;  // assembly has already rejected inverted elements
-    const Eigen::Matrix3d Jinv = J.inverse();
+    double det = 0.0;
+    Eigen::Matrix3d Jinv;
+    if (!vertex_map(space, t, det, Jinv)) continue;  // assembly has already rejected inverted elements
     for (Eigen::Index k = 0; k < U.cols(); ++k) {
       Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
       for (int a = 0; a < 10; ++a) H += U(space.elements(t, a), k) * H_ref[a];
