@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "fem/errors.hpp"
 #include "fem/reference_tables.hpp"
@@ -294,6 +295,62 @@ class WallCurving {
     return wetted && (p - x).norm() <= 0.25 * longest ? p : x;
   }
 
+  // P3: the common shift of the two nodes p of edge ab (at 1/3 and 2/3 from a, the lower-index
+  // vertex) that makes the mean offset of the edge's cubic from the exact wall vanish. The cubic
+  // through equispaced wall points is off the wall by t (t - 1/3) (t - 2/3) (t - 1) h^4 f''''/24,
+  // whose mean does not vanish (the error of the 3/8 rule), and the eigenvalue follows the
+  // enclosed volume: order 4, not 6. The mean E of (wall point - cubic point) over the edge, by a
+  // 5-point Gauss rule against the wall points of the chord (the placement of the nodes
+  // themselves), is removed by shifting both nodes by E / int(phi_1 + phi_2) = 4/3 E. The error
+  // stays symmetric about the midpoint, so its first moment vanishes too. Rim shifts stay in the
+  // plane. Zero when a sample has no wall point (the edge is then left as placed).
+  Eigen::Vector3d mean_offset_shift(int a, int b, const std::array<Eigen::Vector3d, 2>& p, std::array<int, 2> facets,
+                                    bool rim) const {
+    static const std::vector<std::pair<double, double>> rule = gauss_legendre_01(5);
+    const Eigen::Vector3d va = mesh_.vertices.row(a), vb = mesh_.vertices.row(b);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::VectorXd L, dL;
+    try {
+      for (const auto& [t, w] : rule) {
+        lagrange_edge_basis(3, t, L, dL);  // nodes t = 0, 1, 1/3, 2/3
+        const Eigen::Vector3d cubic = L(0) * va + L(1) * vb + L(2) * p[0] + L(3) * p[1];
+        const Eigen::Vector3d chord = (1.0 - t) * va + t * vb;
+        mean += w * (wall_node(a, b, chord, facets, rim) - cubic);
+      }
+    } catch (const NumericalError&) {
+      return Eigen::Vector3d::Zero();
+    }
+    if (rim) mean -= mesh_.plane.up.dot(mean) * mesh_.plane.up;
+    return (4.0 / 3.0) * mean;
+  }
+
+  // P3: the shift of the face node of a wall facet (nodes X, face node last) that makes the mean
+  // offset of the cubic facet from the exact wall vanish, int (P(x) - x) dS = 0 with P the
+  // nearest wall point, by the degree-7 Gauss-Jacobi rule: the facet's counterpart of
+  // mean_offset_shift, whose edges have already been corrected. Zero when a sample's wall point
+  // is dry or farther than the sagitta bound (the face node is not projected there either).
+  Eigen::Vector3d facet_mean_offset_shift(const Eigen::Matrix<double, 10, 3>& X) const {
+    static const QuadratureRule rule = gauss_jacobi_triangle(4);
+    double longest = 0.0;
+    for (const auto& e : kTriangleEdges) longest = std::max(longest, (X.row(e[0]) - X.row(e[1])).norm());
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    double bubble = 0.0;
+    Eigen::VectorXd N;
+    Eigen::MatrixXd dN;
+    for (Eigen::Index q = 0; q < rule.weights.size(); ++q) {
+      triangle_basis(3, rule.points.row(q).transpose(), N, dN);
+      const Eigen::Vector3d x = X.transpose() * N;
+      const Eigen::Matrix<double, 3, 2> T = X.transpose() * dN;
+      const double dS = rule.weights(q) * T.col(0).cross(T.col(1)).norm();
+      const Eigen::Vector3d w = geometry_.project_to_wall(x);
+      const bool wetted = !mesh_.has_free_surface || mesh_.plane.up.dot(w) - mesh_.plane.offset <= plane_tolerance_;
+      if (!wetted || (w - x).norm() > 0.25 * longest) return Eigen::Vector3d::Zero();
+      offset += dS * (w - x);
+      bubble += dS * N(9);
+    }
+    return bubble > 0.0 ? Eigen::Vector3d(offset / bubble) : Eigen::Vector3d::Zero();
+  }
+
   // x moved along the plane normal into the free-surface plane.
   Eigen::Vector3d into_plane(const Eigen::Vector3d& x) const {
     return x - (mesh_.plane.up.dot(x) - mesh_.plane.offset) * mesh_.plane.up;
@@ -407,9 +464,13 @@ void curve_face_nodes(const LiquidMesh& mesh, const WallCurving& curving, const 
     const Eigen::Vector3d straight = space.nodes.row(node).transpose();
     Eigen::Vector3d p = straight + d;
     const int facet = edges.face_facet[f];
-    if (facet >= 0 && mesh.facet_tags(facet) == static_cast<int>(BoundaryTag::wall))
+    if (facet >= 0 && mesh.facet_tags(facet) == static_cast<int>(BoundaryTag::wall)) {
       p = curving.facet_node(facet, p);
-    else if (facet >= 0)
+      Eigen::Matrix<double, 10, 3> X;
+      for (int a = 0; a < 9; ++a) X.row(a) = space.nodes.row(space.boundary_facets(facet, a));
+      X.row(9) = p.transpose();
+      p += curving.facet_mean_offset_shift(X);
+    } else if (facet >= 0)
       p = curving.into_plane(p);
     if ((p - straight).norm() <= curving.move_tolerance()) continue;
     space.nodes.row(node) = p.transpose();
@@ -446,6 +507,10 @@ void curve_wall_nodes(const LiquidMesh& mesh, const TankGeometry& geometry, cons
       // pulled-back one.
       ++unplaced;
       continue;
+    }
+    if (per == 2) {
+      const Eigen::Vector3d shift = curving.mean_offset_shift(a, b, p, edges.wall_facets[e], rim);
+      for (auto& x : p) x += shift;
     }
     // Keep affine elements exactly affine when the wall is flat there.
     for (int k = 0; k < per; ++k) {

@@ -61,6 +61,14 @@ struct FeSpace {
 // displacements (the edge's midpoint displacement scaled by (l_a + l_b)^2 = 4/9 at the centroid),
 // so interior faces next to a curved edge follow it smoothly; on a wall facet the blended point
 // is then projected onto the wall, on a free-surface facet into the plane (Gamma0 stays planar).
+// P3 mean-offset shift: the cubic through equispaced wall points is off the wall by O(h^4) with a
+// non-zero mean (the 3/8 rule's error), and the eigenvalues follow the enclosed volume, so they
+// would converge at order 4. Both nodes of a curved edge are therefore shifted by one common
+// vector that makes the edge cubic's mean offset from its wall points vanish (5-point Gauss rule;
+// rim shifts stay in the plane), and a wall facet's face node by the vector that makes the cubic
+// facet's integral offset from the nearest wall points vanish (degree-7 rule). The wall nodes then
+// lie O(h^4) off the wall, the volume and Gamma0 area converge like h^6 and the eigenvalues at
+// order 6 on curved walls as on flat ones.
 FeSpace build_fe_space(const LiquidMesh& mesh, int order, const TankGeometry* geometry_for_curving);
 
 // Quadrature rule on a reference simplex: the tetrahedron {xi >= 0, xi0 + xi1 + xi2 <= 1}

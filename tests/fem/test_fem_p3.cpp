@@ -1,11 +1,14 @@
 // Cubic (P3) Lagrange spaces: the reference basis, exact stiffness of cubic fields on straight
-// meshes, and the isoparametric P3 cylinder (wall nodes on the exact wall, Gamma0 planar).
+// meshes, and the isoparametric P3 cylinder (wall nodes on the exact wall up to the O(h^4)
+// mean-offset shift, Gamma0 planar, volume and free-surface area converging like h^6).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <utility>
 
 #include "fem/assembly.hpp"
 #include "fem/fe_space.hpp"
@@ -130,6 +133,9 @@ TEST(FemP3, CurvedCylinderHasWallNodesOnTheWallAndAPlanarFreeSurface) {
   const FeSpace space = build_fe_space(mesh, 3, &cylinder);
   EXPECT_TRUE(space.curved);
   EXPECT_EQ(space.partially_curved_edges, 0);
+  // The wall nodes sit on the wall up to the shift that cancels the cubic's mean offset, O(h^4):
+  // 1.2e-4 at 3 rings (h about 0.35).
+  const double shift = 5e-4;
   int on_side = 0, rim = 0, face_nodes_on_side = 0;
   for (Eigen::Index f = 0; f < space.boundary_facets.rows(); ++f)
     for (int k = 3; k < 10; ++k) {
@@ -137,14 +143,14 @@ TEST(FemP3, CurvedCylinderHasWallNodesOnTheWallAndAPlanarFreeSurface) {
       const double r = x.head<2>().norm();
       if (space.facet_tags(f) == static_cast<int>(BoundaryTag::free_surface)) {
         EXPECT_NEAR(x(2), H, 1e-15);  // Gamma0 stays planar, face nodes included
-        EXPECT_LE(r, R + 1e-14);
-        rim += std::abs(r - R) < 1e-14;
+        EXPECT_LE(r, R + shift);
+        rim += std::abs(r - R) < shift;
       } else if (x(2) > 0.0) {
-        EXPECT_NEAR(r, R, 1e-14);  // side wall: edge and face nodes on the exact wall
+        EXPECT_NEAR(r, R, shift);  // side wall: edge and face nodes on the exact wall
         ++on_side;
         face_nodes_on_side += k == 9;
       } else {
-        EXPECT_LE(r, R + 1e-14);  // flat bottom
+        EXPECT_LE(r, R + shift);  // flat bottom
       }
     }
   EXPECT_GT(on_side, 0);
@@ -158,6 +164,28 @@ TEST(FemP3, CurvedCylinderHasWallNodesOnTheWallAndAPlanarFreeSurface) {
   // Every curved element keeps a positive Jacobian (the assembly would throw otherwise).
   const Eigen::SparseMatrix<double> A = stiffness_matrix(space);
   EXPECT_LT((A * Eigen::VectorXd::Ones(A.cols())).cwiseAbs().maxCoeff(), 1e-11);
+}
+
+// Relative errors of the discrete volume and free-surface area of the P3 cylinder R = H = 1 with
+// `rings` rings and layers.
+std::pair<double, double> cylinder_volume_and_area_errors(int rings) {
+  const test::ExactCylinder cylinder(1.0, 2.0);
+  const FeSpace space = build_fe_space(test::cylinder_mesh(1.0, 1.0, rings, rings), 3, &cylinder);
+  const double volume = volume_moments(space).volume;
+  const double area = free_surface_mass(space).sum();
+  return {std::abs(volume / std::numbers::pi - 1.0), std::abs(area / std::numbers::pi - 1.0)};
+}
+
+// The eigenvalue follows the enclosed volume, so the cubic wall's mean offset must vanish to
+// higher order than its pointwise O(h^4) error. Before the mean-offset shift of the wall nodes
+// the volume converged like h^4 (relative errors 1.0e-5, 7.2e-7 at 4 and 8 rings, ratio 14) and
+// so did the free-surface area (4.4e-6, 2.7e-7).
+TEST(FemP3, CurvedCylinderVolumeAndFreeSurfaceAreaConvergeLikeHToTheSixth) {
+  const auto [v4, a4] = cylinder_volume_and_area_errors(4);
+  const auto [v8, a8] = cylinder_volume_and_area_errors(8);
+  std::printf("volume errors %.3e, %.3e; area errors %.3e, %.3e (4, 8 rings)\n", v4, v8, a4, a8);
+  EXPECT_GT(v4 / v8, 40.0);
+  EXPECT_LT(std::max(a4, a8), 1e-10);
 }
 
 }  // namespace

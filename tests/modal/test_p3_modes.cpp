@@ -1,7 +1,7 @@
 // Curved P3 (issue 27) on structured meshes: sloshing eigenvalues of a box (flat walls) converge at
-// order 2p = 6; those of an upright cylinder R = h = 1 towards lambda = (k/R) tanh(k h/R),
-// J_m'(k) = 0, at order 4, the order of the mean offset of the equispaced cubic wall
-// (modal/error_estimate.hpp); the isoparametric wall itself converges like h^4.
+// order 2p = 6, and so do those of an upright cylinder R = h = 1 towards
+// lambda = (k/R) tanh(k h/R), J_m'(k) = 0, once the wall nodes are shifted so that the cubic
+// wall's mean offset vanishes (fem/fe_space.hpp); the isoparametric wall itself converges like h^4.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,7 +62,9 @@ TEST(P3Modes, BoxEigenvalueConvergesAtOrderSix) {
   EXPECT_LT(order, 7.0);
 }
 
-TEST(P3Modes, CylinderEigenvaluesConvergeAtTheWallOrder) {
+// With the equispaced cubic wall on the wall (no mean-offset shift) the observed orders were 3.92
+// (m = 1) and 4.59 (m = 2) between 4 and 6 rings.
+TEST(P3Modes, CylinderEigenvaluesConvergeAtOrderSix) {
   const int sizes[3] = {3, 4, 6};
   std::vector<std::vector<double>> errors;
   for (const int rings : sizes) errors.push_back(cylinder_errors(3, rings));
@@ -71,11 +73,11 @@ TEST(P3Modes, CylinderEigenvaluesConvergeAtTheWallOrder) {
     const double second = observed_order(errors[1][m], errors[2][m], sizes[1], sizes[2]);
     std::printf("cylinder m = %d: observed orders %.2f, %.2f\n", m + 1, first, second);
     RecordProperty(m == 0 ? "observed_order_m1" : "observed_order_m2", std::to_string(second));
-    EXPECT_GT(second, 3.6) << "m = " << m + 1;
-    EXPECT_LT(second, 5.5) << "m = " << m + 1;
+    EXPECT_GT(second, 5.3) << "m = " << m + 1;
+    EXPECT_LT(second, 7.0) << "m = " << m + 1;
   }
   // P3 beats P2 on the same mesh by far.
-  EXPECT_LT(errors[1][0], 0.1 * cylinder_errors(2, sizes[1])[0]);
+  EXPECT_LT(errors[1][0], 0.01 * cylinder_errors(2, sizes[1])[0]);
 }
 
 // Largest distance from the exact side wall (z > 0) of the cubic wall facets, sampled on a grid.
