@@ -16,11 +16,13 @@ struct GradedErrorModel {
 // cylinder meshes (P2 on exact geometry).
 inline constexpr double kGradedErrorCoefficient = 0.0165;
 inline constexpr double kGradedErrorOrder = 4.0;
-// P3 (curved): measured on the cylinder R = h = 1 (graded mesh of h_s = 0.0835, 34,717 dofs, worst
-// error 4.19e-6 over the first ten modes against (k/R) tanh(k h/R), k_N h_s = 0.476): 8.1e-5,
-// rounded up; order 4, the order of the curved-wall limit (modal/error_estimate.hpp).
-inline constexpr double kGradedErrorCoefficientP3 = 1e-4;
-inline constexpr double kGradedErrorOrderP3 = 4.0;
+// P3 (curved, with the mean-offset shift of the wall nodes, fem/fe_space.hpp): order 6, as on flat
+// walls (P3Modes.CylinderEigenvaluesConvergeAtOrderSix). Coefficient measured on the cylinder
+// R = h = 1 (benchmarks/convergence_p3_cylinder.py, worst error over the first ten modes against
+// (k/R) tanh(k h/R), k_N = 5.708): 3.3e-4 at h_s = 0.0946 (27,992 dofs, 8.1e-6) and 4.2e-4 at
+// h_s = 0.0532 (106,869 dofs, 3.3e-7); the largest, rounded up.
+inline constexpr double kGradedErrorCoefficientP3 = 4.5e-4;
+inline constexpr double kGradedErrorOrderP3 = 6.0;
 // The sizing aims at this fraction of the target: the mesh-to-mesh scatter of unstructured meshes
 // is a few %, and tanks off the calibration set may sit a little above it.
 inline constexpr double kAccuracyMargin = 0.85;

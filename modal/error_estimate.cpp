@@ -9,18 +9,14 @@
 
 namespace sloshfem {
 
-double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall) {
+double eigenvalue_error_order(int order, bool exact_geometry) {
   if (order == 1) return 2.0;
   if (!exact_geometry) return 3.0;
-  return order == 3 && !curved_wall ? 6.0 : 4.0;
+  return 2.0 * order;
 }
 
 double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent) {
-  return eigenvalue_error_order(order, exact_geometry, false, singular_exponent);
-}
-
-double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall, double singular_exponent) {
-  const double smooth = eigenvalue_error_order(order, exact_geometry, curved_wall);
+  const double smooth = eigenvalue_error_order(order, exact_geometry);
   if (!(singular_exponent < std::numeric_limits<double>::infinity())) return smooth;
   return std::min(smooth, 2.0 * std::min(double(order), singular_exponent));
 }

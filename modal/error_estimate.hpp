@@ -8,20 +8,18 @@
 
 namespace sloshfem {
 
-// Asymptotic order of the eigenvalue error: 2 for P1; 4 for P2 on exact (curved or flat-walled)
-// geometry; 3 for straight-sided P2 or P3 on a curved wall, whose geometric error dominates. P3:
-// 2p = 6 on flat walls; 4 on a curved wall with isoparametric P3 (`curved_wall`): the cubic
-// interpolant of the wall through equispaced nodes is off it by O(h^4) with a non-zero mean (the
-// 3/8 rule's error), and the eigenvalue follows the enclosed volume (measured on cylinders:
-// docs/performance.md, "P3").
-double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall = false);
+// Asymptotic order of the eigenvalue error: 2 for P1; 2p = 4 for P2 and 6 for P3 on exact
+// geometry (flat walls, or isoparametric curved walls: P2's mid-edge interpolation error has zero
+// mean, P3's wall nodes are shifted so that the cubic's mean offset vanishes, fem/fe_space.hpp);
+// 3 for straight-sided P2 or P3 on a curved wall, whose geometric error dominates (measured on
+// boxes and cylinders: docs/performance.md, "P3").
+double eigenvalue_error_order(int order, bool exact_geometry);
 // The same on a liquid whose boundary has singular edges of smallest exponent pi / omega =
 // `singular_exponent` (+infinity: none; fem/singular_edges.hpp): the smaller of the smooth order and
 // 2 min(order, singular_exponent). Since the conforming eigenvalue errors of the smooth part and
 // of the edges add with one sign, extrapolating with the smaller order bounds the error from above:
 // the estimate is at most (ratio^p_smooth - 1) / (ratio^p - 1) times the true error.
 double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent);
-double eigenvalue_error_order(int order, bool exact_geometry, bool curved_wall, double singular_exponent);
 
 // Relative error estimates |lambda_h - lambda| / lambda_h of the fine eigenvalues (N, ascending
 // except inside degenerate groups; `group` N indices, consecutive members share one) from the

@@ -214,21 +214,12 @@ void estimate_mode_errors(TankAnalysis& a) {
   const bool exact = a.problem.mesh.order >= 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
   const MeshingSummary& m = a.mesh_summary;
-  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, curved_wall, m.smallest_singular_exponent);
+  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.smallest_singular_exponent);
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
   set_shape_reference(a, *coarse, ratio);
-  if (a.problem.mesh.order == 3 && curved_wall) {
-    // The cubic through equispaced wall nodes is off the wall by an O(h^4) mean (the 3/8 rule's
-    // error), and the modes converge between orders 4 and 6: on the cylinder the order-4 estimate
-    // was 0.22 to 13.8 times the true error at 1e-6.
-    a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
-    a.lambda_error_note = "not trusted: P3 on a curved wall converges between orders 4 and 6 (the cubic wall's mean "
-                          "offset), so no one order extrapolates it";
-    return;
-  }
   if (m.singular_edges == 0) return;
   char exponent[160];
   std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f): extrapolated with order %.2f",
