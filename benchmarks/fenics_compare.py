@@ -4,7 +4,7 @@
 Upright cylinder R = h = 1, water, 10 modes. FEniCSx (benchmarks/fenics_peer.py) runs in the
 configurations a careful user would try: a uniform curved P2 mesh, and gmsh meshes graded from
 the free surface with curved P2 and P3 elements, each on 1 and 2 MPI ranks, over a range of
-surface sizes lc. sloshfem runs `modes --method 3d --accuracy A`. All runs are fresh processes,
+surface sizes lc. sloshfem runs `modes --method 3d --accuracy A --order O` (--order, default auto). All runs are fresh processes,
 one after the other; each row gives dofs, wall time, CPU time (user + sys of the process tree,
 wait4), peak memory and the worst relative error of the first five distinct eigenvalues against
 (k/R) tanh(k h/R).
@@ -15,7 +15,7 @@ Absolute times on a shared machine move by tens of percent; the ratios within on
 numbers to compare. --repeat N repeats the whole table N times.
 
 Usage: /usr/bin/python3 benchmarks/fenics_compare.py [--bin build/bin/sloshfem]
-       [--accuracy 1e-5 1e-6] [--repeat 1] [--quick]
+       [--accuracy 1e-5 1e-6] [--order auto|1|2|3] [--repeat 1] [--quick]
 The FEniCSx rows need python3-dolfinx-real, python3-slepc4py-real and python3-gmsh; without
 them only the sloshfem rows are printed.
 """
@@ -96,7 +96,7 @@ def reference_values():
     return cylinder_reference(1.0, 1.0, 6)
 
 
-def sloshfem_rows(binary, accuracies):
+def sloshfem_rows(binary, accuracies, order):
     rows = []
     with tempfile.TemporaryDirectory() as work:
         tank = os.path.join(work, "cylinder.yaml")
@@ -105,7 +105,7 @@ def sloshfem_rows(binary, accuracies):
         for accuracy in accuracies:
             out_dir = os.path.join(work, "out_" + accuracy)
             code, _, err, wall, peak, cpu = timed([binary, "modes", tank, "--method", "3d", "--accuracy", accuracy,
-                                                   "--out", out_dir, "--quiet"])
+                                                   "--order", order, "--out", out_dir, "--quiet"])
             if code != 0:
                 print(f"sloshfem --accuracy {accuracy}: exit {code}: {err.strip()}")
                 continue
@@ -141,6 +141,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "sloshfem"))
     parser.add_argument("--accuracy", nargs="*", default=["1e-5", "1e-6"])
+    parser.add_argument("--order", default="auto", help="sloshfem's --order")
     parser.add_argument("--ranks", type=int, nargs="*", default=[1, 2])
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--quick", action="store_true", help="the two coarsest peer sizes only")
@@ -152,7 +153,7 @@ def main():
         if args.repeat > 1:
             print(f"\nrun {run + 1} of {args.repeat}")
         load = os.getloadavg()[0]
-        rows = peer_rows(args.ranks, args.quick) + sloshfem_rows(args.bin, args.accuracy)
+        rows = peer_rows(args.ranks, args.quick) + sloshfem_rows(args.bin, args.accuracy, args.order)
         print_table(rows, load)
 
 
