@@ -331,13 +331,18 @@ class ThreeDRoute final : public AnalysisRoute {
     return {n_G, std::max(0LL, n_G - 2)};
   }
 
-  // The integrals of the 3-D FE modes (the hessian with P2 only).
+  // The integrals of the 3-D FE modes (the hessian with P2 and P3). int |grad grad u|^2 diverges
+  // at a re-entrant edge (u ~ rho^mu, mu = pi/omega < 1: the integrand rho^(2 mu - 4) rho is not
+  // integrable), so on a mesh refined towards a baffle's rim it grows without bound; there the
+  // interior term falls back to Lamb's deep-water estimate, as on the meridian path, and
+  // results.json says so in interior_method.
   void dissipation_integrals(const TankAnalysis& a, ModeDissipationIntegrals& in) const override {
     const Eigen::MatrixXd& U = a.modes.potential;
     in.energy = (U.transpose() * (a.A * U)).diagonal();
     in.wall = boundary_gradient_energies(a.space, FacetSelection::wall, U);
     in.surface = boundary_gradient_energies(a.space, FacetSelection::free_surface, U);
-    if (a.space.order >= 2) in.hessian = hessian_energies(a.space, U);
+    const bool reentrant = a.mesh_summary.singular_edges > 0 && a.mesh_summary.smallest_singular_exponent < 1.0;
+    if (a.space.order >= 2 && !reentrant) in.hessian = hessian_energies(a.space, U);
   }
 };
 
