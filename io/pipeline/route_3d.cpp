@@ -220,6 +220,16 @@ void estimate_mode_errors(TankAnalysis& a) {
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
   set_shape_reference(a, *coarse, ratio);
+  if (a.space.order == 3 && a.space.partially_curved_edges > 0) {
+    // A wall edge pulled back towards its chord (fold-back) leaves the cubic wall O(h^2) off there,
+    // and the two meshes do not pull back alike: on the half-full sphere at 1e-4 (layered mesh, 16
+    // such edges) the order-6 estimates were 0.01 to 0.07 of the true errors.
+    a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
+    a.lambda_error_note = "not trusted: " + std::to_string(a.space.partially_curved_edges) +
+                          " curved P3 wall edges stop short of the wall (pulled back where an element folded), so "
+                          "the geometry is not exact there and the order-6 extrapolation does not hold";
+    return;
+  }
   if (m.singular_edges == 0) return;
   char exponent[160];
   std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f): extrapolated with order %.2f",
