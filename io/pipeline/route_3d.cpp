@@ -214,19 +214,20 @@ void estimate_mode_errors(TankAnalysis& a) {
   const bool exact = a.problem.mesh.order >= 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
   const MeshingSummary& m = a.mesh_summary;
-  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, curved_wall, m.smallest_singular_exponent);
+  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.smallest_singular_exponent);
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
   set_shape_reference(a, *coarse, ratio);
-  if (a.problem.mesh.order == 3 && curved_wall) {
-    // The cubic through equispaced wall nodes is off the wall by an O(h^4) mean (the 3/8 rule's
-    // error), and the modes converge between orders 4 and 6: on the cylinder the order-4 estimate
-    // was 0.22 to 13.8 times the true error at 1e-6.
+  if (a.space.order == 3 && a.space.partially_curved_edges > 0) {
+    // A wall edge pulled back towards its chord (fold-back) leaves the cubic wall O(h^2) off there,
+    // and the two meshes do not pull back alike: on the half-full sphere at 1e-4 (layered mesh, 16
+    // such edges) the order-6 estimates were 0.01 to 0.07 of the true errors.
     a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
-    a.lambda_error_note = "not trusted: P3 on a curved wall converges between orders 4 and 6 (the cubic wall's mean "
-                          "offset), so no one order extrapolates it";
+    a.lambda_error_note = "not trusted: " + std::to_string(a.space.partially_curved_edges) +
+                          " curved P3 wall edges stop short of the wall (pulled back where an element folded), so "
+                          "the geometry is not exact there and the order-6 extrapolation does not hold";
     return;
   }
   if (m.singular_edges == 0) return;
@@ -340,13 +341,18 @@ class ThreeDRoute final : public AnalysisRoute {
     return {n_G, std::max(0LL, n_G - 2)};
   }
 
-  // The integrals of the 3-D FE modes (the hessian with P2 only).
+  // The integrals of the 3-D FE modes (the hessian with P2 and P3). int |grad grad u|^2 diverges
+  // at a re-entrant edge (u ~ rho^mu, mu = pi/omega < 1: the integrand rho^(2 mu - 4) rho is not
+  // integrable), so on a mesh refined towards a baffle's rim it grows without bound; there the
+  // interior term falls back to Lamb's deep-water estimate, as on the meridian path, and
+  // results.json says so in interior_method.
   void dissipation_integrals(const TankAnalysis& a, ModeDissipationIntegrals& in) const override {
     const Eigen::MatrixXd& U = a.modes.potential;
     in.energy = (U.transpose() * (a.A * U)).diagonal();
     in.wall = boundary_gradient_energies(a.space, FacetSelection::wall, U);
     in.surface = boundary_gradient_energies(a.space, FacetSelection::free_surface, U);
-    if (a.space.order >= 2) in.hessian = hessian_energies(a.space, U);
+    const bool reentrant = a.mesh_summary.singular_edges > 0 && a.mesh_summary.smallest_singular_exponent < 1.0;
+    if (a.space.order >= 2 && !reentrant) in.hessian = hessian_energies(a.space, U);
   }
 };
 
