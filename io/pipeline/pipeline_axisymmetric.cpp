@@ -174,11 +174,19 @@ std::string internals_refusal(const TankAnalysis& a) {
   return {};
 }
 
-// The 3-D path has P1, P2 and P3: auto means P2 there (P3, asked for explicitly, is faster at tight
-// accuracies, but its error estimate on curved walls is not yet one to trust: route_3d.cpp), and
-// order 4 is refused.
+// mesh.order auto on the 3-D path: P3 where it needs fewer unknowns than P2 for mesh.accuracy (at
+// or below kThreeDCubicAccuracy, measured on the cylinder: docs/performance.md, "P3 on the 3-D
+// path"), else P2. An explicit mesh.surface_size or an ungraded mesh keeps P2: their sizes were
+// chosen for P2.
+constexpr double kThreeDCubicAccuracy = 3e-5;
+int three_d_auto_order(const MeshOptions& mesh) {
+  if (mesh.surface_size > 0 || !mesh.graded) return 2;
+  return mesh.accuracy <= kThreeDCubicAccuracy ? 3 : 2;
+}
+
+// The 3-D path has P1, P2 and P3: auto picks three_d_auto_order, and order 4 is refused.
 bool three_d(TankAnalysis& a) {
-  if (a.problem.mesh.order == 0) a.problem.mesh.order = 2;
+  if (a.problem.mesh.order == 0) a.problem.mesh.order = three_d_auto_order(a.problem.mesh);
   if (a.problem.mesh.order > 3)
     throw InputError(a.problem.source_file + ": mesh.order: " + std::to_string(a.problem.mesh.order) +
                      " runs on the meridian path only, and this tank takes the 3-D path (" + a.method_reason +
