@@ -18,15 +18,10 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from performance import cylinder_reference  # noqa: E402
+from performance import CYLINDER_10_MODES, cylinder_reference  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TANK = """tank: {shape: cylinder, radius: 1.0, length: 2.0}
-fill: {height: 1.0}
-liquid: {density: 1000.0}
-gravity: [0, 0, -9.81]
-analysis: {modes: 10}
-"""
+TANK = CYLINDER_10_MODES
 
 
 def per_mode_errors(modes, reference):

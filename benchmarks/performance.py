@@ -27,6 +27,15 @@ from scipy.special import jnp_zeros
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+# The upright cylinder R = h = 1 with 10 modes, the tank of the accuracy tables and of the
+# FEniCSx comparison.
+CYLINDER_10_MODES = """tank: {shape: cylinder, radius: 1.0, length: 2.0}
+fill: {height: 1.0}
+liquid: {density: 1000.0}
+gravity: [0, 0, -9.81]
+analysis: {modes: 10}
+"""
+
 EXTRA_TANKS = {
     "sphere_half_12": """tank: {shape: sphere, radius: 1.0}
 fill: {height: 1.0}
