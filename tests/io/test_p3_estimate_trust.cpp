@@ -12,27 +12,35 @@
 namespace sloshfem {
 namespace {
 
-TankAnalysis sphere_p3(double accuracy) {
+// The half-full sphere in curved P3 on a uniform mesh of edge length `size`, with the error estimate.
+TankAnalysis sphere_p3(double size) {
   TankAnalysis a;
   a.problem = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/sphere.yaml");
   a.problem.method = AnalysisMethod::three_d;
   a.problem.mesh.order = 3;
-  a.problem.mesh.accuracy = accuracy;
+  a.problem.mesh.size = size;
+  a.problem.mesh.graded = false;
   a.picture_mesh = false;
   a.estimate_errors = true;
   run_analysis(a, Stage::modes);
   return a;
 }
 
-// The half-full sphere at 1e-4 meshes in layers, and 16 of its P3 wall edges fold back. Before,
-// its estimates read 0.01 to 0.07 of the true errors (which reached 1.9e-4) and were printed as
-// trusted.
+// Coarse meshes of a curved wall fold P3 wall edges back towards their chords. Before, such runs
+// printed trusted estimates: the half-full sphere's layered mesh at mesh.accuracy 1e-4 (16 edges
+// pulled back) read 0.01 to 0.07 of true errors that reached 1.9e-4. Which coarse sizes fold back
+// depends on the mesher, so the test takes several and needs at least one.
 TEST(P3Estimate, PulledBackWallEdgesAreNotTrusted) {
-  const TankAnalysis a = sphere_p3(1e-4);
-  ASSERT_GT(a.space.partially_curved_edges, 0) << "this case no longer folds back: pick another";
-  ASSERT_FALSE(a.lambda_error_trusted.empty());
-  for (const bool trusted : a.lambda_error_trusted) EXPECT_FALSE(trusted);
-  EXPECT_NE(a.lambda_error_note.find("not trusted"), std::string::npos) << a.lambda_error_note;
+  int folded = 0;
+  for (const double size : {0.5, 0.6, 0.8}) {
+    const TankAnalysis a = sphere_p3(size);
+    if (a.space.partially_curved_edges == 0) continue;
+    ++folded;
+    ASSERT_FALSE(a.lambda_error_trusted.empty());
+    for (const bool trusted : a.lambda_error_trusted) EXPECT_FALSE(trusted) << "size " << size;
+    EXPECT_NE(a.lambda_error_note.find("not trusted"), std::string::npos) << a.lambda_error_note;
+  }
+  EXPECT_GT(folded, 0) << "no coarse size folds back any more: pick others";
 }
 
 }  // namespace
