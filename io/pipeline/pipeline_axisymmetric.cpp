@@ -273,6 +273,27 @@ void check_meridian_memory(const TankAnalysis& a, const MeridianFrame& frame, co
                    " (expected a coarser mesh setting)");
 }
 
+// Bytes per picture-mesh vertex and mode held by the mode shapes on the revolved mesh: the
+// potential, the section values it is evaluated from and the text of modes.vtu. Measured 67 B on
+// the capsule and 116 B on the half-full sphere (peak resident memory from 50 to 200 modes; the
+// sphere's section also grows with the modes), rounded up: 900 modes on the sphere peaked at
+// 1.38 GB where the section alone predicted 60 MB.
+constexpr double kPictureBytesPerVertexAndMode = 180.0;
+
+// InputError before the eigen-solves when the section and the mode shapes on the picture mesh
+// (`picture_vertices`, 0 without one) would not fit in memory, blaming the mode count.
+void check_meridian_mode_memory(const TankAnalysis& a, const MeridianMesh& section, Eigen::Index picture_vertices) {
+  if (a.mesh_only || picture_vertices == 0) return;
+  const double limit = double(a.memory_limit > 0 ? a.memory_limit : available_memory_bytes());
+  const double shapes = kPictureBytesPerVertexAndMode * double(picture_vertices) * a.problem.modes;
+  const double peak = predicted_meridian_peak_bytes(double(section.triangles.rows()), section.order) + shapes;
+  if (peak <= limit) return;
+  throw InputError(modes_blame(a.problem) + std::to_string(a.problem.modes) + " modes need about " +
+                   format_bytes(peak) + " of memory, " + format_bytes(shapes) + " of it for their shapes on the " +
+                   std::to_string(picture_vertices) + "-vertex picture mesh, more than the " + format_bytes(limit) +
+                   (a.memory_limit > 0 ? " of --max-memory" : " available") + " (expected fewer modes)");
+}
+
 // The order of the meridian mesh: mesh.order when given (1 means the meridian's lowest, 2), else
 // the one of 2, 3, 4 whose sizing needs the fewest unknowns for the solve and its order-raised
 // estimate, p^2 + (p + 1)^2 per triangle (a filled cavity, which has no eigenvalue to aim at,
@@ -326,6 +347,7 @@ void run_meridian_mesh_stage(TankAnalysis& a, const ProgressFunction& progress) 
     s.boundary_facets = int(a.mesh.facets.rows());
     s.free_surface_facets = int((a.mesh.facet_tags.array() == int(BoundaryTag::free_surface)).count());
     std::tie(s.min_dihedral_deg, s.max_dihedral_deg) = dihedral_angle_range(a.mesh);
+    check_meridian_mode_memory(a, m->mesh, a.mesh.vertices.rows());
   }
   s.connected_components = s.boundary_components = 1;
   a.problem.mesh.surface_size = s.surface_size;

@@ -74,6 +74,24 @@ TEST(MemoryGuard, AMeridianMeshThatCannotFitIsRefusedBeforeMeshing) {
   fs::remove_all(out);
 }
 
+// The mode shapes on the meridian path's picture mesh count: 900 modes on the half-full sphere
+// peaked at 1.38 GB, and the guard, which counted the section only (about 60 MB), let them run
+// past --max-memory 400M for over a minute.
+TEST(MemoryGuard, ManyMeridianModesAreRefusedBeforeTheEigenSolves) {
+  const std::string sphere = std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/sphere.yaml";
+  const fs::path out = fresh("meridian_modes");
+  const Outcome r = run("modes '" + sphere + "' --modes 900 --max-memory 400M --time-limit 100000 --out '" +
+                        out.string() + "' --quiet");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--modes: 900 modes need about"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("picture mesh"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  const Outcome fits = run("modes '" + sphere + "' --modes 20 --max-memory 400M --out '" + out.string() + "' --quiet");
+  EXPECT_EQ(fits.status, 0) << fits.output;
+  fs::remove_all(out);
+}
+
 TEST(MemoryGuard, MaxMemoryNamesTheAccuracy) {
   const Outcome r = run("modes '" + kTank + "' --method 3d --accuracy 1e-6 --max-memory 64M --out '" +
                         fresh("acc").string() + "' --quiet");
