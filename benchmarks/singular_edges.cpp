@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/pipeline/pipeline.hpp"
+#include "tests/tank_shapes.hpp"
 
 using namespace sloshfem;
 
@@ -35,17 +36,9 @@ struct Level {
 TankProblem ring_tank(double depth, double width) {
   TankProblem p;
   p.source_file = "benchmark:ring";
-  p.shape.kind = ShapeKind::cylinder;
-  p.shape.radius = 1.0;
-  p.shape.length = 2.0;
+  p.shape = test_support::cylinder(1.0, 2.0);
   p.fill = {false, 1.2};
-  Internal ring;
-  ring.kind = InternalKind::ring_baffle;
-  ring.inner_radius = 1.0 - width;
-  ring.outer_radius = std::numeric_limits<double>::infinity();
-  ring.bottom = 1.2 - depth - 0.01;
-  ring.top = 1.2 - depth + 0.01;
-  p.internals.push_back(ring);
+  p.internals.push_back(test_support::ring_baffle(1.2, depth, width, 0.02));
   return p;
 }
 

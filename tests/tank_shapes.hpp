@@ -3,6 +3,7 @@
 // tank's reference point in the body frame (docs/file-formats.md, `tank.origin`).
 #pragma once
 #include <Eigen/Core>
+#include <limits>
 
 #include "fem/tank.hpp"
 
@@ -66,6 +67,18 @@ inline TankShape capsule(double R, double L, const Dome& bottom, const Dome& top
   s.origin = origin;
   s.axis = axis.normalized();
   return s;
+}
+
+// A ring baffle on the wall of an upright tank, `width` wide and `thickness` thick, its mid-plane
+// `depth` below a free surface at height `surface`; `wall_radius` is the tank's radius there.
+inline Internal ring_baffle(double surface, double depth, double width, double thickness, double wall_radius = 1.0) {
+  Internal ring;
+  ring.kind = InternalKind::ring_baffle;
+  ring.inner_radius = wall_radius - width;
+  ring.outer_radius = std::numeric_limits<double>::infinity();
+  ring.bottom = surface - depth - 0.5 * thickness;
+  ring.top = surface - depth + 0.5 * thickness;
+  return ring;
 }
 
 }  // namespace sloshfem::test_support

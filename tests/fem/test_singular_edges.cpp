@@ -13,6 +13,7 @@
 #include "fem/singular_edges.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "modal/error_estimate.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -37,13 +38,7 @@ TankProblem cylinder_problem(double fill) {
 // Cylinder R = 1 filled to 1.2 with a ring baffle `width` wide and `thickness` thick, `depth` below the surface.
 TankProblem baffled_problem(double depth, double width, double thickness) {
   TankProblem p = cylinder_problem(1.2);
-  Internal ring;
-  ring.kind = InternalKind::ring_baffle;
-  ring.inner_radius = 1.0 - width;
-  ring.outer_radius = kInf;
-  ring.bottom = 1.2 - depth - 0.5 * thickness;
-  ring.top = 1.2 - depth + 0.5 * thickness;
-  p.internals.push_back(ring);
+  p.internals.push_back(test_support::ring_baffle(1.2, depth, width, thickness));
   return p;
 }
 

@@ -17,6 +17,7 @@
 #include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -28,19 +29,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 TankProblem ring_tank(double depth, double width, double thickness, double accuracy, int modes) {
   TankProblem p;
   p.source_file = "test";
-  p.shape.kind = ShapeKind::cylinder;
-  p.shape.radius = 1.0;
-  p.shape.length = 2.0;
+  p.shape = test_support::cylinder(1.0, 2.0);
   p.fill = {false, 1.0};
   p.mesh = MeshOptions{0.0, 0, true, true, 0.0, accuracy};
   p.modes = modes;
-  Internal ring;
-  ring.kind = InternalKind::ring_baffle;
-  ring.inner_radius = 1.0 - width;
-  ring.outer_radius = kInf;
-  ring.bottom = 1.0 - depth - 0.5 * thickness;
-  ring.top = 1.0 - depth + 0.5 * thickness;
-  p.internals.push_back(ring);
+  p.internals.push_back(test_support::ring_baffle(1.0, depth, width, thickness));
   return p;
 }
 

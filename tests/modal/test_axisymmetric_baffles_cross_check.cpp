@@ -23,6 +23,7 @@
 #include <limits>
 
 #include "io/app/validate_axisymmetric.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -34,9 +35,7 @@ constexpr double kRimGrading = 0.5;  // singular-edge grading from half a surfac
 TankProblem baffled(const Internal& internal) {
   TankProblem p;
   p.source_file = "cross-check";
-  p.shape.kind = ShapeKind::cylinder;
-  p.shape.radius = 1.0;
-  p.shape.length = 2.0;
+  p.shape = test_support::cylinder(1.0, 2.0);
   p.fill = {false, 1.0};
   p.mesh = MeshOptions{0.0, 2, true, true, 0.0, kThreeDAccuracy};
   p.mesh.singular_edge_ratio = kRimGrading;
