@@ -10,7 +10,7 @@ Runs `sloshfem analyze` (or `modes`) as a fresh process per case and prints Mark
      accuracy and three others.
 
 Usage (from the repository root, after the build):
-    /usr/bin/python3 benchmarks/performance.py [--bin build/bin/sloshfem] [--only NAME ...] [--no-sweep]
+    /usr/bin/python3 benchmarks/performance.py [--bin build/bin/sloshfem] [--only NAME ...] [--skip-accuracy]
 Absolute times move by about 30 % between runs on shared machines; compare within one run. The CPU
 column (user + sys of the process, wait4) moves less than the wall time when other jobs share the cores.
 """
