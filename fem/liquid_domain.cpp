@@ -202,28 +202,35 @@ class LiquidDomain final : public TankGeometry {
     return f;
   }
 
-  // Points on an internal stay where they are (flat placement: the mesh's faceted internal),
-  // points nearer to the tank wall than to any internal go onto the wall where it bounds the
-  // liquid (not covered by an internal). Curving the internals would gain nothing (the flow is
-  // singular at their edges) and folds the thin elements Mesh_3 puts on a thin baffle's edge face.
-  // A point outside the liquid near a wall-internal junction (a chord of that sharp edge pushed
-  // outwards) has no wall point: alternating projections take it onto the junction curve.
+  // Points go onto the nearest exact surface bounding the liquid: the tank wall where no internal
+  // covers it, or the internal's own surface (annular profiles and solids of revolution are exact,
+  // surface files are their own facets). Leaving them on an internal's facets biased the eigenvalues
+  // by a constant that no mesh refinement or error estimate sees: the faceted rim of a ring baffle
+  // 0.3 R wide made it wider, and lambda_1 was 4.4e-4 below the exactly placed value (docs/geometry.md,
+  // "Meshing thin internals"). A point outside the liquid near a wall-internal junction (a chord of
+  // that sharp edge pushed outwards) has no wall point: alternating projections take it onto the
+  // junction curve.
   Vector3d project_to_wall(const Vector3d& x) const override {
     const double tol = 1e-9 * tank_->size_scale();
     std::size_t nearest = 0;
     double internal_distance = kInf;
+    Vector3d on_internal = x;
     for (std::size_t k = 0; k < parts_.size(); ++k) {
-      const double d = (parts_[k].solid->project_to_wall(x) - x).norm();
+      const Vector3d y = parts_[k].solid->project_to_wall(x);
+      const double d = (y - x).norm();
       if (d < internal_distance) {
         internal_distance = d;
         nearest = k;
+        on_internal = y;
       }
     }
     const Vector3d on_wall = tank_->project_to_wall(x);
     bool covered = false;
     for (const Part& p : parts_) covered = covered || p.solid->implicit(on_wall) < -tol;
-    if (!covered) return (on_wall - x).norm() < internal_distance ? on_wall : x;
-    if (!(tank_->implicit(x) > tol)) return x;
+    // The internal's nearest point may be its part extended past the tank wall.
+    const Vector3d internal_point = tank_->implicit(on_internal) <= tol ? on_internal : x;
+    if (!covered) return (on_wall - x).norm() < internal_distance ? on_wall : internal_point;
+    if (!(tank_->implicit(x) > tol)) return internal_point;
     Vector3d y = x;
     for (int it = 0; it < 200; ++it) {
       const Vector3d next = parts_[nearest].solid->project_to_wall(tank_->project_to_wall(y));
@@ -235,9 +242,9 @@ class LiquidDomain final : public TankGeometry {
   }
 
   void tessellate(double h, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) const override {
-    // Mesh vertices stay on an internal's facets while the free-surface rim on it and the wall
-    // vertices beside it go onto the exact surfaces, so a faceting that deviates from those surfaces
-    // by more than a small part of the elements there folds them (docs/geometry.md, "Meshing thin
+    // Mesh vertices are placed on these facets and then moved onto the exact surfaces (wall, rim,
+    // internals), so a faceting that deviates from those surfaces by more than a small part of the
+    // elements there folds them (docs/geometry.md, "Meshing thin
     // internals"). So the faceting deviates by at most kFacetingTolerance times the local mesh size:
     // the wall, tessellated at h, has its edges split where the internals' bound 2 s + distance
     // (internals_size_field without the gaps) is below h and the chord's midpoint lies farther than

@@ -316,21 +316,66 @@ TEST(InternalsDomain, SolidThroughATorusHoleSticksOut) {
   }
 }
 
-TEST(InternalsDomain, ProjectionKeepsBafflePointsOnTheBaffle) {
+TEST(InternalsDomain, ProjectionPutsBafflePointsOnTheExactBaffle) {
   TankShape shape = test_support::cylinder(1.0, 2.0);
   const auto g = make_liquid_domain(TankGeometry::create(shape), shape, {ring(1.0, 0.8, 0.02)});
   // On the baffle's top face near the wall: stays there (not onto the wall 0.05 away).
   const Vector3d on_top(0.95, 0.0, 1.01);
   EXPECT_EQ(g->project_to_wall(on_top), on_top);
-  // On the faceted inner edge face: stays (flat placement on internals).
-  const Vector3d inner(0.0, 0.799, 1.0);
-  EXPECT_EQ(g->project_to_wall(inner), inner);
+  // On a chord of the inner edge face, inside the hole: onto the exact face r = 0.8. Before, points
+  // on an internal stayed on its facets.
+  const Vector3d inner = g->project_to_wall(Vector3d(0.0, 0.799, 1.0));
+  EXPECT_NEAR((inner - Vector3d(0.0, 0.8, 1.0)).norm(), 0.0, 1e-12);
   // On the wall above the baffle: the wall.
   const Vector3d wall = g->project_to_wall(Vector3d(0.0, 0.999, 1.3));
   EXPECT_NEAR(std::hypot(wall.x(), wall.y()), 1.0, 1e-12);
   // Pushed outwards from the junction of the baffle's top face and the wall: onto the junction.
   const Vector3d junction = g->project_to_wall(Vector3d(1.002, 0.0, 1.008));
   EXPECT_LT((junction - Vector3d(1.0, 0.0, 1.01)).norm(), 1e-9);
+}
+
+// Largest distance from the exact tube (radii 0.3 and 0.35, bottom 0.4) of the P2 nodes of the
+// boundary facets that lie on it, in an upright cylinder R = 1 filled to 1.
+double tube_node_offset(const TankAnalysis& a) {
+  double worst = 0.0;
+  for (Eigen::Index f = 0; f < a.space.boundary_facets.rows(); ++f) {
+    if (a.space.facet_tags(f) != static_cast<int>(BoundaryTag::wall)) continue;
+    for (Eigen::Index k = 0; k < a.space.boundary_facets.cols(); ++k) {
+      const Vector3d x = a.space.nodes.row(a.space.boundary_facets(f, k));
+      const double r = std::hypot(x.x(), x.y());
+      if (r > 0.37 || r < 0.28 || x.z() < 0.38) continue;
+      const double to_faces = std::min(std::abs(r - 0.3), std::abs(r - 0.35));
+      worst = std::max(worst, x.z() < 0.4 + 1e-9 ? std::min(to_faces, std::abs(x.z() - 0.4)) : to_faces);
+    }
+  }
+  return worst;
+}
+
+TEST(InternalsMesh, TubeNodesLieOnTheExactTube) {
+  // A tube through the free surface: its inner column's area sets the first (m = 0) mode. On the
+  // tube's facets (chords of its circles) that area was 1.8 % short at the default mesh, and the
+  // eigenvalues carried a bias no refinement removed: lambda_1 = 1.3136 on the 3-D path at
+  // --accuracy 3e-4 and 1e-4 against 1.31234 on the meridian path (docs/geometry.md).
+  TankAnalysis a;
+  a.problem.source_file = "test";
+  a.problem.shape = test_support::cylinder(1.0, 2.0);
+  Internal tube;
+  tube.kind = InternalKind::tube;
+  tube.inner_radius = 0.3;
+  tube.outer_radius = 0.35;
+  tube.bottom = 0.4;
+  tube.top = kInf;
+  a.problem.internals = {tube};
+  a.problem.fill = FillSpec{false, 1.0};
+  a.problem.mesh.size = 0.2;
+  a.problem.mesh.graded = false;
+  a.problem.method = AnalysisMethod::three_d;
+  run_analysis(a, Stage::fe);
+  const double offset = tube_node_offset(a);
+  std::printf("tube: %d tetrahedra, %d edges pulled back, largest node offset from the tube %.3e\n",
+              a.mesh_summary.tetrahedra, a.space.partially_curved_edges, offset);
+  EXPECT_EQ(a.space.partially_curved_edges, 0);
+  EXPECT_LT(offset, 1e-9);
 }
 
 // First sloshing eigenvalues of an upright cylinder R = 1 filled to h with the given internals,
