@@ -206,8 +206,8 @@ class LiquidDomain final : public TankGeometry {
   // covers it, or the internal's own surface (annular profiles and solids of revolution are exact,
   // surface files are their own facets). Leaving them on an internal's facets biased the eigenvalues
   // by a constant that no mesh refinement or error estimate sees: the faceted rim of a ring baffle
-  // 0.3 R wide made it wider, and lambda_1 was 4.4e-4 below the exactly placed value (docs/geometry.md,
-  // "Meshing thin internals"). A point outside the liquid near a wall-internal junction (a chord of
+  // 0.3 R wide made it wider, and lambda_1 was 5.9e-4 below the exactly placed value (docs/geometry.md,
+  // "Curved P2"). A point outside the liquid near a wall-internal junction (a chord of
   // that sharp edge pushed outwards) has no wall point: alternating projections take it onto the
   // junction curve.
   Vector3d project_to_wall(const Vector3d& x) const override {

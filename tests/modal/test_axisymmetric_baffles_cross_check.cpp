@@ -5,16 +5,13 @@
 // MeridianInternals.RingFacesRimsAndVolume). For the first four distinct frequencies the two agree
 // within the 3-D run's request, 3e-3 in lambda (1.5e-3 in frequency); m = 1 slosh masses and I_l
 // within 1e-3.
-// Measured on the ring: the 3-D frequencies lie 1.3e-4 to 3.6e-4 BELOW the meridian ones (a
-// conforming solve on the exact domain lies above: the 3-D mesh's faceted internals give it more
-// liquid), and the 3-D estimates (marked trusted) read 0.29 to 1.16 of those differences: the
-// 3-D estimate is therefore not the tolerance here (for the 3-D issue).
-// A tube through the free surface is not asserted here (an open finding, docs/axisymmetric.md "Not
-// done"): there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
-// I_l by 1.55e-3, beyond the 3-D request. The first mode is the m = 0 "manometer" mode (the column
-// inside the tube against the annulus, 0.571055 Hz on the meridian path, 0.568430 Hz in 3-D),
-// which depends on the column's and the annulus' areas; the meridian section has them exactly,
-// the 3-D mesh has faceted tube faces. That the faceting explains it is a guess, not checked.
+// The 3-D frequencies must lie above the meridian ones (a conforming solve on the exact domain lies
+// above the truth), and a trusted 3-D estimate must read the difference within [1/3, 3].
+// Measured on the ring with the internals' exact surfaces in the 3-D mesh: 4.0e-4 to 6.3e-4 above,
+// estimates 0.63 to 0.70 of the differences, slosh masses 7.0e-4 and I_l 1.0e-3 apart. Before, the
+// mesh's vertices and curved nodes stayed on the internals' facets: the frequencies lay 1.3e-4 to
+// 3.6e-4 BELOW (the faceted rim made the ring wider), and the estimates read 0.29 to 1.16 of those
+// differences (docs/geometry.md, "Curved P2").
 // ctest label: slow
 #include <gtest/gtest.h>
 
@@ -49,7 +46,12 @@ void expect_agreement(const std::string& name, const TankProblem& problem) {
   const double request = 0.5 * problem.mesh.accuracy;  // in frequency terms
   for (std::size_t k = 0; k < c.frequency_change.size(); ++k) {
     EXPECT_LE(c.frequency_difference[k], request) << name << ", distinct frequency " << k + 1;
+    EXPECT_GT(c.frequency_change[k], 0.0) << name << ", distinct frequency " << k + 1 << " below the exact domain's";
     const double estimate = 0.5 * c.frequency_tolerance[k];
+    if (c.frequency_trusted[k]) {
+      EXPECT_GE(estimate / c.frequency_difference[k], 1.0 / 3.0) << name << ", distinct frequency " << k + 1;
+      EXPECT_LE(estimate / c.frequency_difference[k], 3.0) << name << ", distinct frequency " << k + 1;
+    }
     std::printf("%-24s f%zu = %.6f Hz (3-D): f_3d / f_ax - 1 = %.2e, 3-D estimate (in f) %.2e (%s), effectivity %.2f\n",
                 name.c_str(), k + 1, c.frequency_3d[k], c.frequency_change[k], estimate,
                 c.frequency_trusted[k] ? "trusted" : "not trusted", estimate / c.frequency_difference[k]);
