@@ -11,7 +11,8 @@
 // estimates 0.63 to 0.70 of the differences, slosh masses 7.0e-4 and I_l 1.0e-3 apart. Before, the
 // mesh's vertices and curved nodes stayed on the internals' facets: the frequencies lay 1.3e-4 to
 // 3.6e-4 BELOW (the faceted rim made the ring wider), and the estimates read 0.29 to 1.16 of those
-// differences (docs/geometry.md, "Curved P2").
+// differences (docs/geometry.md, "Curved P2"). A tube through the free surface (Gamma0 a disc and an
+// annulus) is checked the same way.
 // ctest label: slow
 #include <gtest/gtest.h>
 
@@ -40,7 +41,9 @@ TankProblem baffled(const Internal& internal) {
   return p;
 }
 
-void expect_agreement(const std::string& name, const TankProblem& problem) {
+// largest_effectivity: the 3-D estimate may read more than the difference (its singular-edge order
+// bounds the error from above, docs/performance.md), never less than a third of it.
+void expect_agreement(const std::string& name, const TankProblem& problem, double largest_effectivity = 3.0) {
   const CrossCheck c = cross_check_methods(name, problem, 4, 2);
   ASSERT_EQ(c.frequency_difference.size(), 4u) << name;
   const double request = 0.5 * problem.mesh.accuracy;  // in frequency terms
@@ -50,7 +53,7 @@ void expect_agreement(const std::string& name, const TankProblem& problem) {
     const double estimate = 0.5 * c.frequency_tolerance[k];
     if (c.frequency_trusted[k]) {
       EXPECT_GE(estimate / c.frequency_difference[k], 1.0 / 3.0) << name << ", distinct frequency " << k + 1;
-      EXPECT_LE(estimate / c.frequency_difference[k], 3.0) << name << ", distinct frequency " << k + 1;
+      EXPECT_LE(estimate / c.frequency_difference[k], largest_effectivity) << name << ", distinct frequency " << k + 1;
     }
     std::printf("%-24s f%zu = %.6f Hz (3-D): f_3d / f_ax - 1 = %.2e, 3-D estimate (in f) %.2e (%s), effectivity %.2f\n",
                 name.c_str(), k + 1, c.frequency_3d[k], c.frequency_change[k], estimate,
@@ -76,6 +79,19 @@ TEST(AxisymmetricCrossCheck, RingBaffle) {
   ring.bottom = 0.83;
   ring.top = 0.87;
   expect_agreement("ring 0.15 R deep", baffled(ring));
+}
+
+TEST(AxisymmetricCrossCheck, FreeSurfaceThroughATube) {
+  Internal tube;
+  tube.kind = InternalKind::tube;
+  tube.inner_radius = 0.3;
+  tube.outer_radius = 0.35;
+  tube.bottom = 0.4;
+  tube.top = kInf;
+  // Measured: 0.99e-4 to 5.0e-4 above the meridian frequencies, estimates 0.76 to 3.3 of the
+  // differences. With the tube on its facets the first (m = 0) frequency was 4.6e-3 below: the
+  // chords took 1.8 % off the area of the column inside the tube.
+  expect_agreement("surface through a tube", baffled(tube), 4.0);
 }
 
 }  // namespace
