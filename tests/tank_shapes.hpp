@@ -81,4 +81,15 @@ inline Internal ring_baffle(double surface, double depth, double width, double t
   return ring;
 }
 
+// A tube inner_radius <= r <= outer_radius from `bottom` up through the tank's top.
+inline Internal tube(double inner_radius, double outer_radius, double bottom) {
+  Internal t;
+  t.kind = InternalKind::tube;
+  t.inner_radius = inner_radius;
+  t.outer_radius = outer_radius;
+  t.bottom = bottom;
+  t.top = std::numeric_limits<double>::infinity();
+  return t;
+}
+
 }  // namespace sloshfem::test_support

@@ -359,13 +359,7 @@ TEST(InternalsMesh, TubeNodesLieOnTheExactTube) {
   TankAnalysis a;
   a.problem.source_file = "test";
   a.problem.shape = test_support::cylinder(1.0, 2.0);
-  Internal tube;
-  tube.kind = InternalKind::tube;
-  tube.inner_radius = 0.3;
-  tube.outer_radius = 0.35;
-  tube.bottom = 0.4;
-  tube.top = kInf;
-  a.problem.internals = {tube};
+  a.problem.internals = {test_support::tube(0.3, 0.35, 0.4)};
   a.problem.fill = FillSpec{false, 1.0};
   a.problem.mesh.size = 0.2;
   a.problem.mesh.graded = false;

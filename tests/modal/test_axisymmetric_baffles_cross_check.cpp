@@ -82,16 +82,10 @@ TEST(AxisymmetricCrossCheck, RingBaffle) {
 }
 
 TEST(AxisymmetricCrossCheck, FreeSurfaceThroughATube) {
-  Internal tube;
-  tube.kind = InternalKind::tube;
-  tube.inner_radius = 0.3;
-  tube.outer_radius = 0.35;
-  tube.bottom = 0.4;
-  tube.top = kInf;
   // Measured: 0.99e-4 to 5.0e-4 above the meridian frequencies, estimates 0.76 to 3.3 of the
   // differences. With the tube on its facets the first (m = 0) frequency was 4.6e-3 below: the
   // chords took 1.8 % off the area of the column inside the tube.
-  expect_agreement("surface through a tube", baffled(tube), 4.0);
+  expect_agreement("surface through a tube", baffled(test_support::tube(0.3, 0.35, 0.4)), 4.0);
 }
 
 }  // namespace
