@@ -48,36 +48,48 @@ Eigen::Matrix3d meridian_rotation_moment(const MeridianStokesZhukovsky& msz, con
   return 0.5 * (T + T.transpose());
 }
 
-}  // namespace
-
-MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, double rho, const Eigen::Vector3d& xi) {
-  constexpr double pi = std::numbers::pi;
-  const MeridianFrame& f = mesh.frame;
+// a_1^-1 of the node loads on the nodes off the axis (zero on it), by a factorisation of a_1.
+Eigen::MatrixXd solve_m1(const MeridianMesh& mesh, const Eigen::MatrixXd& loads) {
   const Eigen::VectorXi free = meridian_free_nodes(mesh, 1);
-  const SparseMatrix A = meridian_stiffness(mesh, 1);
   std::vector<Eigen::Triplet<double>> t;
   for (Eigen::Index k = 0; k < free.size(); ++k) t.emplace_back(int(k), free[k], 1.0);
   SparseMatrix P(free.size(), mesh.nodes.rows());
   P.setFromTriplets(t.begin(), t.end());
-  const SparseMatrix A_f = P * A * P.transpose();
+  const SparseMatrix A_f = P * meridian_stiffness(mesh, 1) * P.transpose();
   const Eigen::SimplicialLDLT<SparseMatrix> solver(A_f);
   if (solver.info() != Eigen::Success) throw NumericalError("meridian Stokes-Zhukovsky: m = 1 factorisation failed");
+  return P.transpose() * solver.solve(P * loads);
+}
+
+}  // namespace
+
+Eigen::MatrixXd meridian_rotation_loads(const MeridianMesh& mesh) {
+  Eigen::MatrixXd loads = Eigen::MatrixXd::Zero(mesh.nodes.rows(), 3);
+  loads.col(0) = meridian_neumann_load(mesh, [](double, double, double nr, double) { return nr; });
+  loads.col(1) = meridian_neumann_load(mesh, [](double r, double z, double nr, double nz) { return r * nz - z * nr; });
+  if (mesh.has_free_surface) loads.col(2) = meridian_surface_mass(mesh) * Eigen::VectorXd(mesh.nodes.col(0));
+  return loads;
+}
+
+MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, double rho, const Eigen::Vector3d& xi,
+                                                  const Eigen::MatrixXd* m1_solutions) {
+  constexpr double pi = std::numbers::pi;
+  const MeridianFrame& f = mesh.frame;
   const double z_xi = (xi - f.origin).dot(f.up);
-  // m = 1 loads: alpha_1 = a(r, z) cos(theta) with data n_r; beta about xi_a with r n_z - (z - z_xi) n_r.
-  const Eigen::VectorXd load_alpha = meridian_neumann_load(mesh, [](double, double, double nr, double) { return nr; });
-  const Eigen::VectorXd load_beta = meridian_neumann_load(
-      mesh, [z_xi](double r, double z, double nr, double nz) { return r * nz - (z - z_xi) * nr; });
-  const Eigen::VectorXd a = P.transpose() * solver.solve(P * load_alpha);
+  // m = 1 loads: alpha_1 = a(r, z) cos(theta) with data n_r; beta about xi_a with r n_z - (z - z_xi) n_r,
+  // linear in z_xi, so b = b_0 + z_xi a.
+  const Eigen::MatrixXd loads = meridian_rotation_loads(mesh);
+  const Eigen::MatrixXd x = m1_solutions && m1_solutions->cols() == 3 && m1_solutions->rows() == loads.rows()
+                                ? *m1_solutions
+                                : solve_m1(mesh, loads);
+  const Eigen::VectorXd a = x.col(0);
 
   MeridianStokesZhukovsky out;
-  out.b = P.transpose() * solver.solve(P * load_beta);
+  out.b = x.col(1) + z_xi * x.col(0);
   out.xi_axis = f.point(0.0, 0.0, z_xi);
-  out.energy = out.b.dot(A * out.b);
-  if (mesh.has_free_surface) {
-    const Eigen::VectorXd load_psi = meridian_surface_mass(mesh) * Eigen::VectorXd(mesh.nodes.col(0));
-    const Eigen::VectorXd p = P.transpose() * solver.solve(P * load_psi);
-    out.surface_psi_energy = p.dot(A * p);
-  }
+  // a_1(u, u) = f(u) for the solution u of a_1(u, v) = f(v) (u vanishes where f is not tested).
+  out.energy = out.b.dot(loads.col(1) + z_xi * loads.col(0));
+  if (mesh.has_free_surface) out.surface_psi_energy = x.col(2).dot(loads.col(2));
   StokesZhukovsky& sz = out.sz;
   sz.xi = xi;
   sz.up = f.up;

@@ -31,7 +31,16 @@ struct MeridianStokesZhukovsky {
 // beta about the point of the axis level with xi, and assembles I_l (`inertie-liquide`), the
 // frozen inertia, x0, x_F, ell0 (`f-zero`) and the `tech-prop-i` residual (rotation_momentum).
 // Throws NumericalError when the alpha check fails beyond 1e-8 of the tank size.
-MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, double rho, const Eigen::Vector3d& xi);
+// m1_solutions, when given, are the solutions of a_1(u, v) = f(v) for the columns f of
+// meridian_rotation_loads(mesh) (MeridianModes::m1_solutions: from the m = 1 factor of the
+// eigen-solve); otherwise a_1 is assembled and factorised here.
+MeridianStokesZhukovsky meridian_stokes_zhukovsky(const MeridianMesh& mesh, double rho, const Eigen::Vector3d& xi,
+                                                  const Eigen::MatrixXd* m1_solutions = nullptr);
+
+// The three m = 1 Neumann loads of meridian_stokes_zhukovsky, #N x 3: int v n_r r ds (alpha),
+// int v (r n_z - z n_r) r ds (beta about the frame origin's height; about height z_xi add z_xi
+// times the first) and int_Gamma0 v r r dr (the surface potential p; zero without a free surface).
+Eigen::MatrixXd meridian_rotation_loads(const MeridianMesh& mesh);
 
 // LiquidCoupling (docs/theory.md, section 2) of the expanded meridian modes: c_alpha from the modal
 // quantities, c_beta = rho int zeta beta_j (m = 1 modes: the axis part plus (xi_a - xi) x c_alpha),

@@ -68,6 +68,7 @@ void restrict_shared(const SharedPattern& full, const std::vector<int>& order, c
 struct AzimuthalSolve {
   Eigen::VectorXd lambda;
   Eigen::MatrixXd u;  // #N x k
+  Eigen::MatrixXd unshifted;  // #N x l: a_m^-1 of the unshifted loads (empty: none asked for)
   double residual = 0.0;
   int applications = 0;
 };
@@ -117,8 +118,30 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const SharedPattern& 
 // (S - sigma M_G) zeta = (lambda - sigma) M_G zeta gives every mode of the section at once (a
 // few hundred surface unknowns: cheaper and more robust than Lanczos restarts). The potentials
 // follow from one solve with all the surface loads.
+// Solves a_m x = f (no shift) for the #N x l node loads f with the factor of K = a_m - sigma B:
+// B lives on Gamma0 only (B x = E M_G x_G), so K x + sigma E M_G x_G = f gives, with y = K^-1 f and
+// (K^-1)_GG = S^-1 (S = L_TT L_TT^T), (S + sigma M_G) x_G = S y_G and x = y - sigma K^-1 E M_G x_G.
+// S + sigma M_G is the Schur complement of a_m on Gamma0, positive definite for m >= 1.
+Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem& system, const Eigen::MatrixXd& S,
+                                const Eigen::MatrixXd& M_G, double sigma, const Eigen::MatrixXd& loads, int m) {
+  const Eigen::Index n = Eigen::Index(system.order.size()), nG = system.surface;
+  Eigen::MatrixXd f(n, loads.cols());
+  for (Eigen::Index i = 0; i < n; ++i) f.row(i) = loads.row(system.order[std::size_t(i)]);
+  const Eigen::MatrixXd y = system.factor->solve(f);
+  const Eigen::LLT<Eigen::MatrixXd> schur(S + sigma * M_G);
+  if (schur.info() != Eigen::Success)
+    throw NumericalError("meridian modes: the Schur complement of a_m on Gamma0 is not positive definite for m = " +
+                         std::to_string(m));
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, loads.cols());
+  g.bottomRows(nG) = M_G * schur.solve(S * y.bottomRows(nG));
+  const Eigen::MatrixXd x = y - sigma * system.factor->solve(g);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(mesh.nodes.rows(), loads.cols());
+  for (Eigen::Index i = 0; i < n; ++i) out.row(system.order[std::size_t(i)]) = x.row(i);
+  return out;
+}
+
 AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system, int m, int wanted,
-                               bool potentials) {
+                               bool potentials, const Eigen::MatrixXd& unshifted_loads = {}) {
   const std::vector<int>& order = system.order;
   const Eigen::Index n = Eigen::Index(order.size()), nG = system.surface;
   const int constant = m == 0 ? 1 : 0;
@@ -149,6 +172,7 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
     throw NumericalError("meridian modes: the m = 0 problem has no zero eigenvalue (lowest " +
                          std::to_string(values[0]) + "): the stiffness kernel is not the constants");
   AzimuthalSolve out;
+  if (unshifted_loads.cols() > 0) out.unshifted = solve_unshifted(mesh, system, S, M_G, sigma, unshifted_loads, m);
   const Eigen::Index k = std::min<Eigen::Index>(wanted, nG - constant);
   out.lambda = values.segment(constant, k);
   out.applications = 1;
@@ -195,7 +219,9 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   };
   for (int m = 0; m <= options.max_m; ++m) {
     const int wanted = m == 0 ? options.count : (options.count + 1) / 2;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, true);
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, true,
+                                             m == 1 ? options.m1_loads : Eigen::MatrixXd());
+    if (m == 1) out.m1_solutions = s.unshifted;
     out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
     out.operator_applications += s.applications;
     const double limit = threshold();
@@ -223,7 +249,8 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   return out;
 }
 
-MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like) {
+MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like,
+                                      const Eigen::MatrixXd& m1_loads) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
   const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
@@ -239,7 +266,9 @@ MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianMo
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), like.m.size());
   for (int m = 0; m <= max_m; ++m) {
     if (wanted[std::size_t(m)] == 0) continue;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], true);
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], true,
+                                             m == 1 ? m1_loads : Eigen::MatrixXd());
+    if (m == 1) out.m1_solutions = s.unshifted;
     out.operator_applications += s.applications;
     for (Eigen::Index k = 0; k < like.m.size(); ++k)
       if (like.m[k] == m && like.radial_index[k] < s.lambda.size()) {

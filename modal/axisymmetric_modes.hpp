@@ -15,6 +15,9 @@ namespace sloshfem {
 struct MeridianModeOptions {
   int count = 10;            // 3-D modes wanted besides the constant, a cos/sin pair counting 2 [10]
   int max_m = 200;           // largest azimuthal number tried [200]
+  // #N x k node loads f for the unshifted m = 1 problem a_1(u, v) = f(v) on the nodes off the
+  // axis, solved with the m = 1 factor of the eigen-solve (MeridianModes::m1_solutions) [none].
+  Eigen::MatrixXd m1_loads;
 };
 
 // Distinct meridian modes, ascending in lambda.
@@ -25,6 +28,9 @@ struct MeridianModes {
   Eigen::MatrixXd u;             // #N x K meridian potentials, int_Gamma0 u^2 r dr = 1, 0 on the axis for m >= 1
   double max_relative_residual = 0.0;  // max |A u - lambda B u| / (lambda |B u|) over the modes
   int operator_applications = 0;     // factorisations, one per azimuthal number
+  // #N x k solutions of a_1(u, v) = f(v) for the columns f of MeridianModeOptions::m1_loads (zero on
+  // the axis); empty when none were asked for or m = 1 was not solved.
+  Eigen::MatrixXd m1_solutions;
 };
 
 // Lowest modes of every m needed for options.count 3-D modes (the last pair completed).
@@ -34,7 +40,9 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
 // The eigenvalues of `mesh` for the (m, radial index) families of `like`, column for column (NaN
 // where the mesh holds fewer modes of that m) and their potentials u (zero columns there). The
 // partner solve of the error estimate, whose shapes also give the shape-dependent bars (modal/meridian_estimate.hpp).
-MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like);
+// m1_loads as MeridianModeOptions::m1_loads.
+MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like,
+                                      const Eigen::MatrixXd& m1_loads = {});
 
 // Number of 3-D modes of the meridian modes: 1 per m = 0 mode, 2 per m >= 1 mode.
 int three_d_mode_count(const MeridianModes& modes);

@@ -25,10 +25,11 @@ std::string corner_doubt(const MeridianMesh& mesh, int graded_order) {
 }  // namespace
 
 MeridianErrorEstimate estimate_meridian_errors(const TankGeometry& geometry, const MeridianMesh& mesh,
-                                               const MeridianModes& modes, int graded_order) {
+                                               const MeridianModes& modes, int graded_order,
+                                               const std::function<Eigen::MatrixXd(const MeridianMesh&)>& m1_loads) {
   MeridianErrorEstimate e;
   e.raised = meridian_mesh_of_order(geometry, mesh, mesh.order + 1);
-  e.raised_modes = solve_meridian_families(e.raised, modes);
+  e.raised_modes = solve_meridian_families(e.raised, modes, m1_loads ? m1_loads(e.raised) : Eigen::MatrixXd());
   const Eigen::Index K = modes.lambda.size();
   e.relative_error = Eigen::VectorXd::Constant(K, std::numeric_limits<double>::quiet_NaN());
   e.trusted.assign(std::size_t(K), 0);

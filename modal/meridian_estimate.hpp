@@ -10,6 +10,7 @@
 // the reason, and callers report that instead of a number.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,10 @@ struct MeridianErrorEstimate {
 // (m, radial index) families (solve_meridian_families). A mode is untrusted when it has no
 // partner, or when the mesh has a singular corner of exponent below
 // p + 1 that was not graded for p + 1 (the raised solve then converges no faster than order p).
-MeridianErrorEstimate estimate_meridian_errors(const TankGeometry& geometry, const MeridianMesh& mesh,
-                                               const MeridianModes& modes, int graded_order);
+// m1_loads, when given, makes the node loads of the raised mesh whose unshifted m = 1 solutions
+// raised_modes.m1_solutions then holds (MeridianModeOptions::m1_loads).
+MeridianErrorEstimate estimate_meridian_errors(
+    const TankGeometry& geometry, const MeridianMesh& mesh, const MeridianModes& modes, int graded_order,
+    const std::function<Eigen::MatrixXd(const MeridianMesh&)>& m1_loads = {});
 
 }  // namespace sloshfem

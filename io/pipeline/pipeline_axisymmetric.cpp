@@ -386,10 +386,12 @@ void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress)
   MeridianAnalysis& m = *a.meridian;
   MeridianModeOptions options;
   options.count = a.problem.modes;
+  // The Stokes-Zhukovsky problems are m = 1 solves: done with the m = 1 factors of both solves.
+  options.m1_loads = meridian_rotation_loads(m.mesh);
   report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
   m.modes = solve_meridian_modes(m.mesh, options);
   report_progress(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
-  m.estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.modes, m.graded_order);
+  m.estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.modes, m.graded_order, meridian_rotation_loads);
   const Eigen::VectorXd& estimate = m.estimate.relative_error;
   check_estimates_cover(a.problem, m.modes, estimate);
   const double rho = a.problem.density, g = a.problem.gravity.norm();
@@ -445,7 +447,7 @@ void set_meridian_shape_reference(TankAnalysis& a, const Eigen::Vector3d& xi) {
   partner.u = raised.u(Eigen::all, kept);
   const double rho = a.problem.density, g = a.problem.gravity.norm();
   const MeridianModeExpansion expansion = expand_meridian_modes(partner, m.estimate.raised, rho, g);
-  const MeridianStokesZhukovsky sz = meridian_stokes_zhukovsky(m.estimate.raised, rho, xi);
+  const MeridianStokesZhukovsky sz = meridian_stokes_zhukovsky(m.estimate.raised, rho, xi, &raised.m1_solutions);
   ShapeReference ref;
   ref.liquid = liquid_about_cg(meridian_liquid_coupling(sz, partner, expansion, m.estimate.raised, g, a.problem.body));
   ref.bottom = bottom_below(a, sz.sz.frozen_cg);
@@ -471,7 +473,7 @@ void run_meridian_coupling_stage(TankAnalysis& a, const ProgressFunction& progre
   report_progress(progress, "Stokes-Zhukovsky (m = 1 meridian solves)", 0.0);
   const Eigen::Vector4d mom = meridian_moments(m.mesh);
   const Eigen::Vector3d xi = a.problem.body ? a.problem.body->cg : m.mesh.frame.point(0.0, 0.0, mom[1] / mom[0]);
-  m.stokes_zhukovsky = meridian_stokes_zhukovsky(m.mesh, a.problem.density, xi);
+  m.stokes_zhukovsky = meridian_stokes_zhukovsky(m.mesh, a.problem.density, xi, &m.modes.m1_solutions);
   a.stokes_zhukovsky = m.stokes_zhukovsky.sz;
   a.coupling = meridian_liquid_coupling(m.stokes_zhukovsky, m.modes, m.expansion, m.mesh, a.problem.gravity.norm(),
                                         a.problem.body);

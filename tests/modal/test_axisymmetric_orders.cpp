@@ -13,6 +13,7 @@
 #include <cmath>
 #include <string>
 
+#include "coupling/axisymmetric_coupling.hpp"
 #include "fem/errors.hpp"
 #include "fem/reference_tables.hpp"
 #include "io/pipeline/pipeline.hpp"
@@ -153,6 +154,25 @@ TEST(MeridianOrders, EffectivityOnASphereFilledAboveTheEquator) {
         EXPECT_LT(estimate, 3 * error) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
       }
     }
+  }
+}
+
+// The Stokes-Zhukovsky m = 1 problems solved with the m = 1 factor of the eigen-solve (shifted by
+// sigma B on Gamma0, undone through the Schur complement on Gamma0) give what a factorisation of
+// a_1 itself gives, on the P4 section and on the P5 one of the estimate, about an off-axis point.
+TEST(MeridianOrders, StokesZhukovskyFromTheEigenSolveFactorMatchesItsOwnFactorisation) {
+  const TankAnalysis a = modes_of(sphere(1.75, 4, 1e-5, 10));
+  const MeridianAnalysis& m = *a.meridian;
+  const Eigen::Vector3d xi = m.mesh.frame.point(0.3, 0.0, 0.2);
+  for (const auto& [mesh, modes] : {std::pair{&m.mesh, &m.modes}, std::pair{&m.estimate.raised, &m.estimate.raised_modes}}) {
+    ASSERT_EQ(modes->m1_solutions.cols(), 3);
+    const MeridianStokesZhukovsky shared = meridian_stokes_zhukovsky(*mesh, 1000.0, xi, &modes->m1_solutions);
+    const MeridianStokesZhukovsky own = meridian_stokes_zhukovsky(*mesh, 1000.0, xi);
+    EXPECT_LT((shared.b - own.b).cwiseAbs().maxCoeff(), 1e-10 * own.b.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(shared.energy, own.energy, 1e-11 * own.energy);
+    EXPECT_NEAR(shared.surface_psi_energy, own.surface_psi_energy, 1e-11 * own.surface_psi_energy);
+    EXPECT_LT((shared.sz.liquid_inertia - own.sz.liquid_inertia).norm(), 1e-11 * own.sz.liquid_inertia.norm());
+    EXPECT_LT(shared.sz.residuals.alpha_deviation, 1e-10);
   }
 }
 
