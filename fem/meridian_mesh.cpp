@@ -481,6 +481,22 @@ void build_order(const TankGeometry& g, LinearSection section, int order, double
   mesh.surface_nodes = Eigen::Map<Eigen::VectorXi>(surface.data(), Eigen::Index(surface.size()));
 }
 
+// Grading zone of a corner of exponent mu with the size h_c there (MeridianMeshOptions::
+// corner_request_size): the singular part of a mode, about (k rho)^mu, errs on elements of size
+// h_c at distance rho > zone like (h_c / rho)^(2p) (k rho)^(2 mu), p the element order, so its
+// error beyond the zone, (k h_c)^(2p) (k zone)^(2 mu - 2p), stays at the value of corner_zone and
+// h_c = corner_request_size (where the zone was measured: 3 / k_N holds 1e-8 at the contact corner
+// of a sphere filled to 1.75 R) when zone = corner_zone (h_c / request size)^(p / (p - mu)). That
+// shrinks it only where the bulk size caps the mesh below what the request needs (loose requests,
+// few modes); the caller keeps it at least h_c. Where the singular part then dominates, the
+// order-raised solve gains only its p-version factor on it, and the estimate reads about half of
+// the error (docs/axisymmetric.md, "Internals of revolution").
+double reduced_corner_zone(const MeridianMeshOptions& options, double h_c, double mu) {
+  const double p = options.order;
+  if (!(options.corner_request_size > h_c) || !(mu < p)) return options.corner_zone;
+  return options.corner_zone * std::pow(h_c / options.corner_request_size, p / (p - mu));
+}
+
 // The singular corners of the section for the grading (exponent below the grading order and not
 // an integer: an integer exponent is a smooth corner, 90 degrees between Gamma0 and a vertical
 // wall or the flat bottom of a cylinder) and their size laws.
@@ -497,7 +513,7 @@ void grade_corners(const SectionPolygon& polygon, const MeridianMeshOptions& opt
     SizeField::Graded law;
     law.point = c.point;
     law.size = meridian_graded_size(options, field.level - c.point.y());
-    law.zone = std::max(options.corner_zone, law.size);
+    law.zone = std::max(reduced_corner_zone(options, law.size, mu), law.size);
     law.power = 1.0 - mu / order;
     law.floor = law.size * std::pow(law.size / law.zone, order / mu - 1.0);
     // At a re-entrant corner the element touching it holds a singular energy of about

@@ -90,6 +90,13 @@ struct MeridianMeshOptions {
   // corner_zone corner_accuracy^(1 / (2 mu)), so that its own error, about (size / zone)^(2 mu)
   // relative, stays below this [0: the power law's floor only].
   double corner_accuracy = 0.0;
+  // Surface size the request alone asks for (before the bulk and mesh.surface_size caps)
+  // [0: the zone is corner_zone]. Where the size at a corner, h_c, is below it, the smooth error
+  // there is (h_c / corner_request_size)^(2 order) of the request's, and the zone shrinks by
+  // (h_c / corner_request_size)^(order / (order - mu)) (never below h_c): the singular part on
+  // elements of size h_c beyond the zone errs like (h_c / zone)^(2 order) (k zone)^(2 mu), which
+  // that keeps where it is at corner_zone and h_c = corner_request_size.
+  double corner_request_size = 0.0;
   std::vector<MeridianHole> holes;  // internals of revolution cut out of the section [none]
 };
 

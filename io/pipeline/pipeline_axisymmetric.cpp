@@ -116,6 +116,7 @@ MeridianMeshOptions meridian_options(const TankAnalysis& a, int order) {
   m.growth = 0.5 / order;
   const double kh = std::pow(options.accuracy / (2.0 * kMeridianErrorCoefficient[order]), 0.5 / order);
   m.grading.surface_size = std::min(bulk, kh / m.grading.k_max);
+  m.corner_request_size = kh / m.grading.k_max;
   m.corner_zone = std::min(m.corner_zone, kCornerZoneWaves / m.grading.k_max);
   if (options.surface_size > 0) m.grading.surface_size = std::min(m.grading.surface_size, options.surface_size);
   return m;
