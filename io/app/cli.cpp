@@ -18,6 +18,7 @@
 #include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "io/app/analytic_validation.hpp"
+#include "io/formats/geometry_input.hpp"
 #include "io/pipeline/blas_info.hpp"
 #include "io/app/cli_commands.hpp"
 #include "io/formats/input_limits.hpp"
@@ -119,7 +120,10 @@ TankAnalysis load_tank(const CommandLine& cl) {
   TankAnalysis a;
   a.problem = read_tank_file(cl.positional[0]);
   apply_overrides(cl, a.problem);
-  run_guarded("input checks", [&] { check_before_meshing(a.problem); }, cl.quiet);
+  run_guarded("input checks", [&] {
+    a.geometry = tank_geometry(a.problem);
+    check_before_meshing(a.problem, *a.geometry);
+  }, cl.quiet);
   a.estimate_errors = cl.command != "mesh";
   a.complete_coupling_modes = true;  // the same modes as `sweep` and `vehicle` (pipeline.hpp)
   a.mesh_only = cl.command == "mesh";

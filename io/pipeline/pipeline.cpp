@@ -85,7 +85,7 @@ ProgressFunction part_of(const ProgressFunction& progress, double begin, double 
 void mesh_stage(TankAnalysis& a, const ProgressFunction& progress, std::mutex* mesh_lock) {
   std::unique_lock<std::mutex> lock;
   if (mesh_lock) lock = std::unique_lock<std::mutex>(*mesh_lock);
-  a.geometry = tank_geometry(a.problem);
+  if (!a.geometry) a.geometry = tank_geometry(a.problem);  // load_tank may have built it
   a.plane = tank_free_surface(a.problem, *a.geometry);
   a.route = use_axisymmetric_method(a) ? &meridian_route() : &three_d_route();
   a.route->mesh(a, progress);

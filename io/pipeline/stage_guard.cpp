@@ -82,8 +82,10 @@ std::string modes_blame(const TankProblem& problem) {
   return problem.source_file + ": analysis.modes: ";
 }
 
-void check_before_meshing(const TankProblem& problem) {
-  const auto geometry = tank_geometry(problem);
+void check_before_meshing(const TankProblem& problem) { check_before_meshing(problem, *tank_geometry(problem)); }
+
+void check_before_meshing(const TankProblem& problem, const TankGeometry& tank) {
+  const TankGeometry* geometry = &tank;
   const SurfacePlane plane = tank_free_surface(problem, *geometry);
   const double depth = plane.offset - geometry->support_min(plane.up);
   const MeshOptions& mesh = problem.mesh;

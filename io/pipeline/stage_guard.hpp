@@ -18,6 +18,9 @@ struct TankAnalysis;
 // mesh.surface_size for a graded one), since the mesher cannot fit a layer thinner than its
 // elements. Throws InputError naming fill.* (or the command-line option that set the fill).
 void check_before_meshing(const TankProblem& problem);
+// The same with the problem's geometry (tank_geometry(problem)) already built: the liquid domain
+// of a tank with internals costs CGAL booleans, so load_tank builds it once for both.
+void check_before_meshing(const TankProblem& problem, const TankGeometry& geometry);
 
 // After the FE stage: the eigen-solver needs count <= n_G - 2 free-surface dofs (3-D path), or the
 // meridian eigen-solves enough modes over their azimuthal numbers. Throws InputError naming
