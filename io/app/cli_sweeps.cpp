@@ -48,7 +48,7 @@ int run_sweep_command(const CommandLine& cl) {
     level.fill = {options.by_fraction, fill};
     level.fill_source = "--fill";
     run_guarded("input checks", [&] {
-      check_before_meshing(level);
+      check_before_meshing(level, *a.geometry);  // the levels share the tank and its internals
       check_mesh_limits(level, a.memory_limit);
     }, cl.quiet);
   }
