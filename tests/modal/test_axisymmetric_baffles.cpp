@@ -230,5 +230,30 @@ TEST(MeridianInternals, EffectivityOnARingBaffle) {
   }
 }
 
+// The bundled baffled cylinder at its own request (1e-3, 10 modes): the bulk size caps the mesh far
+// below what the request needs, so the rims' grading zone shrinks with the request (2702 P4
+// triangles before, 731 now); against the same tank at 1e-8 the request is met and every estimate
+// is within a factor 3 of the true error (0.49 measured where the rims' singular part dominates).
+TEST(MeridianInternals, RimZoneFollowsTheRequestWhereTheBulkSizeCapsTheMesh) {
+  TankProblem p = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/baffled_cylinder.yaml");
+  p.modes = 10;
+  const TankAnalysis a = run(p, Stage::modes);
+  p.mesh.accuracy = 1e-8;
+  const TankAnalysis reference = run(p, Stage::modes);
+  EXPECT_LT(a.meridian->mesh.triangles.rows(), 1200);
+  const double floor = 3 * reference.meridian->estimate.relative_error.maxCoeff();
+  const MeridianModes& mm = a.meridian->modes;
+  for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
+    const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
+    ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
+    const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
+    ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
+    EXPECT_LE(error, 1e-3) << "mode " << k;
+    ASSERT_GT(error, floor) << "mode " << k << ": the reference does not resolve the error";
+    EXPECT_GT(estimate, error / 3) << "mode " << k << " (m = " << mm.m[k] << ")";
+    EXPECT_LT(estimate, 3 * error) << "mode " << k << " (m = " << mm.m[k] << ")";
+  }
+}
+
 }  // namespace
 }  // namespace sloshfem
