@@ -13,8 +13,10 @@
 // done"): there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
 // I_l by 1.55e-3, beyond the 3-D request. The first mode is the m = 0 "manometer" mode (the column
 // inside the tube against the annulus, 0.571055 Hz on the meridian path, 0.568430 Hz in 3-D),
-// which depends on the column's and the annulus' areas; the meridian section has them exactly,
-// the 3-D mesh has faceted tube faces. That the faceting explains it is a guess, not checked.
+// which depends on the column's and the annulus' areas. The meridian value is the converged one
+// (P2 and P4 from 1e-6 to 1e-8 agree to 1e-7); the 3-D path tends to it as its request tightens
+// (0.569804, 0.570036, 0.571316 Hz at 3e-3, 1e-3, 3e-4 without rim grading): a 3-D convergence
+// issue, not faceting (the internals' facet nodes sit on their exact surfaces; docs/axisymmetric.md).
 // ctest label: slow
 #include <gtest/gtest.h>
 
