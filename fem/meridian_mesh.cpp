@@ -482,15 +482,9 @@ void build_order(const TankGeometry& g, LinearSection section, int order, double
 }
 
 // Grading zone of a corner of exponent mu with the size h_c there (MeridianMeshOptions::
-// corner_request_size): the singular part of a mode, about (k rho)^mu, errs on elements of size
-// h_c at distance rho > zone like (h_c / rho)^(2p) (k rho)^(2 mu), p the element order, so its
-// error beyond the zone, (k h_c)^(2p) (k zone)^(2 mu - 2p), stays at the value of corner_zone and
-// h_c = corner_request_size (where the zone was measured: 3 / k_N holds 1e-8 at the contact corner
-// of a sphere filled to 1.75 R) when zone = corner_zone (h_c / request size)^(p / (p - mu)). That
-// shrinks it only where the bulk size caps the mesh below what the request needs (loose requests,
-// few modes); the caller keeps it at least h_c. Where the singular part then dominates, the
-// order-raised solve gains only its p-version factor on it, and the estimate reads about half of
-// the error (docs/axisymmetric.md, "Internals of revolution").
+// corner_request_size has the law): the zone 3 / k_N was measured where h_c is the request's size
+// (the contact corner of a sphere filled to 1.75 R at 1e-8); where the bulk size caps h_c below it
+// the same singular error beyond the zone is left by a smaller zone. The caller keeps it >= h_c.
 double reduced_corner_zone(const MeridianMeshOptions& options, double h_c, double mu) {
   const double p = options.order;
   if (!(options.corner_request_size > h_c) || !(mu < p)) return options.corner_zone;
