@@ -481,6 +481,16 @@ void build_order(const TankGeometry& g, LinearSection section, int order, double
   mesh.surface_nodes = Eigen::Map<Eigen::VectorXi>(surface.data(), Eigen::Index(surface.size()));
 }
 
+// Grading zone of a corner of exponent mu with the size h_c there (MeridianMeshOptions::
+// corner_request_size has the law): the zone 3 / k_N was measured where h_c is the request's size
+// (the contact corner of a sphere filled to 1.75 R at 1e-8); where the bulk size caps h_c below it
+// the same singular error beyond the zone is left by a smaller zone. The caller keeps it >= h_c.
+double reduced_corner_zone(const MeridianMeshOptions& options, double h_c, double mu) {
+  const double p = options.order;
+  if (!(options.corner_request_size > h_c) || !(mu < p)) return options.corner_zone;
+  return options.corner_zone * std::pow(h_c / options.corner_request_size, p / (p - mu));
+}
+
 // The singular corners of the section for the grading (exponent below the grading order and not
 // an integer: an integer exponent is a smooth corner, 90 degrees between Gamma0 and a vertical
 // wall or the flat bottom of a cylinder) and their size laws.
@@ -497,7 +507,7 @@ void grade_corners(const SectionPolygon& polygon, const MeridianMeshOptions& opt
     SizeField::Graded law;
     law.point = c.point;
     law.size = meridian_graded_size(options, field.level - c.point.y());
-    law.zone = std::max(options.corner_zone, law.size);
+    law.zone = std::max(reduced_corner_zone(options, law.size, mu), law.size);
     law.power = 1.0 - mu / order;
     law.floor = law.size * std::pow(law.size / law.zone, order / mu - 1.0);
     // At a re-entrant corner the element touching it holds a singular energy of about
