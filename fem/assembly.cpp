@@ -1,7 +1,11 @@
 #include "fem/assembly.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <future>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -210,35 +214,166 @@ std::vector<Eigen::Triplet<double>> surface_mass_triplets(const FeSpace& space, 
   return triplets;
 }
 
+// Stiffness of an affine element from reference parts: with the constant G = det J J^-1 J^-T,
+//   K = sum_q w_q det J dN_q J^-1 J^-T dN_q^T = sum_{k,l} G_kl R_kl,  R_kl = sum_q w_q dN_q e_k e_l^T dN_q^T,
+// which the straight rule integrates exactly (degree 2p - 2). S_kk = R_kk and S_kl = R_kl + R_lk
+// (k < l) are symmetric bit for bit, hence so is K; K costs 6 NL^2 operations instead of a sum
+// over the rule's points.
+template <int NL>
+struct AffineStiffnessParts {
+  std::array<Eigen::Matrix<double, NL, NL>, 6> S;
+  std::array<std::array<int, 2>, 6> kl;
+};
+
+template <int NL>
+const AffineStiffnessParts<NL>& affine_stiffness_parts() {
+  static const AffineStiffnessParts<NL> parts = [] {
+    AffineStiffnessParts<NL> p;
+    const TetTable<NL>& table = tetrahedron_table<NL>(false);
+    int i = 0;
+    for (int k = 0; k < 3; ++k)
+      for (int l = k; l < 3; ++l, ++i) {
+        Eigen::Matrix<double, NL, NL> R = Eigen::Matrix<double, NL, NL>::Zero();
+        for (std::size_t q = 0; q < table.w.size(); ++q)
+          R.noalias() += (table.w[q] * table.dN[q].col(k)) * table.dN[q].col(l).transpose();
+        p.S[i] = k == l ? Eigen::Matrix<double, NL, NL>(0.5 * (R + R.transpose()))
+                        : Eigen::Matrix<double, NL, NL>(R + R.transpose());
+        p.kl[i] = {k, l};
+      }
+    return p;
+  }();
+  return parts;
+}
+
+[[noreturn]] void throw_folded_element(Eigen::Index t, double det) {
+  throw NumericalError("assembly: element " + std::to_string(t) + " has a non-positive Jacobian determinant (" +
+                       std::to_string(det) + "); the mesh must be positively oriented");
+}
+
+// Element stiffness matrices K_t (A_ij = sum_T int_T grad phi_i . grad phi_j) of the elements
+// first..last-1, each at out + t NL^2, column-major, exactly symmetric. Affine elements from
+// affine_stiffness_parts; curved ones as B B^T, the columns of B being sqrt(w_q det J(q)) times
+// the physical gradients at the points of curved_tetrahedron_rule (one matrix product instead of
+// a rank-3 update per point).
+template <int NL>
+void element_stiffness_range(const FeSpace& space, Eigen::Index first, Eigen::Index last, double* out) {
+  const AffineStiffnessParts<NL>& parts = affine_stiffness_parts<NL>();
+  const TetTable<NL>& curved = tetrahedron_table<NL>(true);
+  const auto points = static_cast<Eigen::Index>(curved.w.size());
+  Eigen::Matrix<double, NL, Eigen::Dynamic> B(NL, 3 * points);
+  Eigen::Matrix<double, NL, 3> X;
+  Eigen::Matrix<double, NL, NL> K;
+  for (Eigen::Index t = first; t < last; ++t) {
+    for (int a = 0; a < NL; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+    if (space.element_curved[t] == 0) {
+      Eigen::Matrix3d J;
+      for (int k = 0; k < 3; ++k) J.col(k) = (X.row(k + 1) - X.row(0)).transpose();
+      const double det = J.determinant();
+      if (!(det > 0.0)) throw_folded_element(t, det);
+      const Eigen::Matrix3d Jinv = J.inverse();
+      const Eigen::Matrix3d G = det * Jinv * Jinv.transpose();
+      K = G(0, 0) * parts.S[0];
+      for (int i = 1; i < 6; ++i) K += G(parts.kl[i][0], parts.kl[i][1]) * parts.S[i];
+    } else {
+      for (Eigen::Index q = 0; q < points; ++q) {
+        const Eigen::Matrix3d J = X.transpose() * curved.dN[q];
+        const double det = J.determinant();
+        if (!(det > 0.0)) throw_folded_element(t, det);
+        B.template middleCols<3>(3 * q).noalias() = std::sqrt(curved.w[q] * det) * (curved.dN[q] * J.inverse());
+      }
+      K.noalias() = B * B.transpose();
+      // Exact symmetry of A (bitwise) keeps the Schur complement and W symmetric to rounding.
+      K = (0.5 * (K + K.transpose())).eval();
+    }
+    std::copy(K.data(), K.data() + NL * NL, out + static_cast<std::size_t>(NL * NL) * static_cast<std::size_t>(t));
+  }
+}
+
+// Sum of element matrices A = sum_t P_t^T K_t P_t: element t's NL x NL column-major block K_t at
+// values + t NL^2, its rows and columns the nodes elements.row(t). Built column by column from the
+// node-to-element incidence (in element order): column j's rows are the nodes sharing an element
+// with j, ascending, and each entry sums its contributions in element order, as setFromTriplets
+// does, so the result does not depend on the split of the columns between the two threads.
+Eigen::SparseMatrix<double> sum_element_matrices(const Eigen::MatrixXi& elements, int n, const double* values) {
+  const auto count = static_cast<int>(elements.rows());
+  const auto local = static_cast<int>(elements.cols());
+  // incident[start[j] .. start[j+1]-1]: (element, local index) of node j, elements ascending.
+  std::vector<int> start(std::size_t(n) + 1, 0);
+  for (int a = 0; a < local; ++a)
+    for (int t = 0; t < count; ++t) ++start[std::size_t(elements(t, a)) + 1];
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::pair<int, int>> incident(std::size_t(start[n]));
+  {
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (int t = 0; t < count; ++t)
+      for (int a = 0; a < local; ++a) incident[std::size_t(next[elements(t, a)]++)] = {t, a};
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  int* outer = A.outerIndexPtr();
+  // Columns first..last-1: their row counts (fill = false) or rows and values (fill = true).
+  const auto columns = [&](int first, int last, bool fill) {
+    std::vector<int> mark(std::size_t(n), -1), where(fill ? std::size_t(n) : 0);
+    for (int j = first; j < last; ++j) {
+      int* rows = fill ? A.innerIndexPtr() + outer[j] : nullptr;
+      int size = 0;
+      for (int k = start[j]; k < start[j + 1]; ++k)
+        for (int a = 0; a < local; ++a) {
+          const int i = elements(incident[k].first, a);
+          if (mark[i] == j) continue;
+          mark[i] = j;
+          if (fill) rows[size] = i;
+          ++size;
+        }
+      if (!fill) {
+        outer[j + 1] = size;
+        continue;
+      }
+      std::sort(rows, rows + size);
+      for (int r = 0; r < size; ++r) where[rows[r]] = outer[j] + r;
+      double* x = A.valuePtr();
+      for (int r = 0; r < size; ++r) x[outer[j] + r] = 0.0;
+      for (int k = start[j]; k < start[j + 1]; ++k) {
+        const auto [t, b] = incident[k];
+        const double* K = values + std::size_t(local) * (std::size_t(local) * std::size_t(t) + std::size_t(b));
+        for (int a = 0; a < local; ++a) x[where[elements(t, a)]] += K[a];
+      }
+    }
+  };
+  // The split column: about half the incidences, hence half the work, on each side.
+  const int half = int(std::lower_bound(start.begin(), start.end(), start[n] / 2) - start.begin());
+  const auto both_halves = [&](bool fill) {
+    auto right = std::async(std::launch::async, columns, half, n, fill);
+    columns(0, half, fill);
+    right.get();
+  };
+  outer[0] = 0;
+  both_halves(false);
+  for (int j = 0; j < n; ++j) outer[j + 1] += outer[j];
+  A.resizeNonZeros(outer[n]);
+  both_halves(true);
+  return A;
+}
+
 }  // namespace
 
 Eigen::SparseMatrix<double> stiffness_matrix(const FeSpace& space) {
   const auto n = static_cast<int>(space.nodes.rows());
-  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::SparseMatrix<double> A;
   with_element_size(space, [&](auto nl) {
     constexpr int NL = decltype(nl)::value;
     const Eigen::Index count = space.elements.rows();
-    triplets.resize(static_cast<std::size_t>(NL * NL) * count);
-    // A_ij = sum_T sum_q w_q det J_T(x_q) grad phi_i(x_q) . grad phi_j(x_q). Element t fills
-    // triplets t NL^2 .. (t + 1) NL^2 - 1, so the two halves of the mesh run on two threads and
-    // A is the same, bit for bit, as from one.
-    const auto assemble = [&space, &triplets](Eigen::Index first, Eigen::Index last) {
-      for_each_element_in<NL>(space, first, last, [&](const ElementPoints<NL>& P) {
-        Eigen::Matrix<double, NL, NL> K = Eigen::Matrix<double, NL, NL>::Zero();
-        for (std::size_t q = 0; q < P.count(); ++q) K.noalias() += P.dx[q] * P.grad[q] * P.grad[q].transpose();
-        // Exact symmetry of A (bitwise) keeps the Schur complement and W symmetric to rounding.
-        const Eigen::Matrix<double, NL, NL> Ks = 0.5 * (K + K.transpose());
-        auto* out = triplets.data() + static_cast<std::size_t>(NL * NL) * static_cast<std::size_t>(P.element);
-        for (int a = 0; a < NL; ++a)
-          for (int b = 0; b < NL; ++b) *out++ = Eigen::Triplet<double>(P.dofs(a), P.dofs(b), Ks(a, b));
-      });
+    // Element t's matrix fills values t NL^2 .. (t + 1) NL^2 - 1, so the two halves of the mesh
+    // run on two threads and A is the same, bit for bit, as from one.
+    const std::unique_ptr<double[]> values(new double[static_cast<std::size_t>(NL * NL) * std::size_t(count)]);
+    const auto compute = [&space, &values](Eigen::Index first, Eigen::Index last) {
+      element_stiffness_range<NL>(space, first, last, values.get());
     };
-    auto second_half = std::async(std::launch::async, assemble, count / 2, count);
-    assemble(0, count / 2);
+    auto second_half = std::async(std::launch::async, compute, count / 2, count);
+    compute(0, count / 2);
     second_half.get();
+    Eigen::SparseMatrix<double> sum = sum_element_matrices(space.elements, n, values.get());
+    A.swap(sum);
   });
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(triplets.begin(), triplets.end());
   return A;
 }
 

@@ -270,7 +270,11 @@ class ThreeDRoute final : public AnalysisRoute {
     std::future<Eigen::VectorXi> ordering;
     if (a.space.order >= 2)
       ordering = std::async(std::launch::async, [&space = a.space] { return vertex_graph_ordering(space); });
-    a.A = stiffness_matrix(a.space);
+    {
+      // Eigen 3.4's SparseMatrix has no move assignment: a swap instead of a copy of A.
+      Eigen::SparseMatrix<double> A = stiffness_matrix(a.space);
+      a.A.swap(A);
+    }
     a.B = free_surface_mass(a.space);
     a.M_G = free_surface_mass_restricted(a.space);
     if (ordering.valid()) a.elimination_order = ordering.get();

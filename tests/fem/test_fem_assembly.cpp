@@ -23,19 +23,71 @@ Eigen::VectorXd interpolate(const FeSpace& space, double (*f)(const Eigen::Vecto
 double linear(const Eigen::Vector3d& x) { return x(0) + 2.0 * x(1) - 3.0 * x(2) + 1.0; }
 
 struct Spaces {
-  FeSpace box_p1, box_p2, cylinder_p2;
+  FeSpace box_p1, box_p2, cylinder_p2, box_p3, cylinder_p3;
 };
 
 const Spaces& spaces() {
   static const test::ExactCylinder cylinder(1.0, 2.0);
   static const Spaces s{build_fe_space(test::box_mesh(1.0, 0.7, 0.4, 3, 2, 2), 1, nullptr),
                         build_fe_space(test::box_mesh(1.0, 0.7, 0.4, 3, 2, 2), 2, nullptr),
-                        build_fe_space(test::cylinder_mesh(1.0, 0.8, 3, 2), 2, &cylinder)};
+                        build_fe_space(test::cylinder_mesh(1.0, 0.8, 3, 2), 2, &cylinder),
+                        build_fe_space(test::box_mesh(1.0, 0.7, 0.4, 3, 2, 2), 3, nullptr),
+                        build_fe_space(test::cylinder_mesh(1.0, 0.8, 3, 2), 3, &cylinder)};
   return s;
 }
 
+// A_ij = sum_T sum_q w_q det J grad phi_i . grad phi_j at the points of the element's rule, dense,
+// element by element: the definition, against which the assembly's affine shortcut and its
+// column-wise summation are checked.
+Eigen::MatrixXd pointwise_stiffness(const FeSpace& space) {
+  const Eigen::Index n = space.nodes.rows(), local = space.elements.cols();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd N;
+  Eigen::MatrixXd dN;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    Eigen::MatrixXd X(local, 3);
+    for (Eigen::Index a = 0; a < local; ++a) X.row(a) = space.nodes.row(space.elements(t, a));
+    const QuadratureRule& rule = space.element_curved[std::size_t(t)] ? curved_tetrahedron_rule(space.order)
+                                                                       : straight_tetrahedron_rule(space.order);
+    for (Eigen::Index q = 0; q < rule.points.rows(); ++q) {
+      tetrahedron_basis(space.order, rule.points.row(q).transpose(), N, dN);
+      const Eigen::Matrix3d J = X.transpose() * dN;
+      const Eigen::MatrixXd grad = dN * J.inverse();
+      const Eigen::MatrixXd K = rule.weights(q) * J.determinant() * grad * grad.transpose();
+      for (Eigen::Index a = 0; a < local; ++a)
+        for (Eigen::Index b = 0; b < local; ++b) A(space.elements(t, a), space.elements(t, b)) += K(a, b);
+    }
+  }
+  return A;
+}
+
+TEST(FemAssembly, StiffnessMatchesThePointwiseSumOnItsElementPattern) {
+  for (const FeSpace* space : {&spaces().box_p1, &spaces().box_p2, &spaces().cylinder_p2, &spaces().box_p3,
+                               &spaces().cylinder_p3}) {
+    const Eigen::SparseMatrix<double> A = stiffness_matrix(*space);
+    const Eigen::MatrixXd reference = pointwise_stiffness(*space);
+    EXPECT_LT((Eigen::MatrixXd(A) - reference).cwiseAbs().maxCoeff(), 1e-13 * reference.cwiseAbs().maxCoeff())
+        << "order " << space->order;
+    // The stored pattern is exactly the pairs of nodes sharing an element, rows ascending.
+    Eigen::MatrixXi shared = Eigen::MatrixXi::Zero(A.rows(), A.cols());
+    for (Eigen::Index t = 0; t < space->elements.rows(); ++t)
+      for (Eigen::Index a = 0; a < space->elements.cols(); ++a)
+        for (Eigen::Index b = 0; b < space->elements.cols(); ++b) shared(space->elements(t, a), space->elements(t, b)) = 1;
+    EXPECT_EQ(A.nonZeros(), shared.sum());
+    for (Eigen::Index j = 0; j < A.outerSize(); ++j) {
+      int previous = -1;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it) {
+        EXPECT_EQ(shared(it.row(), j), 1);
+        EXPECT_GT(it.row(), previous);
+        previous = int(it.row());
+      }
+    }
+  }
+}
+
 TEST(FemAssembly, StiffnessIsSymmetricWithZeroRowSums) {
-  for (const FeSpace* space : {&spaces().box_p1, &spaces().box_p2, &spaces().cylinder_p2}) {
+  for (const FeSpace* space : {&spaces().box_p1, &spaces().box_p2, &spaces().cylinder_p2, &spaces().box_p3,
+                               &spaces().cylinder_p3}) {
     const Eigen::SparseMatrix<double> A = stiffness_matrix(*space);
     const double scale = Eigen::MatrixXd(A).cwiseAbs().maxCoeff();
     const Eigen::VectorXd row_sums = A * Eigen::VectorXd::Ones(A.cols());
