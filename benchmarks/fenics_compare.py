@@ -57,13 +57,14 @@ def distinct_worst(values, reference, count=5):
 
 
 # (label, element order, grade, surface sizes lc); grade 1 is uniform. The graded sizes reach
-# from about 1e-4 to below 1e-6 on this cylinder. The P3 steps are fine near the requests (lc 0.1
-# gives 2.3e-5, 0.07 gives 3.1e-6, 0.05 gives 5e-7), so that the fastest peer row at equal or
-# better accuracy is not one much more accurate (and slower) than needed.
+# from about 1e-4 to below 1e-6 on this cylinder. The P3 steps are fine near the requests (worst
+# errors on 1 rank: lc 0.1 2.3e-5, 0.09 1.25e-5, 0.08 6.3e-6, 0.075 4.4e-6, 0.07 3.1e-6, 0.06
+# 1.35e-6, 0.055 8.5e-7, 0.052 6.2e-7, 0.05 5e-7), so that the fastest peer row at equal or better accuracy is not one much
+# more accurate (and slower) than needed.
 PEER_CONFIGS = [
     ("uniform curved P2", 2, 1.0, [0.05]),
     ("graded curved P2", 2, 4.0, [0.06, 0.04, 0.028]),
-    ("graded curved P3", 3, 4.0, [0.15, 0.1, 0.09, 0.08, 0.07, 0.06, 0.055, 0.05]),
+    ("graded curved P3", 3, 4.0, [0.15, 0.1, 0.09, 0.08, 0.075, 0.07, 0.06, 0.055, 0.052, 0.05]),
 ]
 
 
