@@ -31,6 +31,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(BLAS REQUIRED)  # fem/restricted_solve.cpp calls dgemm_ / dtrsm_ itself
+# fem/schur.cpp sets the OpenMP thread count of CHOLMOD's regions (libgomp, which CHOLMOD links);
+# only the library, not -fopenmp, so that Eigen's products stay single-threaded.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # SuiteSparse 5.12 (Debian 12) ships no CMake config.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -45,7 +48,7 @@ file(GLOB FEM_SOURCES CONFIGURE_DEPENDS fem/*.cpp fem/geometry/*.cpp)
 add_library(sloshfem_fem STATIC ${FEM_SOURCES})
 target_include_directories(sloshfem_fem PUBLIC ${CMAKE_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(sloshfem_fem PUBLIC Eigen3::Eigen CGAL::CGAL ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY}
-  BLAS::BLAS Threads::Threads ${CMAKE_DL_LIBS})
+  BLAS::BLAS Threads::Threads ${OpenMP_CXX_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_definitions(sloshfem_fem PUBLIC SLOSHFEM_VERSION="${PROJECT_VERSION}")
 
 # sloshfem_add_layer(NAME BELOW GLOBS...): the library of one layer from its sources.
