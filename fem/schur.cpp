@@ -65,7 +65,8 @@ Eigen::SparseMatrix<double> pinned_permuted(const Eigen::SparseMatrix<double>& A
 // CHOLMOD 3 (SuiteSparse 5.12) clears every large supernode of L in an OpenMP region with a fixed
 // CHOLMOD_OMP_NUM_THREADS = 4 threads, beside the factorisation's own BLAS threads; on two cores
 // the extra threads spin and take time from the BLAS ones (P3 cylinder, 72,866 dofs, two BLAS
-// threads, machine shared: 1.8 to 2.1 s CPU per factorisation instead of 2.2 to 4.6 s). With
+// threads, machine shared: 1.8 to 2.3 s CPU per factorisation in 11 of 12 runs, 3.2 s once,
+// instead of 2.2 to 4.6 s in 6 runs). With
 // dyn-var set and nthreads-var 1, libgomp gives those regions the calling thread alone. Both are
 // settings of the calling thread only (the coarse solve's thread keeps its own), restored after.
 template <class Make>
