@@ -94,7 +94,7 @@ const std::vector<OptionSpec> kOptions = {
      [](OptionValues& v, const std::string& t) {
        v.time_limit = parse_quantity("--time-limit", t, limits::kTime, "a time budget in s");
      }},
-    {"--order", "", "auto|1..4", "finite-element order (3, 4: meridian path only; auto: 2 on the 3-D path)",
+    {"--order", "", "auto|1..4", "finite-element order (4: meridian path only; auto on the 3-D path: 3 at --accuracy <= 3e-5, graded, else 2)",
      kTankCommands, true,
      [](OptionValues& v, const std::string& t) { v.order = t == "auto" ? 0 : parse_integer("--order", t, 1, 4); }},
     {"--modes", "", "N", "number of sloshing modes", kTankCommands, true,
