@@ -1,127 +1,208 @@
-// Convergence of the 3-D sloshing eigenvalues on tanks with singular edges (docs/performance.md,
-// "Singular-edge grading"): an upright cylinder R = 1 filled to 1.2 with a ring baffle (thickness
-// R/50) `depth` below the surface and `width` wide, or a sphere R = 1 filled above its equator.
-// For each accuracy and grading it prints the dofs, the wall time, the first `modes` eigenvalues
-// and their error estimates, and at the end the errors against the Richardson extrapolation of
-// the last two levels with the observed order of the last three (the finest levels must be
-// asymptotic; the table says which order it used).
-//   build/bin/singular_edges ring DEPTH WIDTH EDGE_RATIO ACCURACY...
-//   build/bin/singular_edges sphere FILL_FRACTION EDGE_RATIO ACCURACY...
-// EDGE_RATIO 0: no singular-edge grading (the mesh before it existed).
+// Accuracy and cost of the 3-D path on tanks with singular edges (docs/performance.md, "Error
+// estimates near singular edges"), against the meridian path at 1e-9 as the reference: ring baffles
+// (thickness R/50) in an upright cylinder R = 1 filled to 1.2, the bundled baffled cylinder, and a
+// sphere R = 1 filled above its equator. Per request it prints the order that ran, the dofs, the
+// largest true relative eigenvalue error over the first `modes` modes, the largest estimate, the
+// range of the effectivity (estimate / true error, per mode, where the true error is above
+// kResolvedError), whether the estimates are trusted, and wall time, CPU time (user + sys) and peak
+// RSS of the analysis (mesh, modes, estimate; no coupling). Every analysis runs in its own child
+// process, so CPU time and peak RSS are its own.
+//   build/bin/singular_edges [--edge-ratio X] [--modes N] TANK ACCURACY...
+//   TANK: ring:DEPTH:WIDTH (below the surface, in R) | bundled | sphere:FILL_HEIGHT (in R)
+//   --edge-ratio X: MeshOptions::singular_edge_ratio (0: no grading; default: the automatic one)
+// Run from the repository root (bundled reads data/tanks/baffled_cylinder.yaml).
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <string>
 #include <vector>
 
+#include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline.hpp"
+#include "io/pipeline/pipeline_axisymmetric.hpp"
 #include "tests/tank_shapes.hpp"
 
 using namespace sloshfem;
 
 namespace {
 
-constexpr int kModes = 10;
+// Errors below this are at the reference's own accuracy: no effectivity is computed for them.
+constexpr double kResolvedError = 1e-8;
+constexpr double kReferenceAccuracy = 1e-9;
 
-struct Level {
-  double accuracy = 0;
+struct Outcome {
+  bool ok = false;
+  int order = 0, trusted = 0;
   long dofs = 0;
-  double seconds = 0, surface_size = 0;
-  Eigen::VectorXd lambda, estimate;
-  std::vector<int> trusted;
+  double wall = 0, cpu = 0, peak_mb = 0, estimate_order = 0;
+  std::vector<double> lambda, estimate;
+  std::string message;
 };
 
-TankProblem ring_tank(double depth, double width) {
+TankProblem tank(const std::string& spec) {
   TankProblem p;
-  p.source_file = "benchmark:ring";
-  p.shape = test_support::cylinder(1.0, 2.0);
-  p.fill = {false, 1.2};
-  p.internals.push_back(test_support::ring_baffle(1.2, depth, width, 0.02));
+  if (spec == "bundled") return read_tank_file("data/tanks/baffled_cylinder.yaml");
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  p.source_file = "benchmark:" + spec;
+  if (kind == "ring") {
+    const auto second = spec.find(':', colon + 1);
+    const double depth = std::atof(spec.substr(colon + 1, second - colon - 1).c_str());
+    const double width = std::atof(spec.substr(second + 1).c_str());
+    p.shape = test_support::cylinder(1.0, 2.0);
+    p.fill = {false, 1.2};
+    p.internals.push_back(test_support::ring_baffle(1.2, depth, width, 0.02));
+  } else if (kind == "sphere") {
+    p.shape = test_support::sphere(1.0);
+    p.fill = {false, std::atof(spec.substr(colon + 1).c_str())};
+  } else {
+    std::fprintf(stderr, "unknown tank %s (expected ring:DEPTH:WIDTH, bundled or sphere:FILL_HEIGHT)\n", spec.c_str());
+    std::exit(2);
+  }
   return p;
 }
 
-TankProblem sphere_tank(double fraction) {
-  TankProblem p;
-  p.source_file = "benchmark:sphere";
-  p.shape.kind = ShapeKind::sphere;
-  p.shape.radius = 1.0;
-  p.fill = {true, fraction};
-  return p;
-}
-
-Level run(TankProblem problem, double edge_ratio, double accuracy) {
-  problem.mesh.graded = true;
-  problem.mesh.size = 0.0;
-  problem.mesh.accuracy = accuracy;
-  problem.mesh.singular_edge_ratio = edge_ratio;
-  problem.modes = kModes;
-  problem.method = AnalysisMethod::three_d;
-  TankAnalysis a;
-  a.problem = problem;
-  a.estimate_errors = true;
+// Runs the analysis in a child process; the child sends back the numbers through a pipe.
+Outcome analyse(const TankProblem& problem) {
+  int fd[2];
+  if (pipe(fd) != 0) std::exit(3);
   const auto start = std::chrono::steady_clock::now();
-  run_analysis(a, Stage::modes);
-  Level l;
-  l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  l.accuracy = accuracy;
-  l.dofs = long(a.space.nodes.rows());
-  l.surface_size = a.mesh_summary.surface_size;
-  l.lambda = a.modes.lambda;
-  l.estimate = a.lambda_error_estimate;
-  std::printf("accuracy %.0e: %ld dofs, %.1f s, singular edges %d (smallest exponent %.3f), estimate order %.2f\n",
-              accuracy, l.dofs, l.seconds, a.mesh_summary.singular_edges, a.mesh_summary.smallest_singular_exponent,
-              a.lambda_error_order);
-  for (int n = 0; n < kModes; ++n)
-    std::printf("  mode %2d  lambda %.10f  estimate %.2e%s\n", n + 1, l.lambda[n], l.estimate[n],
-                a.lambda_error_trusted.size() > std::size_t(n) && !a.lambda_error_trusted[std::size_t(n)] ? " (not trusted)" : "");
-  std::fflush(stdout);
-  return l;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    FILE* out = fdopen(fd[1], "w");
+    try {
+      TankAnalysis a;
+      a.problem = problem;
+      a.picture_mesh = false;
+      a.estimate_errors = problem.method == AnalysisMethod::three_d;
+      run_analysis(a, Stage::modes);
+      const long dofs = a.meridian ? long(a.meridian->mesh.nodes.rows()) : long(a.space.nodes.rows());
+      const int order = a.meridian ? a.meridian->mesh.order : a.space.order;
+      int trusted = 0;
+      for (std::size_t n = 0; n < a.lambda_error_trusted.size() && n < std::size_t(problem.modes); ++n)
+        trusted += a.lambda_error_trusted[n];
+      std::fprintf(out, "ok %d %ld %d %.17g %ld\n", order, dofs, trusted, a.lambda_error_order, long(a.modes.lambda.size()));
+      for (Eigen::Index n = 0; n < a.modes.lambda.size(); ++n)
+        std::fprintf(out, "%.17g %.17g\n", a.modes.lambda[n],
+                     n < a.lambda_error_estimate.size() ? a.lambda_error_estimate[n] : 0.0);
+    } catch (const std::exception& e) {
+      std::fprintf(out, "failed %s\n", e.what());
+    }
+    std::fclose(out);
+    _exit(0);
+  }
+  close(fd[1]);
+  FILE* in = fdopen(fd[0], "r");
+  Outcome o;
+  char word[16] = {};
+  if (std::fscanf(in, "%15s", word) == 1 && std::string(word) == "ok") {
+    long n = 0;
+    if (std::fscanf(in, "%d %ld %d %lg %ld", &o.order, &o.dofs, &o.trusted, &o.estimate_order, &n) == 5) {
+      o.lambda.resize(std::size_t(n));
+      o.estimate.resize(std::size_t(n));
+      for (long k = 0; k < n; ++k)
+        if (std::fscanf(in, "%lg %lg", &o.lambda[std::size_t(k)], &o.estimate[std::size_t(k)]) != 2) break;
+      o.ok = true;
+    }
+  } else {
+    char line[2000] = {};
+    if (std::fgets(line, sizeof line, in)) o.message = line;
+  }
+  std::fclose(in);
+  int status = 0;
+  rusage u{};
+  wait4(pid, &status, 0, &u);
+  o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  o.cpu = double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  o.peak_mb = double(u.ru_maxrss) / 1024.0;
+  return o;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string kind = argc > 1 ? argv[1] : "";
-  const int first = kind == "ring" ? 5 : 4;
-  if ((kind != "ring" && kind != "sphere") || argc <= first) {
-    std::fprintf(stderr, "usage: singular_edges ring DEPTH WIDTH EDGE_RATIO ACCURACY...\n"
-                         "       singular_edges sphere FILL_FRACTION EDGE_RATIO ACCURACY...\n");
+  double edge_ratio = -1.0;
+  bool ratio_given = false;
+  int modes = 10;
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--edge-ratio" && i + 1 < argc) {
+      edge_ratio = std::atof(argv[++i]);
+      ratio_given = true;
+    } else if (a == "--modes" && i + 1 < argc) {
+      modes = std::atoi(argv[++i]);
+    } else {
+      args.push_back(a);
+    }
+  }
+  if (args.size() < 2) {
+    std::fprintf(stderr, "usage: singular_edges [--edge-ratio X] [--modes N] ring:DEPTH:WIDTH|bundled|sphere:FILL ACCURACY...\n");
     return 2;
   }
-  const TankProblem problem =
-      kind == "ring" ? ring_tank(std::atof(argv[2]), std::atof(argv[3])) : sphere_tank(std::atof(argv[2]));
-  const double edge_ratio = std::atof(argv[first - 1]);
-  std::vector<Level> levels;
-  for (int i = first; i < argc; ++i) levels.push_back(run(problem, edge_ratio, std::atof(argv[i])));
-  if (levels.size() < 3) return 0;
-  // Extrapolation from the last three levels, mode by mode, with their observed order in terms of
-  // the free-surface size, which every size of the mesh follows (the rims' grading too).
-  const Level &a = levels[levels.size() - 3], &b = levels[levels.size() - 2], &c = levels.back();
-  std::printf("\nmode  observed order (in h)  extrapolated lambda  true error per level (estimate / true)\n");
-  for (int n = 0; n < kModes; ++n) {
-    const double hb = a.surface_size / b.surface_size, hc = b.surface_size / c.surface_size;
-    const double d1 = a.lambda[n] - b.lambda[n], d2 = b.lambda[n] - c.lambda[n];
-    // Solve d1 / d2 = (hb^q - 1) hc^q / (hc^q - 1) for q by bisection.
-    const auto residual = [&](double q) {
-      return (std::pow(hb, q) - 1.0) * std::pow(hc, q) / (std::pow(hc, q) - 1.0) - d1 / d2;
-    };
-    double lo = 0.3, hi = 8.0, q = std::numeric_limits<double>::quiet_NaN();
-    if (d1 * d2 > 0 && residual(lo) * residual(hi) < 0) {
-      for (int it = 0; it < 100; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (residual(lo) * residual(mid) <= 0 ? hi : lo) = mid;
+  const TankProblem base = tank(args[0]);
+  TankProblem ref_problem = base;
+  ref_problem.method = AnalysisMethod::axisymmetric;
+  ref_problem.mesh = MeshOptions{};
+  ref_problem.mesh.order = 0;
+  ref_problem.mesh.graded = true;
+  ref_problem.mesh.size = 0.0;
+  ref_problem.mesh.accuracy = kReferenceAccuracy;
+  ref_problem.modes = modes + 10;
+  const Outcome ref = analyse(ref_problem);
+  if (!ref.ok || int(ref.lambda.size()) < modes) {
+    std::fprintf(stderr, "reference failed: %s\n", ref.message.c_str());
+    return 3;
+  }
+  std::printf("%s, %d modes; reference: meridian P%d at %.0e, %ld dofs, %.1f s CPU\n", args[0].c_str(), modes, ref.order,
+              kReferenceAccuracy, ref.dofs, ref.cpu);
+  std::printf("| request | p | dofs | max true error | max estimate | effectivity | trusted | estimate order | wall [s] | CPU [s] | peak [MB] |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    TankProblem p = base;
+    p.method = AnalysisMethod::three_d;
+    p.mesh.graded = true;
+    p.mesh.size = 0.0;
+    p.mesh.surface_size = 0.0;
+    p.mesh.order = 0;
+    p.mesh.accuracy = std::atof(args[i].c_str());
+    if (ratio_given) p.mesh.singular_edge_ratio = edge_ratio;
+    p.modes = modes;
+    const Outcome o = analyse(p);
+    if (!o.ok) {
+      std::printf("| %s | failed: %s | | | | | | | %.1f | %.1f | %.0f |\n", args[i].c_str(), o.message.c_str(), o.wall,
+                  o.cpu, o.peak_mb);
+      std::fflush(stdout);
+      continue;
+    }
+    double worst = 0, worst_estimate = 0, lo = 1e300, hi = 0;
+    for (int n = 0; n < modes && n < int(o.lambda.size()); ++n) {
+      const double e = std::abs(o.lambda[std::size_t(n)] - ref.lambda[std::size_t(n)]) / ref.lambda[std::size_t(n)];
+      worst = std::max(worst, e);
+      worst_estimate = std::max(worst_estimate, o.estimate[std::size_t(n)]);
+      if (e > kResolvedError) {
+        lo = std::min(lo, o.estimate[std::size_t(n)] / e);
+        hi = std::max(hi, o.estimate[std::size_t(n)] / e);
       }
-      q = 0.5 * (lo + hi);
     }
-    const double limit = std::isfinite(q) ? c.lambda[n] - d2 / (std::pow(hc, q) - 1.0) : c.lambda[n];
-    std::printf("%4d  %6.2f  %.10f ", n + 1, q, limit);
-    for (const Level& l : levels) {
-      const double e = std::abs(l.lambda[n] - limit) / limit;
-      std::printf("  %.2e (%.2f)", e, l.estimate[n] / e);
-    }
-    std::printf("\n");
+    char range[64] = "-";
+    if (hi > 0) std::snprintf(range, sizeof range, "%.2f - %.2f", lo, hi);
+    std::printf("| %s | %d | %ld | %.2e | %.2e | %s | %d/%d | %.2f | %.1f | %.1f | %.0f |\n", args[i].c_str(), o.order,
+                o.dofs, worst, worst_estimate, o.trusted > 0 ? range : "-", o.trusted, modes, o.estimate_order, o.wall,
+                o.cpu, o.peak_mb);
+    std::printf("|   | per mode: signed error (3-D / meridian - 1), estimate:");
+    for (int n = 0; n < modes && n < int(o.lambda.size()); ++n)
+      std::printf(" %+.2e %.2e;", o.lambda[std::size_t(n)] / ref.lambda[std::size_t(n)] - 1.0, o.estimate[std::size_t(n)]);
+    std::printf(" |\n");
+    std::fflush(stdout);
   }
   return 0;
 }

@@ -189,6 +189,39 @@ void record_singular_edges(const TankGeometry& geometry, const std::vector<Singu
   summary.smallest_singular_exponent = smallest_singular_exponent(edges);
 }
 
+// The singular edges the mesh is graded towards (MeshingOptions::singular_edge_ratio), their edge size,
+// and for those on internals the headroom of MeshingSummary::internal_grading_headroom (0: none graded).
+struct GradedEdges {
+  std::vector<SingularEdge> edges;
+  double edge_size = 0.0, internal_headroom = 0.0;
+  double rim_exponent = std::numeric_limits<double>::infinity();
+};
+GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& singular,
+                         const MeshingOptions& options, double surface_size, const SizeField& internal_bound) {
+  GradedEdges g;
+  const bool automatic = options.singular_edge_ratio < 0;
+  g.edge_size = (automatic ? kAutomaticEdgeRatio : options.singular_edge_ratio) * surface_size;
+  const double near = 1e-3 * geometry.size_scale();
+  double headroom = std::numeric_limits<double>::infinity();
+  for (const SingularEdge& e : singular) {
+    const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
+    const bool on_internal = distance_to_internals(geometry, mid) < near;
+    if (automatic && !(on_internal && e.exponent < 1.0)) continue;
+    if (!(e.exponent < double(options.order))) continue;
+    g.edges.push_back(e);
+    // The grading is below the bound 2 s + r wherever its floor is below 2 s (its excess over r stays
+    // under 0.02 edge_size for the exponents 1 - lambda / p of these edges).
+    if (!on_internal || !internal_bound) continue;
+    const double bound = internal_bound(mid);  // kInternalSizeFraction times the local thickness
+    headroom = std::min(headroom, options.internal_size_scale * bound / (kEdgeSizeFloor * g.edge_size));
+    // Seen from farther than its thickness a plate's rim is a slit's end (docs/axisymmetric.md, "Rims").
+    const bool slit = bound / kInternalSizeFraction < kGradingReach * g.edge_size;
+    g.rim_exponent = std::min(g.rim_exponent, slit ? std::min(0.5, e.exponent) : e.exponent);
+  }
+  g.internal_headroom = std::isfinite(headroom) ? headroom : 0.0;
+  return g;
+}
+
 // Rim neighbours of every vertex: the other ends of its edges shared by a wall and a
 // free-surface facet.
 std::vector<std::vector<int>> rim_neighbours(const LiquidMesh& mesh) {
@@ -245,6 +278,31 @@ int pull_back_inverting_snaps(LiquidMesh& mesh, const Eigen::MatrixX3d& unsnappe
   return int(std::count_if(fraction.begin(), fraction.end(), [](double f) { return f < 1.0; }));
 }
 
+// Newton steps onto the zero set of the liquid's implicit function from a point on an internal's
+// tessellation (a chord of a curved face or rim, inside the liquid by at most its sagitta), with a
+// central-difference gradient; x itself when it does not get within tol in a few steps or would move
+// farther than `reach`. The eigenvalues follow the internals' exact shape closely (on a ring 0.3 R
+// wide, 0.15 R deep, moving its rim by 7e-4 R moves the first eigenvalue by 1.7e-3, meridian path),
+// so the tessellation's sagitta (about 1e-3 R on an R/50 ring) is an error that no mesh refinement
+// removes and the error estimate does not see.
+Eigen::Vector3d onto_internal(const TankGeometry& geometry, const Eigen::Vector3d& x, double reach, double tol) {
+  const double step = 100.0 * tol;  // well below any sagitta, well above the rounding of implicit()
+  Eigen::Vector3d y = x;
+  for (int it = 0; it < 8; ++it) {
+    const double f = geometry.implicit(y);
+    if (std::abs(f) <= tol) return (y - x).norm() <= reach ? y : x;
+    Eigen::Vector3d g;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e[k] = step;
+      g[k] = (geometry.implicit(y + e) - geometry.implicit(y - e)) / (2.0 * step);
+    }
+    if (!(g.squaredNorm() > 0.25)) return x;  // not a distance-like function here
+    y -= f * g / g.squaredNorm();
+  }
+  return x;
+}
+
 // Puts wall vertices on the exact wall, rim vertices on the rim and Gamma0 vertices in the plane.
 // Returns the wall vertices left short of the wall (pull_back_inverting_snaps).
 int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
@@ -256,6 +314,8 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
       (mesh.facet_tags[f] == int(BoundaryTag::free_surface) ? surface : wall)[mesh.facets(f, k)] = true;
   const std::vector<std::vector<int>> rim = rim_neighbours(mesh);
   const Eigen::MatrixX3d unsnapped = mesh.vertices;
+  // Farther than any sagitta of an internal's tessellation (at most 2.5 % of twice its thickness).
+  const double internal_reach = 1e-3 * geometry.size_scale();
   for (Eigen::Index v = 0; v < nv; ++v) {
     Eigen::Vector3d x = mesh.vertices.row(v);
     if (wall[v] && surface[v]) {
@@ -284,7 +344,9 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
         if (p) x = *p;
       }
     } else if (wall[v]) {
-      x = geometry.project_to_wall(x);
+      const Eigen::Vector3d y = geometry.project_to_wall(x);
+      // An internal's points stay put in project_to_wall: here they go onto its exact surface.
+      x = y == x && distance_to_internals(geometry, x) < internal_reach ? onto_internal(geometry, x, internal_reach, tol) : y;
     } else if (surface[v]) {
       x = snap_to_plane(mesh.plane, x);
     }
@@ -368,6 +430,29 @@ void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary) { compute_to
 
 namespace {
 
+// The mesh of Mesh_3's output with its boundary facets tagged (free surface: all three vertices in
+// the plane), its boundary checked to be a closed manifold (NumericalError otherwise); surface_facets
+// counts the free-surface facets.
+LiquidMesh tagged_mesh(RawTetMesh& raw, const SurfacePlane& plane, bool has_free_surface, double tol, int& surface_facets) {
+  LiquidMesh mesh;
+  mesh.vertices = std::move(raw.V);
+  mesh.tetrahedra = std::move(raw.T);
+  mesh.facets = std::move(raw.F);
+  mesh.plane = plane;
+  mesh.has_free_surface = has_free_surface;
+  mesh.facet_tags.resize(mesh.facets.rows());
+  surface_facets = 0;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    const bool surface = has_free_surface && on_free_surface(mesh.vertices, mesh.facets.row(f), plane, tol);
+    mesh.facet_tags[f] = int(surface ? BoundaryTag::free_surface : BoundaryTag::wall);
+    surface_facets += surface;
+  }
+  if (has_free_surface && surface_facets == 0)
+    throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
+  check_boundary_manifold(mesh);
+  return mesh;
+}
+
 LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, MeshingSummary& summary) {
   const auto start = std::chrono::steady_clock::now();
@@ -411,15 +496,20 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   }
   // Thin internals: Mesh_3's restricted Delaunay surface is a faithful copy of a plate only where it
   // samples the plate on the scale of its thickness (docs/geometry.md, "Meshing thin internals").
-  if (const SizeField near = internals_size_field(geometry, plane, has_free_surface)) {
+  const SizeField near = internals_size_field(geometry, plane, has_free_surface);
+  if (near) {
     size = [outer = std::move(size), near, bulk = options.size, scale = options.internal_size_scale](
                const Eigen::Vector3d& x) { return std::min(outer ? outer(x) : bulk, scale * near(x)); };
   }
   const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
   record_singular_edges(geometry, singular, summary);
-  if (options.singular_edge_ratio > 0) {
-    if (const SizeField edge = singular_edge_size_field(singular, options.singular_edge_ratio * summary.surface_size,
-                                                        options.order))
+  const SizeField ungraded = size;
+  if (graded && options.singular_edge_ratio != 0) {
+    const GradedEdges g = graded_edges(geometry, singular, options, summary.surface_size, near);
+    summary.internal_edges_graded = g.internal_headroom > 0;
+    summary.internal_grading_headroom = g.internal_headroom;
+    summary.internal_rim_exponent = g.rim_exponent;
+    if (const SizeField edge = singular_edge_size_field(g.edges, g.edge_size, options.order))
       size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
         return std::min(outer ? outer(x) : bulk, edge(x));
       };
@@ -427,25 +517,25 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 
   report("meshing the liquid volume (CGAL Mesh_3)");
-  RawTetMesh raw = mesh_polyhedral_volume(liquid_boundary, features, options, size);
-
-  report("tagging and snapping the boundary");
+  RawTetMesh raw;
   LiquidMesh mesh;
-  mesh.vertices = std::move(raw.V);
-  mesh.tetrahedra = std::move(raw.T);
-  mesh.facets = std::move(raw.F);
-  mesh.plane = plane;
-  mesh.has_free_surface = has_free_surface;
-  mesh.facet_tags.resize(mesh.facets.rows());
   int surface_facets = 0;
-  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
-    const bool surface = has_free_surface && on_free_surface(mesh.vertices, mesh.facets.row(f), plane, tol);
-    mesh.facet_tags[f] = int(surface ? BoundaryTag::free_surface : BoundaryTag::wall);
-    surface_facets += surface;
+  try {
+    raw = mesh_polyhedral_volume(liquid_boundary, features, options, size);
+    mesh = tagged_mesh(raw, plane, has_free_surface, tol, surface_facets);
+  } catch (const NumericalError&) {
+    // A rim graded finer than the internal's tessellation there can leave Mesh_3's boundary
+    // non-manifold (docs/performance.md): the mesh without the grading, whose estimate then says
+    // "not trusted".
+    if (!summary.internal_edges_graded) throw;
+    summary.internal_edges_graded = false;
+    summary.internal_grading_headroom = 0.0;
+    summary.internal_rim_exponent = std::numeric_limits<double>::infinity();
+    report("meshing the liquid volume again without the rims' grading (CGAL Mesh_3)");
+    raw = mesh_polyhedral_volume(liquid_boundary, features, options, ungraded);
+    mesh = tagged_mesh(raw, plane, has_free_surface, tol, surface_facets);
   }
-  if (has_free_surface && surface_facets == 0)
-    throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
-  check_boundary_manifold(mesh);
+  report("snapping the boundary");
   summary.partially_snapped_wall_vertices = snap_boundary(mesh, geometry);
   for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
     if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))

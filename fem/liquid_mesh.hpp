@@ -38,8 +38,9 @@ struct MeshingOptions {
   bool optimise = true;              // perturb + exude [true]
   // > 0: the mesh is graded towards the singular edges of the liquid boundary (fem/singular_edges.hpp)
   // from an edge size of this many surface sizes (the uniform size without grading), for elements of
-  // `order`; 0: no singular-edge grading. A coarser mesh of the same options scales it with its
-  // surface size, as the error estimate's second mesh needs.
+  // `order`; 0: no singular-edge grading; < 0 (automatic): the re-entrant edges on internals (their
+  // rims) are graded from kAutomaticEdgeRatio surface sizes, the others not. A coarser mesh of the
+  // same options scales it with its surface size, as the error estimate's second mesh needs.
   double singular_edge_ratio = 0.0;
   int order = 2;
   // Multiplies the edge-length bound near internals (internals_size_field) [1].
@@ -76,6 +77,14 @@ struct MeshingSummary {
   double singular_edge_length = 0.0;
   double smallest_singular_exponent = std::numeric_limits<double>::infinity();
   bool singular_edges_on_internals = false;  // some lie on an internal's surface
+  // Singular edges on internals graded (singular_edge_ratio), and the largest factor by which the
+  // grading's sizes may grow (a coarser mesh of the same options) while they stay below the internals'
+  // own size bound near those edges, so that the grading, not the thickness bound, sets the sizes there.
+  bool internal_edges_graded = false;
+  double internal_grading_headroom = 0.0;
+  // Exponent that sets the convergence at the graded internals' rims: 1/2 (a slit's end) where the
+  // grading reaches farther than the plate is thick, +infinity when none is graded.
+  double internal_rim_exponent = std::numeric_limits<double>::infinity();
   // > 0: a layered mesh of a thin liquid layer with this many layers (fem/thin_layer.hpp).
   int thin_layer_layers = 0;
 };

@@ -48,6 +48,8 @@ double singular_eigenvalue_order(int order, double exponent);
 // times edge_size, and infinite beyond reach (the caller's field governs there). reach =
 // kGradingReach edge sizes. Empty when `edges` is empty.
 inline constexpr double kGradingReach = 3.0;
+// Edge size of the automatic grading of internals' rims, in surface sizes (MeshingOptions).
+inline constexpr double kAutomaticEdgeRatio = 0.5;
 inline constexpr double kEdgeSizeFloor = 0.25;
 SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, double edge_size, int order);
 

@@ -106,8 +106,9 @@ struct MeshOptions {
   bool graded = false;        // grade the size from the free surface (fem/mesh_sizing.hpp)
   double surface_size = 0.0;  // graded: edge length on the free surface [m]; 0: automatic
   double accuracy = 1e-4;     // automatic sizing: relative eigenvalue error aimed at (fem/mesh_sizing.hpp)
-  // Graded: singular-edge grading from this many surface sizes (fem/singular_edges.hpp), 0 none.
-  double singular_edge_ratio = 0.0;
+  // Graded: singular-edge grading from this many surface sizes (fem/singular_edges.hpp), 0 none, < 0
+  // automatic: the internals' re-entrant rims (MeshingOptions::singular_edge_ratio).
+  double singular_edge_ratio = -1.0;
   double internal_size_scale = 1.0;  // multiplies the size bound near internals (fem/liquid_domain.hpp)
   MeshStrategy strategy = MeshStrategy::automatic;  // not a tank-file key: set for the estimate's second mesh
   int thin_layer_layers = 0;  // not a tank-file key: the second mesh's layer count, 0 the mesher's own

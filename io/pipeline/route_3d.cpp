@@ -214,7 +214,9 @@ void estimate_mode_errors(TankAnalysis& a) {
   const bool exact = a.problem.mesh.order >= 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
   const MeshingSummary& m = a.mesh_summary;
-  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.smallest_singular_exponent);
+  // A thin plate's rim, graded over more than its thickness, is a slit's end there (exponent 1/2).
+  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact,
+                                                std::min(m.smallest_singular_exponent, m.internal_rim_exponent));
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
@@ -231,16 +233,22 @@ void estimate_mode_errors(TankAnalysis& a) {
     return;
   }
   if (m.singular_edges == 0) return;
-  char exponent[160];
-  std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f): extrapolated with order %.2f",
-                m.smallest_singular_exponent, a.lambda_error_order);
+  char exponent[200];
+  std::snprintf(exponent, sizeof exponent, "singular edges (smallest exponent pi/omega = %.3f%s): extrapolated with order %.2f",
+                m.smallest_singular_exponent,
+                m.internal_rim_exponent < m.smallest_singular_exponent ? ", graded thin plates' rims as slit ends, 0.5" : "",
+                a.lambda_error_order);
   a.lambda_error_note = exponent;
-  // Without the grading the size at an internal's rims is its own thickness-bound on both meshes, so
-  // their difference misses the edges' error (20 to 400 times too small on ring baffles).
-  if (m.singular_edges_on_internals && !(a.problem.mesh.graded && a.problem.mesh.singular_edge_ratio > 0)) {
+  // Unless the grading sets the sizes at an internal's rims on both meshes, they are its thickness
+  // bound on both, and their difference misses the edges' error (20 to 400 times too small on ring
+  // baffles).
+  if (m.singular_edges_on_internals && !(m.internal_edges_graded && m.internal_grading_headroom >= ratio)) {
     a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
-    a.lambda_error_note += "; not trusted: the mesh is not graded towards the internals' rims, so the second mesh "
-                           "is as fine there as this one";
+    a.lambda_error_note += m.internal_edges_graded
+                               ? "; not trusted: the internals' own size bound is below the second mesh's grading at "
+                                 "their rims, so the second mesh is not graded alike there"
+                               : "; not trusted: the mesh is not graded towards the internals' rims, so the second "
+                                 "mesh is as fine there as this one";
   }
 }
 

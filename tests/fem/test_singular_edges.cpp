@@ -132,5 +132,42 @@ TEST(SingularEdgeEstimate, ABaffledTankGetsNoTooSmallEstimate) {
   EXPECT_TRUE(graded.lambda_error_trusted[0]);
 }
 
+// The default 3-D analysis of a baffled cylinder (the rims graded automatically) against the meridian
+// path: every estimate of the first modes is trusted and within a factor 3 of the true error. Before
+// the change the rims were not graded and every estimate was "not trusted".
+TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
+  TankProblem problem = baffled_problem(0.15, 0.3, 0.04);
+  problem.mesh = MeshOptions{};
+  problem.mesh.size = 0.0;
+  problem.mesh.graded = true;
+  problem.mesh.accuracy = 3e-3;
+  TankAnalysis a;
+  a.problem = problem;
+  a.estimate_errors = true;
+  run_analysis(a, Stage::modes);
+  TankProblem reference_problem = problem;
+  reference_problem.method = AnalysisMethod::axisymmetric;
+  reference_problem.mesh.order = 0;
+  reference_problem.mesh.accuracy = 1e-8;
+  TankAnalysis reference;
+  reference.problem = reference_problem;
+  reference.picture_mesh = false;
+  run_analysis(reference, Stage::modes);
+  ASSERT_GE(reference.modes.lambda.size(), problem.modes);
+  ASSERT_GE(a.modes.lambda.size(), problem.modes);
+  ASSERT_GE(a.lambda_error_trusted.size(), std::size_t(problem.modes));
+  for (int n = 0; n < problem.modes; ++n) {
+    const double error = std::abs(a.modes.lambda[n] / reference.modes.lambda[n] - 1.0);
+    const double estimate = a.lambda_error_estimate[n];
+    std::printf("mode %d: 3-D %.8f, meridian %.8f, error %.2e, estimate %.2e, effectivity %.2f (%s)\n", n + 1,
+                a.modes.lambda[n], reference.modes.lambda[n], error, estimate, estimate / error,
+                a.lambda_error_trusted[std::size_t(n)] ? "trusted" : "not trusted");
+    EXPECT_TRUE(a.lambda_error_trusted[std::size_t(n)]) << "mode " << n + 1;
+    EXPECT_LE(error, problem.mesh.accuracy) << "mode " << n + 1;
+    EXPECT_GE(estimate / error, 1.0 / 3.0) << "mode " << n + 1;
+    EXPECT_LE(estimate / error, 3.0) << "mode " << n + 1;
+  }
+}
+
 }  // namespace
 }  // namespace sloshfem
