@@ -5,10 +5,11 @@
 // MeridianInternals.RingFacesRimsAndVolume). For the first four distinct frequencies the two agree
 // within the 3-D run's request, 3e-3 in lambda (1.5e-3 in frequency); m = 1 slosh masses and I_l
 // within 1e-3.
-// Measured on the ring: the 3-D frequencies lie 1.3e-4 to 3.6e-4 BELOW the meridian ones (a
-// conforming solve on the exact domain lies above: the 3-D mesh's faceted internals give it more
-// liquid), and the 3-D estimates (marked trusted) read 0.29 to 1.16 of those differences: the
-// 3-D estimate is therefore not the tolerance here (for the 3-D issue).
+// Measured on the ring: the 3-D frequencies lie 3.9e-4 to 6.1e-4 above the meridian ones, and the
+// 3-D estimates (trusted) read 0.95 to 1.05 of those differences. Until the 3-D mesh's vertices on
+// internals were put onto the exact internal (fem/liquid_mesh.cpp, issue 27) they lay 1.3e-4 to
+// 3.6e-4 below: the faceted ring gave the 3-D mesh more liquid. The 3-D estimate is still not the
+// tolerance here: the meridian side's request is.
 // A tube through the free surface is not asserted here (an open finding, docs/axisymmetric.md "Not
 // done"): there the first distinct frequencies differ by -4.6e-3 and +1.0e-3 and
 // I_l by 1.55e-3, beyond the 3-D request. The first mode is the m = 0 "manometer" mode (the column
