@@ -15,6 +15,7 @@
 #include "fem/cgal_mesher.hpp"
 #include "fem/errors.hpp"
 #include "fem/liquid_domain.hpp"
+#include "fem/liquid_mesh_grading.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/number_format.hpp"
 #include "fem/singular_edges.hpp"
@@ -189,39 +190,6 @@ void record_singular_edges(const TankGeometry& geometry, const std::vector<Singu
   summary.smallest_singular_exponent = smallest_singular_exponent(edges);
 }
 
-// The singular edges the mesh is graded towards (MeshingOptions::singular_edge_ratio), their edge size,
-// and for those on internals the headroom of MeshingSummary::internal_grading_headroom (0: none graded).
-struct GradedEdges {
-  std::vector<SingularEdge> edges;
-  double edge_size = 0.0, internal_headroom = 0.0;
-  double rim_exponent = std::numeric_limits<double>::infinity();
-};
-GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& singular,
-                         const MeshingOptions& options, double surface_size, const SizeField& internal_bound) {
-  GradedEdges g;
-  const bool automatic = options.singular_edge_ratio < 0;
-  g.edge_size = (automatic ? kAutomaticEdgeRatio : options.singular_edge_ratio) * surface_size;
-  const double near = 1e-3 * geometry.size_scale();
-  double headroom = std::numeric_limits<double>::infinity();
-  for (const SingularEdge& e : singular) {
-    const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
-    const bool on_internal = distance_to_internals(geometry, mid) < near;
-    if (automatic && !(on_internal && e.exponent < 1.0)) continue;
-    if (!(e.exponent < double(options.order))) continue;
-    g.edges.push_back(e);
-    // The grading is below the bound 2 s + r wherever its floor is below 2 s (its excess over r stays
-    // under 0.02 edge_size for the exponents 1 - lambda / p of these edges).
-    if (!on_internal || !internal_bound) continue;
-    const double bound = internal_bound(mid);  // kInternalSizeFraction times the local thickness
-    headroom = std::min(headroom, options.internal_size_scale * bound / (kEdgeSizeFloor * g.edge_size));
-    // Seen from farther than its thickness a plate's rim is a slit's end (docs/axisymmetric.md, "Rims").
-    const bool slit = bound / kInternalSizeFraction < kGradingReach * g.edge_size;
-    g.rim_exponent = std::min(g.rim_exponent, slit ? std::min(0.5, e.exponent) : e.exponent);
-  }
-  g.internal_headroom = std::isfinite(headroom) ? headroom : 0.0;
-  return g;
-}
-
 // Rim neighbours of every vertex: the other ends of its edges shared by a wall and a
 // free-surface facet.
 std::vector<std::vector<int>> rim_neighbours(const LiquidMesh& mesh) {
@@ -276,31 +244,6 @@ int pull_back_inverting_snaps(LiquidMesh& mesh, const Eigen::MatrixX3d& unsnappe
     }
   }
   return int(std::count_if(fraction.begin(), fraction.end(), [](double f) { return f < 1.0; }));
-}
-
-// Newton steps onto the zero set of the liquid's implicit function from a point on an internal's
-// tessellation (a chord of a curved face or rim, inside the liquid by at most its sagitta), with a
-// central-difference gradient; x itself when it does not get within tol in a few steps or would move
-// farther than `reach`. The eigenvalues follow the internals' exact shape closely (on a ring 0.3 R
-// wide, 0.15 R deep, moving its rim by 7e-4 R moves the first eigenvalue by 1.7e-3, meridian path),
-// so the tessellation's sagitta (about 1e-3 R on an R/50 ring) is an error that no mesh refinement
-// removes and the error estimate does not see.
-Eigen::Vector3d onto_internal(const TankGeometry& geometry, const Eigen::Vector3d& x, double reach, double tol) {
-  const double step = 100.0 * tol;  // well below any sagitta, well above the rounding of implicit()
-  Eigen::Vector3d y = x;
-  for (int it = 0; it < 8; ++it) {
-    const double f = geometry.implicit(y);
-    if (std::abs(f) <= tol) return (y - x).norm() <= reach ? y : x;
-    Eigen::Vector3d g;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[k] = step;
-      g[k] = (geometry.implicit(y + e) - geometry.implicit(y - e)) / (2.0 * step);
-    }
-    if (!(g.squaredNorm() > 0.25)) return x;  // not a distance-like function here
-    y -= f * g / g.squaredNorm();
-  }
-  return x;
 }
 
 // Puts wall vertices on the exact wall, rim vertices on the rim and Gamma0 vertices in the plane.
