@@ -15,6 +15,7 @@
 #include "fem/cgal_mesher.hpp"
 #include "fem/errors.hpp"
 #include "fem/liquid_domain.hpp"
+#include "fem/liquid_mesh_grading.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/number_format.hpp"
 #include "fem/singular_edges.hpp"
@@ -256,6 +257,7 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
       (mesh.facet_tags[f] == int(BoundaryTag::free_surface) ? surface : wall)[mesh.facets(f, k)] = true;
   const std::vector<std::vector<int>> rim = rim_neighbours(mesh);
   const Eigen::MatrixX3d unsnapped = mesh.vertices;
+  // Farther than any sagitta of an internal's tessellation (at most 2.5 % of twice its thickness).
   for (Eigen::Index v = 0; v < nv; ++v) {
     Eigen::Vector3d x = mesh.vertices.row(v);
     if (wall[v] && surface[v]) {
@@ -284,6 +286,7 @@ int snap_boundary(LiquidMesh& mesh, const TankGeometry& geometry) {
         if (p) x = *p;
       }
     } else if (wall[v]) {
+      // The tank wall or an internal's exact surface (LiquidDomain::project_to_wall).
       x = geometry.project_to_wall(x);
     } else if (surface[v]) {
       x = snap_to_plane(mesh.plane, x);
@@ -368,6 +371,29 @@ void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary) { compute_to
 
 namespace {
 
+// The mesh of Mesh_3's output with its boundary facets tagged (free surface: all three vertices in
+// the plane), its boundary checked to be a closed manifold (NumericalError otherwise); surface_facets
+// counts the free-surface facets.
+LiquidMesh tagged_mesh(RawTetMesh& raw, const SurfacePlane& plane, bool has_free_surface, double tol, int& surface_facets) {
+  LiquidMesh mesh;
+  mesh.vertices = std::move(raw.V);
+  mesh.tetrahedra = std::move(raw.T);
+  mesh.facets = std::move(raw.F);
+  mesh.plane = plane;
+  mesh.has_free_surface = has_free_surface;
+  mesh.facet_tags.resize(mesh.facets.rows());
+  surface_facets = 0;
+  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
+    const bool surface = has_free_surface && on_free_surface(mesh.vertices, mesh.facets.row(f), plane, tol);
+    mesh.facet_tags[f] = int(surface ? BoundaryTag::free_surface : BoundaryTag::wall);
+    surface_facets += surface;
+  }
+  if (has_free_surface && surface_facets == 0)
+    throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
+  check_boundary_manifold(mesh);
+  return mesh;
+}
+
 LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                            const MeshingOptions& options, MeshingSummary& summary) {
   const auto start = std::chrono::steady_clock::now();
@@ -411,15 +437,20 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   }
   // Thin internals: Mesh_3's restricted Delaunay surface is a faithful copy of a plate only where it
   // samples the plate on the scale of its thickness (docs/geometry.md, "Meshing thin internals").
-  if (const SizeField near = internals_size_field(geometry, plane, has_free_surface)) {
+  const SizeField near = internals_size_field(geometry, plane, has_free_surface);
+  if (near) {
     size = [outer = std::move(size), near, bulk = options.size, scale = options.internal_size_scale](
                const Eigen::Vector3d& x) { return std::min(outer ? outer(x) : bulk, scale * near(x)); };
   }
   const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
   record_singular_edges(geometry, singular, summary);
-  if (options.singular_edge_ratio > 0) {
-    if (const SizeField edge = singular_edge_size_field(singular, options.singular_edge_ratio * summary.surface_size,
-                                                        options.order))
+  const SizeField ungraded = size;
+  if (graded && options.singular_edge_ratio != 0) {
+    const GradedEdges g = graded_edges(geometry, singular, options, summary.surface_size, near);
+    summary.internal_edges_graded = g.internal_headroom > 0;
+    summary.internal_grading_headroom = g.internal_headroom;
+    summary.internal_rim_exponent = g.rim_exponent;
+    if (const SizeField edge = singular_edge_size_field(g.edges, g.edge_size, options.order))
       size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
         return std::min(outer ? outer(x) : bulk, edge(x));
       };
@@ -427,25 +458,25 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 
   report("meshing the liquid volume (CGAL Mesh_3)");
-  RawTetMesh raw = mesh_polyhedral_volume(liquid_boundary, features, options, size);
-
-  report("tagging and snapping the boundary");
+  RawTetMesh raw;
   LiquidMesh mesh;
-  mesh.vertices = std::move(raw.V);
-  mesh.tetrahedra = std::move(raw.T);
-  mesh.facets = std::move(raw.F);
-  mesh.plane = plane;
-  mesh.has_free_surface = has_free_surface;
-  mesh.facet_tags.resize(mesh.facets.rows());
   int surface_facets = 0;
-  for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
-    const bool surface = has_free_surface && on_free_surface(mesh.vertices, mesh.facets.row(f), plane, tol);
-    mesh.facet_tags[f] = int(surface ? BoundaryTag::free_surface : BoundaryTag::wall);
-    surface_facets += surface;
+  try {
+    raw = mesh_polyhedral_volume(liquid_boundary, features, options, size);
+    mesh = tagged_mesh(raw, plane, has_free_surface, tol, surface_facets);
+  } catch (const NumericalError&) {
+    // A rim graded finer than the internal's tessellation there can leave Mesh_3's boundary
+    // non-manifold (docs/performance.md): the mesh without the grading, whose estimate then says
+    // "not trusted".
+    if (!summary.internal_edges_graded) throw;
+    summary.internal_edges_graded = false;
+    summary.internal_grading_headroom = 0.0;
+    summary.internal_rim_exponent = std::numeric_limits<double>::infinity();
+    report("meshing the liquid volume again without the rims' grading (CGAL Mesh_3)");
+    raw = mesh_polyhedral_volume(liquid_boundary, features, options, ungraded);
+    mesh = tagged_mesh(raw, plane, has_free_surface, tol, surface_facets);
   }
-  if (has_free_surface && surface_facets == 0)
-    throw NumericalError("no boundary facet lies on the free-surface plane: classification failed");
-  check_boundary_manifold(mesh);
+  report("snapping the boundary");
   summary.partially_snapped_wall_vertices = snap_boundary(mesh, geometry);
   for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
     if (!(tet_volume6(mesh.vertices, mesh.tetrahedra.row(t)) > 0))
