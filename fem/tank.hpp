@@ -101,9 +101,7 @@ enum class MeshStrategy { automatic, isotropic, layered };
 
 struct MeshOptions {
   double size = 0.1;          // target edge length, the largest one when graded [m]; 0: automatic
-  // 1..3 (3-D path), 2..4 (meridian path); 0: auto, the tank-file default (3-D: P3 at accuracy <= 3e-5
-  // on a graded mesh, else P2).
-  int order = 2;
+  int order = 2;              // 1 or 2 (3-D path), 2..4 (meridian path); 0: auto, the tank-file default (P2 on the 3-D path)
   bool curved = true;         // P2 isoparametric wall edges
   bool graded = false;        // grade the size from the free surface (fem/mesh_sizing.hpp)
   double surface_size = 0.0;  // graded: edge length on the free surface [m]; 0: automatic
