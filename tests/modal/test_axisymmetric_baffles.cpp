@@ -17,6 +17,7 @@
 #include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "tests/meridian_effectivity.hpp"
 #include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
@@ -198,12 +199,6 @@ TEST(MeridianInternals, BaffleDampingDoesNotGrowWithTheRefinement) {
   EXPECT_NEAR(zeta[1], zeta[0], 1e-3 * zeta[0]);
 }
 
-double family(const MeridianModes& modes, int m, int radial) {
-  for (Eigen::Index k = 0; k < modes.m.size(); ++k)
-    if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
-  return std::nan("");
-}
-
 // A ring R/50 thick, 0.3 R wide, 0.15 R below the surface: against P4 at 1e-10, the request is
 // met and every estimate is within a factor 3 of the true error. Before the corner element was
 // held to a hundredth of the request the rim's error hardly fell with the order and the estimate
@@ -213,21 +208,9 @@ TEST(MeridianInternals, EffectivityOnARingBaffle) {
   reference_problem.mesh.order = 4;
   const TankAnalysis reference = run(reference_problem, Stage::modes);
   const double floor = 3 * reference.meridian->estimate.relative_error.maxCoeff();
-  for (double request : {1e-4, 1e-6}) {
-    const TankAnalysis a = run(ring_tank(0.15, 0.3, 0.02, request, 6), Stage::modes);
-    const MeridianModes& mm = a.meridian->modes;
-    for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
-      const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
-      ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
-      const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
-      ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
-      EXPECT_LE(error, request) << "request " << request << ", mode " << k;
-      if (error > floor) {
-        EXPECT_GT(estimate, error / 3) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
-        EXPECT_LT(estimate, 3 * error) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
-      }
-    }
-  }
+  for (double request : {1e-4, 1e-6})
+    test_support::expect_request_and_effectivity(run(ring_tank(0.15, 0.3, 0.02, request, 6), Stage::modes),
+                                                 reference, request, floor, false);
 }
 
 // The bundled baffled cylinder at its own request (1e-3, 10 modes): the bulk size caps the mesh far
@@ -242,17 +225,7 @@ TEST(MeridianInternals, RimZoneFollowsTheRequestWhereTheBulkSizeCapsTheMesh) {
   const TankAnalysis reference = run(p, Stage::modes);
   EXPECT_LT(a.meridian->mesh.triangles.rows(), 1200);
   const double floor = 3 * reference.meridian->estimate.relative_error.maxCoeff();
-  const MeridianModes& mm = a.meridian->modes;
-  for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
-    const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
-    ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
-    const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
-    ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
-    EXPECT_LE(error, 1e-3) << "mode " << k;
-    ASSERT_GT(error, floor) << "mode " << k << ": the reference does not resolve the error";
-    EXPECT_GT(estimate, error / 3) << "mode " << k << " (m = " << mm.m[k] << ")";
-    EXPECT_LT(estimate, 3 * error) << "mode " << k << " (m = " << mm.m[k] << ")";
-  }
+  test_support::expect_request_and_effectivity(a, reference, 1e-3, floor, true);
 }
 
 }  // namespace

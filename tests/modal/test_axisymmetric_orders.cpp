@@ -21,6 +21,7 @@
 #include "io/formats/tank_file.hpp"
 #include "modal/analytic_modes.hpp"
 #include "tests/cli_harness.hpp"
+#include "tests/meridian_effectivity.hpp"
 #include "tests/temp_dir.hpp"
 
 namespace sloshfem {
@@ -46,11 +47,6 @@ TankProblem sphere(double fill, int order, double accuracy, int modes) {
   return p;
 }
 
-double family(const MeridianModes& modes, int m, int radial) {
-  for (Eigen::Index k = 0; k < modes.m.size(); ++k)
-    if (modes.m[k] == m && modes.radial_index[k] == radial) return modes.lambda[k];
-  return std::nan("");
-}
 
 // Every basis of order 1..6 sums to one, interpolates u^a v^b of degree <= p exactly (values,
 // gradients and Hessians) at a point inside the triangle, and is nodal.
@@ -98,8 +94,10 @@ TEST(MeridianOrders, P3AndP4ConvergeAtTheirOrder) {
       p.modes = 6;
       const TankAnalysis a = modes_of(p);
       ASSERT_EQ(a.meridian->mesh.order, order);
-      for (int m = 0; m < 3; ++m)
-        error[level][m] = std::abs(family(a.meridian->modes, m, 0) / cylinder_lambda(m, 1, 1.0, 1.0) - 1.0);
+      for (int m = 0; m < 3; ++m) {
+        const double lambda = test_support::family(a.meridian->modes, m, 0);
+        error[level][m] = std::abs(lambda / cylinder_lambda(m, 1, 1.0, 1.0) - 1.0);
+      }
     }
     for (int m = 0; m < 3; ++m) {
       if (error[0][m] < 1e-10) continue;
@@ -141,19 +139,8 @@ TEST(MeridianOrders, SingularCornersAreFoundWithTheirAngles) {
 TEST(MeridianOrders, EffectivityOnASphereFilledAboveTheEquator) {
   const TankAnalysis reference = modes_of(sphere(1.75, 4, 1e-9, 16));
   for (double request : {1e-4, 1e-6, 1e-7}) {
-    const TankAnalysis a = modes_of(sphere(1.75, 0, request, 12));
-    const MeridianModes& mm = a.meridian->modes;
-    for (Eigen::Index k = 0; k < mm.lambda.size(); ++k) {
-      const double truth = family(reference.meridian->modes, mm.m[k], mm.radial_index[k]);
-      ASSERT_TRUE(std::isfinite(truth)) << "mode " << k;
-      const double error = std::abs(mm.lambda[k] / truth - 1.0), estimate = a.meridian->estimate.relative_error[k];
-      ASSERT_TRUE(a.meridian->estimate.trusted[std::size_t(k)]) << a.meridian->estimate.reason[std::size_t(k)];
-      EXPECT_LE(error, request) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
-      if (error > 1e-11) {
-        EXPECT_GT(estimate, error / 3) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
-        EXPECT_LT(estimate, 3 * error) << "request " << request << ", mode " << k << " (m = " << mm.m[k] << ")";
-      }
-    }
+    test_support::expect_request_and_effectivity(modes_of(sphere(1.75, 0, request, 12)), reference, request, 1e-11,
+                                                 false);
   }
 }
 
