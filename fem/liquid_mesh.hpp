@@ -120,6 +120,8 @@ void check_boundary_manifold(const LiquidMesh& mesh);
 // Connected components, boundary components and first Betti number of the mesh, into the summary.
 void mesh_topology(const LiquidMesh& mesh, MeshingSummary& summary);
 
+// Six times the signed volume of tetrahedron t of the vertices V (positive when positively oriented).
+double tet_volume6(const Eigen::MatrixX3d& V, const Eigen::Vector4i& t);
 // Volume moments of the tetrahedral mesh (exact for the straight-sided tets).
 Moments mesh_moments(const LiquidMesh& mesh);
 // Area and centroid of the tagged free-surface facets.
