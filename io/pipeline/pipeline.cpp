@@ -274,6 +274,11 @@ CoarseSolve& CoarseSolve::operator=(CoarseSolve&& other) noexcept {
   return *this;
 }
 
+std::mutex& blas_thread_count_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 LiquidCoupling liquid_about_cg(LiquidCoupling c) {
   c.body_mass = 0.0;
   c.body_inertia.setZero();
@@ -314,6 +319,7 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     try {
       run_analysis(coarse, Stage::fe);
       if (int(coarse.space.surface_nodes.size()) < modes + 3) continue;
+      const std::lock_guard<std::mutex> blas(blas_thread_count_mutex());
       run_analysis(coarse, Stage::modes);
     } catch (const Cancelled&) {
       return std::nullopt;
@@ -324,6 +330,7 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     if (coarse.modes.azimuthal) out.azimuthal = coarse.modes.azimuthal->m;
     // Its coupling for the shape-dependent bars; without it the eigenvalue estimate still stands.
     try {
+      const std::lock_guard<std::mutex> blas(blas_thread_count_mutex());
       coarse.route->liquid_coupling(coarse, {});
       out.liquid = liquid_about_cg(coarse.coupling);
       out.bottom = bottom_below(coarse, coarse.stokes_zhukovsky.frozen_cg);

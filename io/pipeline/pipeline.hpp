@@ -169,10 +169,11 @@ struct TankAnalysis {
   // The coarser analysis, started by the mesh stage on a second thread so that it overlaps this one;
   // empty when it fails on every ratio tried.
   CoarseSolve coarse_modes;
-  // BLAS threads of the factorisation (0: keep the process's count). The modes stage first waits for
-  // the coarse analysis, so that no other thread calls BLAS while the count changes, and always
-  // uses this count, never one that depends on whether the coarse solve happens to be done: the
-  // factor's last bits depend on the count. Set by the single-tank commands to the core count.
+  // BLAS threads of the factorisation (0: keep the process's count). The modes stage raises the
+  // count only while it holds blas_thread_count_mutex(), which the coarse analysis holds while it
+  // calls BLAS, so every call of either runs with a count that does not depend on which thread
+  // gets there first: the factor's last bits depend on the count. Set by the single-tank commands
+  // to the core count.
   int factor_blas_threads = 0;
   // Set on the coarse analysis itself: raised when its owner gives it up, and checked by the mesh,
   // FE and modes stages at their check points (Cancelled, fem/cancellation.hpp); null: never.
@@ -204,6 +205,13 @@ void run_analysis(TankAnalysis& analysis, Stage last, const AnalysisRun& run = {
 // count, free-surface width), on their own: a sweep or schedule checks every level with them before
 // its first level runs. No-op on the meridian path.
 void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, bool solves_modes = true);
+
+// Held by whoever calls BLAS while another analysis of the process may change OpenBLAS's (global)
+// thread count: the modes stage of an analysis with factor_blas_threads around its factorisation
+// (the count raised and restored inside), and solve_coarse_modes around its modes stage and its
+// Stokes-Zhukovsky solves. The coarse analysis then always calls BLAS with the process's count,
+// and the analysis it serves never waits for its mesh.
+std::mutex& blas_thread_count_mutex();
 
 // Sloshing eigenvalues of `problem` (sizes resolved by the mesh stage; fine_surface_size the
 // free-surface edge length of the analysis mesh) on a mesh twice as coarse, or 1.5 times when that

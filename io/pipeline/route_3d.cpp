@@ -160,7 +160,10 @@ void start_coarse_modes(TankAnalysis& a, const MeshEstimate& estimate) {
 }
 
 // The pinned-Neumann factorisation of the modes stage with a.factor_blas_threads BLAS threads (see
-// TankAnalysis), the process's count restored afterwards; threads_used: the count it ran with.
+// TankAnalysis), the process's count restored afterwards; threads_used: the count it ran with. It
+// waits only for a coarse analysis in the middle of its BLAS calls (blas_thread_count_mutex), not
+// for the coarse mesh: at 1e-6 on the P3 cylinder that mesh was still running when this
+// factorisation could start (about 1 s of waiting).
 std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a, int& threads_used) {
   const auto factorise = [&a] {
     if (a.elimination_order.size() > 0) return std::make_shared<const NeumannSolver>(a.space, a.A, a.elimination_order);
@@ -169,7 +172,7 @@ std::shared_ptr<const NeumannSolver> factorise_stiffness(TankAnalysis& a, int& t
   const int previous = loaded_blas().threads;
   threads_used = previous;
   if (a.factor_blas_threads <= 1 || previous <= 0) return factorise();
-  a.coarse_modes.wait();
+  const std::lock_guard<std::mutex> blas(blas_thread_count_mutex());
   if (!set_blas_threads_unless_fixed(a.factor_blas_threads)) return factorise();
   threads_used = a.factor_blas_threads;
   struct Restore {
