@@ -298,7 +298,8 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
   // A uniform mesh on a thin layer may admit no coarser one: then a finer mesh serves instead.
   for (const double ratio : {2.0, 1.5, 1.25, 1.0 / 1.5}) {
     if (cancel && cancel->load()) return std::nullopt;
-    TankAnalysis coarse;
+    auto analysis = std::make_shared<TankAnalysis>();
+    TankAnalysis& coarse = *analysis;
     coarse.problem = problem;
     coarse.cancel = cancel;
     coarse.memory_limit = limits.memory;
@@ -319,29 +320,37 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     try {
       run_analysis(coarse, Stage::fe);
       if (int(coarse.space.surface_nodes.size()) < modes + 3) continue;
-      const std::lock_guard<std::mutex> blas(blas_thread_count_mutex());
+      std::unique_lock<std::mutex> blas;
+      if (limits.blas_count_lock) blas = std::unique_lock<std::mutex>(blas_thread_count_mutex());
       run_analysis(coarse, Stage::modes);
     } catch (const Cancelled&) {
       return std::nullopt;
     } catch (const std::exception&) {
       continue;
     }
-    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {}};
+    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {}, {}};
     if (coarse.modes.azimuthal) out.azimuthal = coarse.modes.azimuthal->m;
-    // Its coupling for the shape-dependent bars; without it the eigenvalue estimate still stands.
-    try {
-      const std::lock_guard<std::mutex> blas(blas_thread_count_mutex());
-      coarse.route->liquid_coupling(coarse, {});
-      out.liquid = liquid_about_cg(coarse.coupling);
-      out.bottom = bottom_below(coarse, coarse.stokes_zhukovsky.frozen_cg);
-    } catch (const Cancelled&) {
-      return std::nullopt;
-    } catch (const std::exception&) {
-      out.liquid.reset();
-    }
+    // Its coupling waits for the coupling stage; the owner's cancel flag may not outlive this solve.
+    coarse.cancel = nullptr;
+    out.analysis = std::move(analysis);
     return out;
   }
   return std::nullopt;
+}
+
+void complete_coarse_coupling(CoarseModes& coarse) {
+  if (!coarse.analysis) return;
+  const std::shared_ptr<TankAnalysis> analysis = std::move(coarse.analysis);
+  TankAnalysis& a = *analysis;
+  // Without its coupling the eigenvalue estimate still stands; the bars say why they are missing.
+  try {
+    a.route->liquid_coupling(a, {});
+    coarse.liquid = liquid_about_cg(a.coupling);
+    coarse.bottom = bottom_below(a, a.stokes_zhukovsky.frozen_cg);
+  } catch (const std::exception&) {
+    coarse.liquid.reset();
+    coarse.bottom.reset();
+  }
 }
 
 std::optional<RevolutionAxis> gravity_aligned_axis(const TankGeometry& geometry, const SurfacePlane& plane) {

@@ -37,14 +37,22 @@ namespace sloshfem {
 // Eigenvalues of the coarser mesh behind TankAnalysis::lambda_error_estimate.
 // With its groups, azimuthal numbers and liquid coupling, the coarse mesh also gives the
 // shape-dependent error bars (coupling/equivalent_error.hpp).
+struct TankAnalysis;
 struct CoarseModes {
   Eigen::VectorXd lambda;     // ascending, at least as many as the analysis computes
   double surface_size = 0.0;  // its edge length on the free surface (the uniform size without grading)
   Eigen::VectorXi group;      // its degenerate groups
   Eigen::VectorXi azimuthal;  // its azimuthal numbers (empty when the tank is not of revolution about up)
-  std::optional<LiquidCoupling> liquid;   // its liquid alone about its cg; empty when that stage failed
+  std::optional<LiquidCoupling> liquid;   // its liquid alone about its cg; empty until computed or when that failed
   std::optional<Eigen::Vector3d> bottom;  // lowest wetted point below its liquid cg
+  // The coarse analysis after its modes stage, until complete_coarse_coupling computes `liquid`
+  // from it: its Stokes-Zhukovsky solves serve only the coupling stage's shape bars, so a run that
+  // stops at the modes does not pay for them.
+  std::shared_ptr<TankAnalysis> analysis;
 };
+// Fills coarse.liquid and coarse.bottom from coarse.analysis (its Stokes-Zhukovsky solves and
+// coupling; liquid stays empty when they fail) and releases the analysis. No-op without one.
+void complete_coarse_coupling(CoarseModes& coarse);
 struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
 class AnalysisRoute;      // io/pipeline/analysis_route.hpp
 
@@ -169,11 +177,14 @@ struct TankAnalysis {
   // The coarser analysis, started by the mesh stage on a second thread so that it overlaps this one;
   // empty when it fails on every ratio tried.
   CoarseSolve coarse_modes;
+  // Its result once the modes stage has used it for the estimates; the coupling stage completes its
+  // coupling (complete_coarse_coupling) for the shape-dependent bars.
+  std::optional<CoarseModes> coarse;
   // BLAS threads of the factorisation (0: keep the process's count). The modes stage raises the
-  // count only while it holds blas_thread_count_mutex(), which the coarse analysis holds while it
-  // calls BLAS, so every call of either runs with a count that does not depend on which thread
-  // gets there first: the factor's last bits depend on the count. Set by the single-tank commands
-  // to the core count.
+  // count only while it holds blas_thread_count_mutex(), which the coarse analysis holds during its
+  // modes stage (its Stokes-Zhukovsky solves come later, in the coupling stage), so every BLAS call
+  // of either runs with a count that does not depend on which thread gets there first: the
+  // factor's last bits depend on the count. Set by the single-tank commands to the core count.
   int factor_blas_threads = 0;
   // Set on the coarse analysis itself: raised when its owner gives it up, and checked by the mesh,
   // FE and modes stages at their check points (Cancelled, fem/cancellation.hpp); null: never.
@@ -208,9 +219,9 @@ void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, b
 
 // Held by whoever calls BLAS while another analysis of the process may change OpenBLAS's (global)
 // thread count: the modes stage of an analysis with factor_blas_threads around its factorisation
-// (the count raised and restored inside), and solve_coarse_modes around its modes stage and its
-// Stokes-Zhukovsky solves. The coarse analysis then always calls BLAS with the process's count,
-// and the analysis it serves never waits for its mesh.
+// (the count raised and restored inside), and solve_coarse_modes around its modes stage
+// (CoarseLimits::blas_count_lock). The coarse analysis then always calls BLAS with the process's
+// count, and the analysis it serves never waits for its mesh.
 std::mutex& blas_thread_count_mutex();
 
 // Sloshing eigenvalues of `problem` (sizes resolved by the mesh stage; fine_surface_size the
@@ -220,6 +231,9 @@ struct CoarseLimits {
   double largest_size = 0.0;  // mesh.size bound of the tank (half its bounding-box diagonal)
   double liquid_depth = 0.0;
   std::uint64_t memory = 0;   // TankAnalysis::memory_limit
+  // Hold blas_thread_count_mutex() around the BLAS calls: the analysis it serves raises the BLAS
+  // thread count for its factorisation (TankAnalysis::factor_blas_threads).
+  bool blas_count_lock = false;
 };
 // Returns empty at once when `cancel` is raised (null: never).
 std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double fine_surface_size, int modes,

@@ -154,6 +154,7 @@ void start_coarse_modes(TankAnalysis& a, const MeshEstimate& estimate) {
   limits.largest_size = 0.5 * a.geometry->size_scale();
   limits.liquid_depth = a.plane.offset - a.geometry->support_min(a.plane.up);
   limits.memory = a.memory_limit;
+  limits.blas_count_lock = a.factor_blas_threads > 1;
   a.coarse_modes = CoarseSolve([problem = std::move(problem), surface_size, modes, limits](const std::atomic<bool>* cancel) {
     return solve_coarse_modes(problem, surface_size, modes, limits, cancel);
   });
@@ -224,7 +225,7 @@ void estimate_mode_errors(TankAnalysis& a) {
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
-  set_shape_reference(a, *coarse, ratio);
+  a.coarse = std::move(coarse);
   if (a.space.order == 3 && a.space.partially_curved_edges > 0) {
     // A wall edge pulled back towards its chord (fold-back) leaves the cubic wall O(h^2) off there,
     // and the two meshes do not pull back alike: on the half-full sphere at 1e-4 (layered mesh, 16
@@ -342,12 +343,20 @@ class ThreeDRoute final : public AnalysisRoute {
     report_progress(progress, "Stokes-Zhukovsky solves (alpha, beta)", 0.2);
     const Eigen::Vector3d xi = default_reference_point(a.space, a.problem.body);
     const double g = a.problem.gravity.norm();
+    // The coarse mesh's own Stokes-Zhukovsky solves and coupling, for the shape-dependent bars,
+    // beside these (both with the process's BLAS thread count).
+    std::future<void> coarse;
+    if (a.coarse) coarse = std::async(std::launch::async, [&c = *a.coarse] { complete_coarse_coupling(c); });
     a.stokes_zhukovsky = compute_stokes_zhukovsky(a.space, a.A, solver, a.problem.density, xi, a.plane.up);
     SloshModes none;
     none.zeta.resize(a.space.surface_nodes.size(), 0);
     const SloshModes& modes = a.has_free_surface ? a.modes : none;
     a.coupling = make_liquid_coupling(a.stokes_zhukovsky, modes, a.space, a.M_G, a.problem.density, g, a.plane.up,
                                       a.problem.body, &solver);
+    if (coarse.valid()) {
+      coarse.get();
+      set_shape_reference(a, *a.coarse, a.coarse->surface_size / a.mesh_summary.surface_size);
+    }
     a.timings["stokes_zhukovsky"] = seconds_since(start);
   }
 
