@@ -38,10 +38,11 @@ struct SparseHandle {
   }
 };
 
-// Upper triangle of the leading m x m block of A as a CHOLMOD symmetric matrix (stype = 1), so
-// that a matrix given with both triangles and one given upper-only are read the same way.
+// Upper triangle of the leading m x m block of A (plus `shift` on its diagonal) as a CHOLMOD
+// symmetric matrix (stype = 1), so that a matrix given with both triangles and one given
+// upper-only are read the same way.
 void upper_block(const Eigen::SparseMatrix<double>& A, int m, cholmod_common* common,
-                 SparseHandle& out) {
+                 SparseHandle& out, DiagonalShift shift = {}) {
   Long nnz = 0;
   for (int j = 0; j < m; ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
@@ -54,6 +55,7 @@ void upper_block(const Eigen::SparseMatrix<double>& A, int m, cholmod_common* co
   auto* i = static_cast<Long*>(out.matrix->i);
   auto* x = static_cast<double*>(out.matrix->x);
   Long k = 0;
+  bool shifted = shift.index < 0 || shift.index >= m;
   for (int j = 0; j < m; ++j) {
     p[j] = k;
     // Eigen keeps inner indices sorted, hence the CHOLMOD matrix is sorted too.
@@ -61,10 +63,17 @@ void upper_block(const Eigen::SparseMatrix<double>& A, int m, cholmod_common* co
       if (it.row() <= j) {
         i[k] = it.row();
         x[k] = it.value();
+        if (it.row() == j && j == shift.index) {
+          x[k] += shift.value;
+          shifted = true;
+        }
         ++k;
       }
   }
   p[m] = k;
+  if (!shifted)
+    throw NumericalError("CholmodFactor: diagonal entry " + std::to_string(shift.index) +
+                         " to be shifted is not in the matrix's pattern");
 }
 
 }  // namespace
@@ -120,9 +129,10 @@ struct CholmodFactor::Impl {
     return perm;
   }
 
-  void factorise(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi* elimination_order = nullptr) {
+  void factorise(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi* elimination_order = nullptr,
+                 DiagonalShift shift = {}) {
     SparseHandle full;
-    upper_block(A, n, &common, full);
+    upper_block(A, n, &common, full, shift);
     if (elimination_order != nullptr) {
       std::vector<Long> perm(elimination_order->data(), elimination_order->data() + n);
       common.nmethods = 1;
@@ -177,7 +187,8 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, int fixed_tai
   impl_->factorise(A);
 }
 
-CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& elimination_order)
+CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& elimination_order,
+                             DiagonalShift shift)
     : impl_(std::make_unique<Impl>()) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || elimination_order.size() != n)
@@ -191,7 +202,7 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::
                                   std::to_string(k) + " is " + std::to_string(unknown) + ")");
   }
   impl_->n = static_cast<int>(n);
-  impl_->factorise(A, &elimination_order);
+  impl_->factorise(A, &elimination_order, shift);
 }
 
 CholmodFactor::~CholmodFactor() = default;

@@ -23,6 +23,14 @@ struct SupernodalFactorView {
   const long* permutation = nullptr;
 };
 
+// A term `value` added to the diagonal entry (index, index) of the matrix as it is copied for
+// CHOLMOD, so that a caller factorising A + c e_i e_i^T needs no shifted copy of A (index < 0: none).
+// The entry must be in A's pattern.
+struct DiagonalShift {
+  int index = -1;
+  double value = 0.0;
+};
+
 class CholmodFactor {
  public:
   // Factorises the SPD matrix A (n x n, both triangles or upper triangle stored).
@@ -31,9 +39,10 @@ class CholmodFactor {
   // that the trailing block of L is the Cholesky factor of the Schur complement on those
   // unknowns. Throws NumericalError if A is not SPD.
   explicit CholmodFactor(const Eigen::SparseMatrix<double>& A, int fixed_tail = 0);
-  // Factorises A with the given fill-reducing order (elimination_order(k): the unknown eliminated
-  // k-th, a permutation of 0..n-1), postordered by CHOLMOD's elimination tree.
-  CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& elimination_order);
+  // Factorises A + shift (DiagonalShift) with the given fill-reducing order (elimination_order(k):
+  // the unknown eliminated k-th, a permutation of 0..n-1), postordered by CHOLMOD's elimination tree.
+  CholmodFactor(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXi& elimination_order,
+                DiagonalShift shift = {});
   ~CholmodFactor();
   CholmodFactor(const CholmodFactor&) = delete;
   CholmodFactor& operator=(const CholmodFactor&) = delete;

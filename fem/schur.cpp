@@ -103,8 +103,10 @@ PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& 
       surface_last_(false),
       pinned_(surface_nodes.size() > 0 ? surface_nodes(0) : 0),
       shift_(mean_diagonal(A)),
+      // The permutation is the identity here: the pinned term goes in as CHOLMOD's copy is made,
+      // without a shifted copy of A (about 40 MB at the peak of the 72,866-dof P3 factorisation).
       factor_(with_one_openmp_thread(
-          [&] { return CholmodFactor(pinned_permuted(A, permutation_, pinned_, shift_), elimination_order); })) {}
+          [&] { return CholmodFactor(A, elimination_order, DiagonalShift{pinned_, shift_}); })) {}
 
 Eigen::MatrixXd PinnedStiffnessFactor::solve(const Eigen::MatrixXd& B) const {
   if (B.rows() != permutation_.size())

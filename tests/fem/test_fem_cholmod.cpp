@@ -100,5 +100,27 @@ TEST(FemCholmod, IndefiniteMatrixThrowsNamingTheColumn) {
   EXPECT_THROW(CholmodFactor(-grid_laplacian(5, 0.0), 3), NumericalError);
 }
 
+// The pinned-Neumann factorisation adds its rank-one term through DiagonalShift instead of a
+// shifted copy of A: the factor must be the one of the shifted copy, bit for bit, and a shift off
+// the pattern must be refused rather than dropped.
+TEST(FemCholmod, DiagonalShiftFactorisesTheShiftedMatrix) {
+  const Eigen::SparseMatrix<double> A = grid_laplacian(9, 0.0);
+  const int n = int(A.rows()), pinned = 17;
+  Eigen::VectorXi order(n);
+  for (int k = 0; k < n; ++k) order(k) = n - 1 - k;
+  Eigen::SparseMatrix<double> shifted = A;
+  shifted.coeffRef(pinned, pinned) += 3.5;
+  const CholmodFactor F(A, order, DiagonalShift{pinned, 3.5}), G(shifted, order);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
+  const Eigen::MatrixXd X = F.solve(B);
+  EXPECT_TRUE(X == G.solve(B));
+  EXPECT_LE((shifted * X - B).norm(), 1e-10 * B.norm());
+  EXPECT_FALSE(X == CholmodFactor(A, order).solve(B));
+  Eigen::SparseMatrix<double> hole = shifted;
+  hole.coeffRef(pinned, pinned) = 0.0;
+  hole.prune(0.0);
+  EXPECT_THROW(CholmodFactor(hole, order, DiagonalShift{pinned, 1.0}), NumericalError);
+}
+
 }  // namespace
 }  // namespace sloshfem
