@@ -12,7 +12,8 @@ wait4), peak memory and the worst relative error of the first five distinct eige
 The comparison per sloshfem row is with the FASTEST peer row at equal or better accuracy (worst
 error at most sloshfem's): the ratio of its wall time to sloshfem's, and the same for CPU time.
 Absolute times on a shared machine move by tens of percent; the ratios within one run are the
-numbers to compare. --repeat N repeats the whole table N times.
+numbers to compare. --repeat N repeats the whole table N times (the acceptance of issue 27 asks
+for three: --repeat 3), and a summary at the end lists every run's ratios.
 
 Usage: /usr/bin/python3 benchmarks/fenics_compare.py [--bin build/bin/sloshfem]
        [--accuracy 1e-5 1e-6] [--order auto|1|2|3] [--repeat 1] [--quick]
@@ -116,6 +117,8 @@ def sloshfem_rows(binary, accuracies, order):
 
 
 def print_table(rows, load):
+    """Prints the table; returns (sloshfem run, wall ratio, CPU ratio) per sloshfem row with a match."""
+    ratios = []
     print(f"load average before the runs: {load:.1f} on {os.cpu_count()} cores")
     print("| code | run | dofs | wall s | CPU s (user+sys) | peak MB | worst error, first 5 distinct | "
           "fastest peer at equal or better accuracy | its wall / this wall | its CPU / this CPU |")
@@ -129,10 +132,21 @@ def print_table(rows, load):
                 best = min(better, key=lambda p: p[3])
                 match = f"{best[0]} {best[1]} ({best[6]:.2g})"
                 ratio, cpu_ratio = f"{best[3] / wall:.1f}", f"{best[4] / cpu:.1f}"
+                ratios.append((run, best[3] / wall, best[4] / cpu))
             else:
                 match = "none reaches this accuracy"
         print(f"| {code} | {run} | {dofs} | {wall:.1f} | {cpu:.1f} | {peak:.0f} | {worst:.2g} | {match} | "
               f"{ratio} | {cpu_ratio} |")
+    return ratios
+
+
+def print_summary(runs):
+    """The wall and CPU ratios to the fastest peer row of every run, one line per sloshfem request."""
+    print("\nratio to the fastest peer at equal or better accuracy, run by run (wall; CPU):")
+    for request in dict.fromkeys(r[0] for ratios in runs for r in ratios):
+        walls = [f"{w:.2f}" for ratios in runs for r, w, _ in ratios if r == request]
+        cpus = [f"{c:.2f}" for ratios in runs for r, _, c in ratios if r == request]
+        print(f"  {request}: wall {', '.join(walls)}; CPU {', '.join(cpus)}")
 
 
 def main():
@@ -147,12 +161,14 @@ def main():
     # Warm FFCx's form cache (~/.cache/fenics) so that no row pays the one-time JIT compilation.
     for order in (2, 3):
         timed(["/usr/bin/python3", os.path.join(ROOT, "benchmarks", "fenics_peer.py"), "0.3", "4", str(order), "4"])
+    runs = []
     for run in range(args.repeat):
         if args.repeat > 1:
             print(f"\nrun {run + 1} of {args.repeat}")
         load = os.getloadavg()[0]
         rows = peer_rows(args.ranks, args.quick) + sloshfem_rows(args.bin, args.accuracy, args.order)
-        print_table(rows, load)
+        runs.append(print_table(rows, load))
+    print_summary(runs)
 
 
 if __name__ == "__main__":
