@@ -147,22 +147,17 @@ using SliverCriterion =
     std::decay_t<decltype(params::default_values_for_mesh_3::default_sliver_criterion(std::declval<Complex&>(), 12.0))>;
 using RandomPerturbation = CGAL::Mesh_3::Li_random_perturbation<Complex, Domain, SliverCriterion>;
 
-// CGAL's last-resort perturbation (up to kRandomTries random moves of a vertex, each a local
+// CGAL's last-resort perturbation (up to 100 random moves of a vertex, each a local
 // re-triangulation with its surface intersections) with a deterministic budget of failures: once
-// `budget` vertices have gone through all their moves without removing a sliver, it is not tried
+// `budget` vertices have gone through all 100 moves without removing a sliver, it is not tried
 // again. Where many slivers cannot be removed (the half-full torus tank: 219 failed searches on a
 // 5,615-vertex mesh, 19 s of a 23 s mesh) the search is otherwise unbounded, since the perturber
 // retries the same vertices at each of its twelve bounds. The other bundled tanks, the internals
 // tests and the small meshes of the tests fail at most 1.3 % of their vertices, under the budget,
-// so their meshes do not change. Each search tries kRandomTries random moves (CGAL's default is 100). The fifth of them finds the
-// same smallest dihedral angles on the P3 cylinder meshes of 1e-5 and 1e-6 (12.0 deg), the box,
-// the horizontal and STL cylinders and the OBJ tank, and 10.0 instead of 10.5 deg on the torus,
-// for 0.35 instead of 0.52 s CPU on the 1e-5 cylinder mesh, 1.06 instead of 1.47 s on the OBJ
-// tank and 4.1 instead of 10.3 s on the torus (docs/performance.md, "Sliver perturbation").
-constexpr int kRandomTries = 20;
+// so their meshes do not change.
 class BudgetedRandomPerturbation final : public RandomPerturbation {
  public:
-  explicit BudgetedRandomPerturbation(std::size_t budget) : RandomPerturbation(kRandomTries, 0.15), budget_(budget) {}
+  explicit BudgetedRandomPerturbation(std::size_t budget) : RandomPerturbation(100, 0.15), budget_(budget) {}
   std::size_t failures() const { return failures_; }
 
  protected:
