@@ -63,8 +63,7 @@ TEST(MeshRegression, OptimisedMeshIsDeterministicAndCurvable) {
 // perturbation (100 trial moves per vertex) failed 219 times on a 5,615-vertex mesh, retrying the
 // same vertices at each sliver bound: 19 s of a 23 s mesh, 43 s of `analyze
 // data/tanks/torus.yaml`. Its failure budget (1.5 % of the vertices, at least 50) now binds there,
-// and stays clear of the cylinder, whose mesh therefore did not change. (Each search now tries 20
-// moves, fem/cgal_mesher.cpp; the budget still binds on the torus only.)
+// and stays clear of the cylinder, whose mesh therefore did not change.
 TEST(MeshRegression, RandomSliverPerturbationStaysWithinItsBudget) {
   TankShape torus;
   torus.kind = ShapeKind::torus;
