@@ -6,12 +6,15 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <optional>
 
 #include "fem/cgal_boolean.hpp"
+#include "fem/coaxial_section.hpp"
 #include "fem/errors.hpp"
 #include "fem/internals_limits.hpp"
+#include "fem/liquid_domain_surfaces.hpp"
 #include "fem/geometry/numerics.hpp"
 #include "fem/geometry/polyhedron.hpp"
 #include "fem/geometry/shapes.hpp"
@@ -22,6 +25,7 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 using geometry::num;
+using namespace domain_surfaces;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -42,159 +46,33 @@ struct Part {
   TriangleSurface surface;  // the solid tessellated at the check spacing
   double thickness = kInf;  // typical chord of the solid across its faces
   double bend_radius = 0.0;  // smallest radius of curvature of an annular solid's faces, 0 unknown
+  std::unique_ptr<CoaxialWetted> coaxial;  // the wetted part's exact form, when not `inside` on a coaxial domain
 };
 
-// Length of the first run of {f < 0} along x0 + t n (t >= 0), entered within `entry` of x0 and left
-// within `reach`; none when the ray does not enter or does not leave. Steps by |f| (f is a
-// distance, so no run is stepped over), at least `eps`.
-std::optional<double> chord_length(const std::function<double(const Vector3d&)>& f, const Vector3d& x0,
-                                   const Vector3d& n, double entry, double reach, double eps) {
-  double t = 0.0, entered = -1.0;
-  for (int it = 0; it < 2000 && t <= reach; ++it) {
-    const double v = f(x0 + t * n);
-    if (entered < 0.0) {
-      if (v < 0.0)
-        entered = t;
-      else if (t > entry)
-        return std::nullopt;
-    } else if (v >= 0.0) {
-      return t - entered;
-    }
-    t += std::max(std::abs(v), eps);
-  }
-  return std::nullopt;
+
+// The tessellation of a part's solid at spacing h and its thickness.
+void tessellate_part(Part& part, const TankGeometry& tank, double h) {
+  part.surface = tessellation(*part.solid, h);
+  const auto solid_implicit = [&part](const Vector3d& x) { return part.solid->implicit(x); };
+  part.thickness = typical_chord(part.surface, solid_implicit, -1.0, h, 4.0 * tank.size_scale(),
+                                 [](const Vector3d&) { return true; });
 }
 
-// Area-weighted low quantile of the chords of `f` from the faces of `s` that `use` accepts, along
-// the inward (sign -1) or outward (+1) face normal: the thickness of a plate or a layer, which a
-// few faces near a sharp corner or a wedge (short chords there) do not decide. Infinite when no
-// face gives a chord.
-double typical_chord(const TriangleSurface& s, const std::function<double(const Vector3d&)>& f, double sign,
-                     double entry, double reach, const std::function<bool(const Vector3d&)>& use) {
-  constexpr double kQuantile = 0.05;
-  std::vector<std::pair<double, double>> chords;  // (length, area)
-  double total = 0.0;
-  for (Eigen::Index k = 0; k < s.F.rows(); ++k) {
-    const Vector3d a = s.V.row(s.F(k, 0)), b = s.V.row(s.F(k, 1)), c = s.V.row(s.F(k, 2));
-    const Vector3d normal = (b - a).cross(c - a);
-    const double area = 0.5 * normal.norm();
-    const Vector3d centre = (a + b + c) / 3.0;
-    if (!(area > 0.0) || !use(centre)) continue;
-    const std::optional<double> chord = chord_length(f, centre, sign * normal.normalized(), entry, reach, 1e-4 * entry);
-    if (!chord) continue;
-    chords.emplace_back(*chord, area);
-    total += area;
-  }
-  std::sort(chords.begin(), chords.end());
-  double below = 0.0;
-  for (const auto& [length, area] : chords)
-    if ((below += area) >= kQuantile * total) return length;
-  return kInf;
-}
-
-// Separate closed shells of a surface bounding volume (not the inward shells of cavities).
-int outer_shell_count(const TriangleSurface& s) {
-  std::vector<int> parent(std::size_t(s.V.rows()));
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int i) {
-    while (parent[std::size_t(i)] != i) i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
-    return i;
-  };
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f)
-    for (int k = 1; k < 3; ++k) parent[std::size_t(find(s.F(f, 0)))] = find(s.F(f, k));
-  std::vector<double> volume(parent.size(), 0.0);
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
-    const Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
-    volume[std::size_t(find(s.F(f, 0)))] += a.dot(b.cross(c)) / 6.0;
-  }
-  return int(std::count_if(volume.begin(), volume.end(), [](double v) { return v > 0.0; }));
-}
-
-double enclosed_volume(const TriangleSurface& s) {
-  double volume = 0.0;
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
-    const Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
-    volume += a.dot(b.cross(c)) / 6.0;
-  }
-  return volume;
-}
-
-TriangleSurface tessellation(const TankGeometry& g, double h) {
-  TriangleSurface s;
-  g.tessellate(h, s.V, s.F);
-  return s;
-}
-
-Moments operator-(Moments a, const Moments& b) {
-  a.volume -= b.volume;
-  a.first -= b.first;
-  a.second -= b.second;
-  return a;
-}
-
-// int_0^T w(t) [(s + t)^-3 - outer(t)^-3]_+ dt, w = 1 (weight_power 0) or t (1): the excess element
-// density of the size field s + t over `outer` along a ray, by the midpoint rule in log(s + t),
-// where the integrand is smooth.
-double layer_integral(double s, double T, int weight_power, const std::function<double(double)>& outer) {
-  constexpr int kPoints = 48;
-  if (!(T > 0.0) || !(s > 0.0)) return 0.0;
-  const double u0 = std::log(s), du = (std::log(s + T) - u0) / kPoints;
-  double sum = 0.0;
-  for (int i = 0; i < kPoints; ++i) {
-    const double r = std::exp(u0 + (i + 0.5) * du), t = r - s;
-    const double excess = std::pow(r, -3.0) - std::pow(outer(t), -3.0);
-    if (excess > 0.0) sum += (weight_power == 1 ? t : 1.0) * excess * r * du;
-  }
-  return sum;
-}
-
-std::vector<Vector3d> face_normals(const TriangleSurface& s) {
-  std::vector<Vector3d> normal(std::size_t(s.F.rows()));
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
-    const Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
-    normal[std::size_t(f)] = (b - a).cross(c - a).normalized();
-  }
-  return normal;
-}
-
-// An edge of a closed outward triangulation: its midpoint and length, the unit normals of its two
-// faces, the angle between them (the exterior angle) and whether the surface is convex there.
-struct SurfaceEdge {
-  Vector3d mid, n1, n2;
-  double length = 0.0, angle = 0.0;
-  bool convex = true;
-};
-
-std::vector<SurfaceEdge> surface_edges(const TriangleSurface& s, const std::vector<Vector3d>& normal) {
-  std::map<std::pair<int, int>, int> first;  // vertex pair, low index first -> first face
-  std::vector<SurfaceEdge> edges;
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
-      const auto [it, inserted] = first.try_emplace({std::min(a, b), std::max(a, b)}, int(f));
-      if (inserted) continue;
-      SurfaceEdge e;
-      const Vector3d pa = s.V.row(a), pb = s.V.row(b);
-      e.mid = 0.5 * (pa + pb);
-      e.length = (pb - pa).norm();
-      e.n1 = normal[std::size_t(it->second)];
-      e.n2 = normal[std::size_t(f)];
-      e.angle = std::acos(std::clamp(e.n1.dot(e.n2), -1.0, 1.0));
-      const Vector3d centre2 = (s.V.row(s.F(f, 0)) + s.V.row(s.F(f, 1)) + s.V.row(s.F(f, 2))).transpose() / 3.0;
-      e.convex = (centre2 - e.mid).dot(e.n1) < 0.0;  // the second face lies behind the first one's plane
-      edges.push_back(e);
-    }
-  return edges;
-}
-
+// The tank minus its internals. A coaxial domain (coaxial_section_applies) was checked on the
+// meridian section and takes its moments and sections by axial planes in exact form; its
+// tessellations and booleans are built on the first call that needs them (meshing it in 3-D, a
+// plane across the axis), once, whichever thread asks.
 class LiquidDomain final : public TankGeometry {
  public:
-  LiquidDomain(std::unique_ptr<TankGeometry> tank, std::vector<Part> parts, TriangleSurface checked)
-      : tank_(std::move(tank)), parts_(std::move(parts)), checked_(std::move(checked)) {
+  LiquidDomain(std::unique_ptr<TankGeometry> tank, std::vector<Part> parts, TriangleSurface checked,
+               std::optional<CoaxialFrame> coaxial = std::nullopt, std::vector<Internal> internals = {})
+      : tank_(std::move(tank)), parts_(std::move(parts)), checked_(std::move(checked)), coaxial_(coaxial),
+        internals_(std::move(internals)) {
     axisymmetric_ = tank_->axisymmetric();
   }
   void set_axisymmetric(bool value) { axisymmetric_ = value && tank_->axisymmetric(); }
   const TankGeometry& tank() const { return *tank_; }
+  bool coaxial() const { return coaxial_.has_value(); }
 
   double implicit(const Vector3d& x) const override {
     double f = tank_->implicit(x);
@@ -251,6 +129,7 @@ class LiquidDomain final : public TankGeometry {
     // that from the wall; an annular internal is tessellated at the spacing whose chords deviate that
     // little on its smallest radius, and at least 2 s (a closed surface, whose curvature is not known
     // here, at 2 s).
+    build_surfaces();
     const auto near = [&](const Vector3d& x) {
       double size = h;
       for (const Part& p : parts_)
@@ -283,9 +162,13 @@ class LiquidDomain final : public TankGeometry {
     Moments m = tank_->clipped_moments(plane);
     const double len = plane.up.norm();
     const Vector3d n = plane.up / len;
+    const bool exact = coaxial_ && coaxial_->axial(plane);
+    if (!exact) build_surfaces();
     for (const Part& p : parts_) {
       if (p.inside) {
         m = m - p.solid->clipped_moments(plane);
+      } else if (exact) {
+        m = m - p.coaxial->clipped_moments(*tank_, *coaxial_, plane);
       } else {
         const double top = (p.wetted.V * n).maxCoeff();
         m = m - geometry::polyhedron_moments(p.wetted.V, p.wetted.F, n, std::min(plane.offset / len, top));
@@ -299,8 +182,11 @@ class LiquidDomain final : public TankGeometry {
     double area = t.area;
     Vector3d first = t.area * t.centroid;
     const double len = plane.up.norm();
+    const bool exact = coaxial_ && coaxial_->axial(plane);
+    if (!exact) build_surfaces();
     for (const Part& p : parts_) {
       const SectionProperties s = p.inside ? p.solid->section(plane)
+                                  : exact  ? p.coaxial->section(*tank_, *coaxial_, plane)
                                            : geometry::polyhedron_section(p.wetted.V, p.wetted.F, plane.up / len,
                                                                           plane.offset / len);
       area -= s.area;
@@ -364,6 +250,7 @@ class LiquidDomain final : public TankGeometry {
       return layer_integral(s, length, weight_power, [&](double t) { return outer ? outer(x0 + t * n) : kInf; });
     };
     double total = 0.0;
+    build_surfaces();
     for (std::size_t k = 0; k < parts_.size(); ++k) {
       const TriangleSurface& s = parts_[k].surface;
       const std::vector<Vector3d> normal = face_normals(s);
@@ -399,6 +286,13 @@ class LiquidDomain final : public TankGeometry {
   // the liquid is in one piece, parts_.size() when only the internals together separate it.
   int separating_internal(const SurfacePlane& plane, int& pieces) const {
     if (plane.offset >= tank_->support_max(plane.up)) return -1;
+    if (coaxial_ && coaxial_->axial(plane)) {
+      const CoaxialSplit split = coaxial_split(*tank_, *coaxial_, internals_, coaxial_->height(plane),
+                                               plane.up.dot(coaxial_->axis()) > 0.0);
+      pieces = split.total;
+      return split.index;
+    }
+    build_surfaces();
     const double h = kCheckSpacing * tank_->size_scale();
     TriangleSurface below = clip_below_plane(checked_, plane);
     pieces = outer_shell_count(below);
@@ -418,6 +312,7 @@ class LiquidDomain final : public TankGeometry {
     const auto above = [&](const Vector3d& x) { return has_free_surface ? plane.up.dot(x) - plane.offset : -kInf; };
     const auto liquid = [&](const Vector3d& x) { return std::max(implicit(x), above(x)); };
     const auto wetted = [&](const Vector3d& x) { return tank_->implicit(x) < -tol && above(x) < 0.0; };
+    build_surfaces();
     std::vector<double> near;
     for (const Part& p : parts_) {
       const double gap = typical_chord(p.surface, liquid, 1.0, h, 4.0 * tank_->size_scale(), wetted);
@@ -426,9 +321,29 @@ class LiquidDomain final : public TankGeometry {
     return near;
   }
 
+  // A coaxial domain's tessellations, wetted parts and liquid boundary (the other domains have them
+  // from make_liquid_domain).
+  void build_surfaces() const {
+    if (!coaxial_) return;
+    std::call_once(surfaces_built_, [this] {
+      const double h = kCheckSpacing * tank_->size_scale();
+      const TriangleSurface tank_surface = tessellation(*tank_, h);
+      checked_ = tank_surface;
+      for (Part& p : parts_) {
+        tessellate_part(p, *tank_, h);
+        if (!p.inside) p.wetted = boolean_intersection(p.surface, tank_surface);
+        checked_ = boolean_difference(checked_, p.surface);
+      }
+    });
+  }
+
   std::unique_ptr<TankGeometry> tank_;
-  std::vector<Part> parts_;
-  TriangleSurface checked_;  // liquid boundary at the check spacing
+  // Mutable for build_surfaces only: a coaxial domain's parts get their tessellations on first use.
+  mutable std::vector<Part> parts_;
+  mutable TriangleSurface checked_;  // liquid boundary at the check spacing
+  std::optional<CoaxialFrame> coaxial_;
+  std::vector<Internal> internals_;  // of a coaxial domain, for its section checks
+  mutable std::once_flag surfaces_built_;
   bool axisymmetric_ = false;
 };
 
@@ -452,8 +367,9 @@ std::unique_ptr<TankGeometry> annular_solid(const Internal& in, const TankExtent
 
 // The exact solid of internal k, its tessellation and thickness, checked to lie inside the tank
 // where it must: everything about it that needs no boolean with the tank or the other internals.
+// On a coaxial domain, the solid alone (check_coaxial_inside checks it).
 Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, const TankExtent& extent,
-               const Vector3d& origin, const Eigen::Matrix3d& rot, double h) {
+               const Vector3d& origin, const Eigen::Matrix3d& rot, double h, bool coaxial) {
   Part part;
   const double tol = 1e-9 * tank.size_scale();
   if (in.kind == InternalKind::solid) {
@@ -467,10 +383,8 @@ Part make_part(const TankGeometry& tank, const Internal& in, std::size_t k, cons
     part.bend_radius = in.inner_radius > 0.0 ? in.inner_radius : std::isfinite(in.outer_radius) ? in.outer_radius : 0.0;
     part.inside = std::isfinite(in.outer_radius) && std::isfinite(in.bottom) && std::isfinite(in.top);
   }
-  part.surface = tessellation(*part.solid, h);
-  const auto solid_implicit = [&part](const Vector3d& x) { return part.solid->implicit(x); };
-  part.thickness = typical_chord(part.surface, solid_implicit, -1.0, h, 4.0 * tank.size_scale(),
-                                 [](const Vector3d&) { return true; });
+  if (coaxial) return part;
+  tessellate_part(part, tank, h);
   if (part.inside)
     for (Eigen::Index v = 0; v < part.surface.V.rows(); ++v)
       if (!(tank.implicit(part.surface.V.row(v).transpose()) < -tol))
@@ -495,6 +409,30 @@ void set_wetted(Part& part, const Internal& in, std::size_t k, const TriangleSur
                 " % of its volume lies outside (expected it inside the tank)");
 }
 
+// The liquid domain of a coaxial tank (coaxial_section_applies), its internals checked on the
+// meridian section: check_internals_up_front has refused overlapping ones (the booleans' overlap
+// and clearance checks only ever refuse a closed solid there), check_coaxial_inside those that
+// stick out, coaxial_split those that cut the liquid into pieces.
+std::unique_ptr<TankGeometry> coaxial_liquid_domain(std::unique_ptr<TankGeometry> tank, const TankShape& shape,
+                                                    const std::vector<Internal>& internals) {
+  const CoaxialFrame frame{shape.origin, tank_frame_rotation(shape.axis)};
+  const TankExtent extent = tank_extent(*tank, frame.origin, frame.rot);
+  const double h = kCheckSpacing * tank->size_scale();
+  std::vector<Part> parts;
+  for (std::size_t k = 0; k < internals.size(); ++k)
+    parts.push_back(make_part(*tank, internals[k], k, extent, frame.origin, frame.rot, h, true));
+  check_coaxial_inside(*tank, frame, internals, 0.25 * h);
+  const CoaxialSplit split = coaxial_split(*tank, frame, internals, kInf, true);
+  if (split.index >= 0)
+    fail(std::size_t(split.index), "the " + internal_kind_name(internals[std::size_t(split.index)].kind) +
+                                       " cuts the liquid into " + std::to_string(split.pieces) +
+                                       " separate pieces (expected a liquid domain in one piece: leave a gap or an "
+                                       "opening)");
+  for (std::size_t k = 0; k < internals.size(); ++k)
+    if (!parts[k].inside) parts[k].coaxial = std::make_unique<CoaxialWetted>(internals[k], extent, frame);
+  return std::make_unique<LiquidDomain>(std::move(tank), std::move(parts), TriangleSurface{}, frame, internals);
+}
+
 }  // namespace
 
 InternalError::InternalError(int index_, const std::string& problem_)
@@ -502,17 +440,20 @@ InternalError::InternalError(int index_, const std::string& problem_)
       index(index_), problem(problem_) {}
 
 std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> tank, const TankShape& shape,
-                                                 const std::vector<Internal>& internals) {
+                                                 const std::vector<Internal>& internals,
+                                                 const std::optional<Eigen::Vector3d>& meridian_up) {
   if (internals.empty()) return tank;
   const Eigen::Matrix3d rot = tank_frame_rotation(shape.axis);
   const Vector3d& origin = shape.origin;
   // Every internal's own checks first, so that a bad last one is refused before any boolean.
   check_internals_up_front(*tank, origin, rot, internals);
+  if (meridian_up && coaxial_section_applies(*tank, shape, internals, *meridian_up))
+    return coaxial_liquid_domain(std::move(tank), shape, internals);
   const TankExtent extent = tank_extent(*tank, origin, rot);
   const double h = kCheckSpacing * tank->size_scale();
   std::vector<Part> parts;
   for (std::size_t k = 0; k < internals.size(); ++k)
-    parts.push_back(make_part(*tank, internals[k], k, extent, origin, rot, h));
+    parts.push_back(make_part(*tank, internals[k], k, extent, origin, rot, h, false));
   const TriangleSurface tank_surface = tessellation(*tank, h);
   bool all_annular = true;
   TriangleSurface liquid = tank_surface;
@@ -555,6 +496,11 @@ void check_liquid_connected(const TankGeometry& geometry, const SurfacePlane& pl
 SizeField internals_size_field(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface) {
   const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
   return domain ? domain->size_field(plane, has_free_surface) : SizeField();
+}
+
+bool is_coaxial_domain(const TankGeometry& geometry) {
+  const auto* domain = dynamic_cast<const LiquidDomain*>(&geometry);
+  return domain && domain->coaxial();
 }
 
 const TankGeometry& bare_tank(const TankGeometry& geometry) {

@@ -3,6 +3,7 @@
 // and curved P2 see the wetted region (docs/geometry.md, "Internal hardware").
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,16 @@ namespace sloshfem {
 // Geometry of `tank` (built from `shape`, whose origin and axis place the internals) minus the
 // internals. Throws InternalError for an internal with inconsistent sizes, one that sticks out of
 // the tank or lies outside it, two that overlap, or internals that cut the liquid into pieces.
+// With `meridian_up` (the apparent gravity's up direction, given when the meridian path may take
+// the tank) on a tank where coaxial_section_applies (fem/coaxial_section.hpp), a coaxial domain:
+// the same checks on the meridian section, exact moments and sections by planes normal to the
+// axis, and no tessellation or boolean until something 3-D asks for one.
 std::unique_ptr<TankGeometry> make_liquid_domain(std::unique_ptr<TankGeometry> tank, const TankShape& shape,
-                                                 const std::vector<Internal>& internals);
+                                                 const std::vector<Internal>& internals,
+                                                 const std::optional<Eigen::Vector3d>& meridian_up = std::nullopt);
+
+// Whether `geometry` is a coaxial domain of make_liquid_domain.
+bool is_coaxial_domain(const TankGeometry& geometry);
 
 // InternalError naming the internal that separates the liquid below the free surface `plane` into
 // several pieces (the free surface plus internals can do so where neither alone does). No-op for a

@@ -43,7 +43,7 @@ std::string tank_file_key(GeometryField field) {
   return "tank";
 }
 
-std::unique_ptr<TankGeometry> tank_geometry(const TankProblem& problem) {
+std::unique_ptr<TankGeometry> tank_geometry(const TankProblem& problem, bool meridian) {
   std::unique_ptr<TankGeometry> tank;
   try {
     tank = TankGeometry::create(problem.shape);
@@ -53,8 +53,10 @@ std::unique_ptr<TankGeometry> tank_geometry(const TankProblem& problem) {
       where += ": " + problem.shape.surface_file;
     throw InputError(where + ": " + e.problem);
   }
+  std::optional<Eigen::Vector3d> up;
+  if (meridian && problem.method != AnalysisMethod::three_d) up = -problem.gravity;
   try {
-    return make_liquid_domain(std::move(tank), problem.shape, problem.internals);
+    return make_liquid_domain(std::move(tank), problem.shape, problem.internals, up);
   } catch (const InternalError& e) {
     throw InputError(problem.source_file + ": " + internal_key(e.index) + ": " + e.problem);
   }

@@ -17,6 +17,7 @@
 #include "fem/number_format.hpp"
 #include "fem/stopwatch.hpp"
 #include "fem/meridian_viscous.hpp"
+#include "io/formats/geometry_input.hpp"
 #include "io/pipeline/analysis_route.hpp"
 #include "io/pipeline/memory_guard.hpp"
 #include "io/pipeline/meridian_time.hpp"
@@ -195,9 +196,8 @@ bool three_d(TankAnalysis& a) {
   return false;
 }
 
-}  // namespace
-
-bool use_axisymmetric_method(TankAnalysis& a) {
+// The route by the tank, its internals and the plane, as use_axisymmetric_method says.
+bool choose_axisymmetric_method(TankAnalysis& a) {
   a.method = AnalysisMethod::three_d;
   if (a.problem.method == AnalysisMethod::three_d) {
     a.method_reason = "analysis.method 3d asked for";
@@ -217,6 +217,18 @@ bool use_axisymmetric_method(TankAnalysis& a) {
                         ? "analysis.method axisymmetric asked for"
                         : "auto: a body of revolution with its axis along the apparent gravity";
   return true;
+}
+
+}  // namespace
+
+bool use_axisymmetric_method(TankAnalysis& a) {
+  if (choose_axisymmetric_method(a)) return true;
+  // A coaxial domain answers the meridian path's questions only: the 3-D path gets the domain of
+  // tessellations and booleans it always had, and the plane of that domain.
+  if (!is_coaxial_domain(*a.geometry)) return false;
+  a.geometry = tank_geometry(a.problem, false);
+  a.plane = tank_free_surface(a.problem, *a.geometry);
+  return choose_axisymmetric_method(a);
 }
 
 // Triangles of the meridian mesh by the sizing law: the half-section's width R(z) times dz over the
