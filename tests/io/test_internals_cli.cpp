@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -50,14 +51,19 @@ TEST(InternalsCli, BadInternalsExitTwo) {
       {"  - {type: tube, outer_radius: 0.3, inner_radius: 0.2}\n",
        "internals[0]: the tube cuts the liquid into 2 separate pieces"},
       {"  - {type: ring_baffle, height: 1, inner_radius: 0.8}\n", "internals[0].thickness: missing"},
+      {"  - {type: tube, outer_radius: 0.3, inner_radius: 0.2, top: 1.7}\n",
+       "internals[0]: with the free surface, it cuts the liquid into 2 separate pieces"},
   };
-  for (const auto& [yaml, expected] : cases) {
-    const std::string tank = tmp.write("tank.yaml", head + yaml);
-    const auto r = run_sloshfem({"mesh", tank, "--out", tmp.file("out"), "--quiet"}, tmp);
-    EXPECT_EQ(r.code, 2) << yaml << r.err;
-    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
-  }
+  // The meridian path checks these tanks on their section, --method 3d with booleans: the same refusals.
+  for (const char* method : {"auto", "3d"})
+    for (const auto& [yaml, expected] : cases) {
+      const std::string tank = tmp.write("tank.yaml", head + yaml);
+      const auto r = run_sloshfem({"modes", tank, "--method", method, "--out", tmp.file("out"), "--quiet"}, tmp);
+      EXPECT_EQ(r.code, 2) << method << ": " << yaml << r.err;
+      EXPECT_NE(r.err.find(expected), std::string::npos) << method << ": " << r.err;
+      EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(tmp.file("out"))) << "no half-written outputs";
+    }
 }
 
 }  // namespace
