@@ -205,6 +205,18 @@ bool meridian_needs_more_modes(const TankAnalysis& a) {
   return (m.array() == 1).count() < kLateralFamilies;
 }
 
+// Rounds of coupling_stage that double the meridian mode count.
+constexpr int kMeridianModeRounds = 2;
+
+// The modes the coupling stage's rounds may ask the meridian solves for, when this run ends with
+// them (0 when it does not): analysis.modes doubled kMeridianModeRounds times, within the mode
+// limits. One solve for that many gives every round its leading modes (io/pipeline/meridian_pool.hpp).
+int meridian_pool_modes(const TankAnalysis& a, Stage last, const AnalysisRun& run) {
+  if (last < Stage::coupling || !a.complete_coupling_modes || run.retained_modes > 0 || !a.has_free_surface) return 0;
+  const long long most = std::min<long long>(limits::kMaxModes, a.route->mode_capacity(a).max_modes);
+  return int(std::clamp<long long>(a.problem.modes * (1LL << kMeridianModeRounds), a.problem.modes, most));
+}
+
 void coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
   a.route->liquid_coupling(a, progress);
   build_reduced_models(a, progress, retained_modes);
@@ -212,7 +224,7 @@ void coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retai
   // order-raised problems), so there the mode count doubles (twice at most) until the highest
   // computed mode no longer couples and three m = 1 families are in; the 3-D path keeps its count
   // (its coarse estimate was started with it) and its selection note says when it did not converge.
-  for (int round = 0; round < 2 && a.complete_coupling_modes && a.meridian && a.has_free_surface && retained_modes <= 0 &&
+  for (int round = 0; round < kMeridianModeRounds && a.complete_coupling_modes && a.meridian && a.has_free_surface && retained_modes <= 0 &&
                       meridian_needs_more_modes(a);
        ++round) {
     const int before = a.problem.modes;
@@ -255,6 +267,7 @@ void run_analysis(TankAnalysis& a, Stage last, const AnalysisRun& run) {
     const ProgressFunction progress = part_of(run.progress, begin, end);
     begin = end;
     // A filled cavity has no modes: only a run that asks for them ends here with the error.
+    if (stage == Stage::modes && a.meridian) a.meridian->pool_modes = meridian_pool_modes(a, last, run);
     if (!(stage == Stage::modes && !a.has_free_surface && last > Stage::modes))
       run_guarded(stage_name(stage), [&] { run_stage(a, stage, progress, run); }, run.quiet);
     a.done = stage;

@@ -397,14 +397,27 @@ void check_estimates_cover(const TankProblem& problem, const MeridianModes& fine
 void run_meridian_modes_stage(TankAnalysis& a, const ProgressFunction& progress) {
   const auto start = std::chrono::steady_clock::now();
   MeridianAnalysis& m = *a.meridian;
-  MeridianModeOptions options;
-  options.count = a.problem.modes;
-  // The Stokes-Zhukovsky problems are m = 1 solves: done with the m = 1 factors of both solves.
-  options.m1_loads = meridian_rotation_loads(m.mesh);
-  report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
-  m.modes = solve_meridian_modes(m.mesh, options);
-  report_progress(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
-  m.estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.modes, m.graded_order, meridian_rotation_loads);
+  if (!m.pool || m.pool->count < a.problem.modes) {
+    MeridianModeOptions options;
+    options.count = std::max(a.problem.modes, m.pool_modes);
+    // The Stokes-Zhukovsky problems are m = 1 solves: done with the m = 1 factors of both solves.
+    options.m1_loads = meridian_rotation_loads(m.mesh);
+    report_progress(progress, "meridian eigen-solves by azimuthal number", 0.0);
+    m.pool = MeridianModePool{options.count, solve_meridian_modes(m.mesh, options), {}};
+    report_progress(progress, "meridian eigen-solves of order p + 1 (error estimate)", 0.5);
+    m.pool->estimate = estimate_meridian_errors(bare_tank(*a.geometry), m.mesh, m.pool->modes, m.graded_order,
+                                                meridian_rotation_loads);
+  }
+  if (a.problem.modes >= m.pool->count) {
+    // No later round asks for more than this one: the solve is this round's.
+    m.modes = std::move(m.pool->modes);
+    m.estimate = std::move(m.pool->estimate);
+    m.pool.reset();
+  } else {
+    const std::vector<Eigen::Index> columns = leading_meridian_columns(m.pool->modes, a.problem.modes);
+    m.modes = meridian_columns(m.pool->modes, columns);
+    m.estimate = estimate_columns(m.pool->estimate, columns);
+  }
   const Eigen::VectorXd& estimate = m.estimate.relative_error;
   check_estimates_cover(a.problem, m.modes, estimate);
   const double rho = a.problem.density, g = a.problem.gravity.norm();

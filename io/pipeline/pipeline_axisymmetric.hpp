@@ -4,11 +4,13 @@
 // Stokes-Zhukovsky, coupling, timings, a revolved 3-D mesh for the pictures), so everything
 // downstream is shared.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "coupling/axisymmetric_coupling.hpp"
 #include "fem/meridian_mesh.hpp"
 #include "fem/meridian_revolve.hpp"
+#include "io/pipeline/meridian_pool.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "modal/axisymmetric_modes.hpp"
 #include "modal/meridian_estimate.hpp"
@@ -26,6 +28,10 @@ struct MeridianAnalysis {
   MeridianErrorEstimate estimate;  // the order-raised solve behind the error estimates
   MeridianModeExpansion expansion;
   MeridianStokesZhukovsky stokes_zhukovsky;
+  // Modes the coupling stage's rounds may ask for (0: none beyond analysis.modes), and the solve
+  // for that many while a round may still take its leading modes.
+  int pool_modes = 0;
+  std::optional<MeridianModePool> pool;
 };
 
 // Why the meridian route cannot run this tank (empty when it can): the shape is not a body of
