@@ -1,7 +1,7 @@
-// The meridian solves of a larger mode count kept for the coupling stage's rounds (pipeline.cpp):
+// The meridian solve of a larger mode count kept for the coupling stage's rounds (pipeline.cpp):
 // where the reduced model asks for twice and four times the modes (the highest mode still couples,
-// or fewer than three m = 1 families are in), every round's modes are the leading ones of one
-// solve instead of a solve per round (docs/performance.md, "Meridian mode rounds").
+// or fewer than three m = 1 families are in), the rounds' modes are the leading ones of one solve
+// instead of a solve per round (docs/performance.md, "Meridian mode rounds").
 #pragma once
 #include <vector>
 

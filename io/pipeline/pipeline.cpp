@@ -207,14 +207,22 @@ bool meridian_needs_more_modes(const TankAnalysis& a) {
 
 // Rounds of coupling_stage that double the meridian mode count.
 constexpr int kMeridianModeRounds = 2;
+// 3-D modes up to the third m = 1 family of a circular free surface (the upright cylinder's
+// j'_mn below j'_13 = 8.536 at any depth: 2 of m = 0, 3 pairs of m = 1, 2 of m = 2 and of m = 3,
+// 1 of m = 4, 5 and 6). Fewer modes than this leave a round asking for more.
+constexpr int kThreeLateralFamiliesModes = 22;
 
-// The modes the coupling stage's rounds may ask the meridian solves for, when this run ends with
-// them (0 when it does not): analysis.modes doubled kMeridianModeRounds times, within the mode
-// limits. One solve for that many gives every round its leading modes (io/pipeline/meridian_pool.hpp).
+// The modes the coupling stage's rounds are expected to ask the meridian solves for, when this
+// run ends with them (0 when it does not): analysis.modes doubled until it reaches
+// kThreeLateralFamiliesModes, at most kMeridianModeRounds times, within the mode limits. One solve
+// for that many gives every round up to it its leading modes (io/pipeline/meridian_pool.hpp)
+// instead of a solve per round; a round asking for more solves again.
 int meridian_pool_modes(const TankAnalysis& a, Stage last, const AnalysisRun& run) {
   if (last < Stage::coupling || !a.complete_coupling_modes || run.retained_modes > 0 || !a.has_free_surface) return 0;
+  long long count = a.problem.modes;
+  for (int round = 0; round < kMeridianModeRounds && count < kThreeLateralFamiliesModes; ++round) count *= 2;
   const long long most = std::min<long long>(limits::kMaxModes, a.route->mode_capacity(a).max_modes);
-  return int(std::clamp<long long>(a.problem.modes * (1LL << kMeridianModeRounds), a.problem.modes, most));
+  return int(std::clamp<long long>(count, a.problem.modes, std::max<long long>(most, a.problem.modes)));
 }
 
 void coupling_stage(TankAnalysis& a, const ProgressFunction& progress, int retained_modes) {
