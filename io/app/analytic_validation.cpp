@@ -139,7 +139,8 @@ void cylinder_static_rows(const TankAnalysis& a, const std::string& name, double
 std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& a) {
   std::vector<ValidationRow> rows;
   const TankShape& shape = a.problem.shape;
-  if (!a.has_free_surface || a.modes.zeta.cols() == 0 || !a.geometry) return rows;
+  // The closed forms are the bare tank's: internals change every mode.
+  if (!a.has_free_surface || a.modes.zeta.cols() == 0 || !a.geometry || !a.problem.internals.empty()) return rows;
   const bool cylinder = shape.kind == ShapeKind::cylinder;
   const bool box = shape.kind == ShapeKind::box;
   if (!cylinder && !box) return rows;

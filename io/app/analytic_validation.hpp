@@ -16,8 +16,8 @@ namespace sloshfem {
 
 // Rows for the first six distinct modes (identified by shape), the (1,1) slosh mass and, for the
 // cylinder, the equivalent models' (1,n) oscillators against Dodge's closed forms; the tolerances
-// are analytic_tolerances(false). Empty when the tank is not an analytic case or has no free
-// surface.
+// are analytic_tolerances(false). Empty when the tank is not an analytic case (a bare upright
+// cylinder or box: internals change every mode) or has no free surface.
 std::vector<ValidationRow> analytic_case_rows(const TankAnalysis& analysis);
 
 // Appends the eigenvalue rows of kCylinderModeFamilies and the (1,1) slosh-mass ratio (against

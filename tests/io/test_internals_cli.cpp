@@ -39,6 +39,8 @@ TEST(InternalsCli, BaffledCylinderAnalyzes) {
   const nlohmann::json& d = j["damping"]["modes"][0];
   ASSERT_TRUE(d["ring_baffle"].is_number()) << j["damping"].dump();
   EXPECT_GT(double(d["zeta"]), double(d["ring_baffle"]));
+  // The bare cylinder's closed forms are no check of a baffled one (they were listed, 19 of 20 failed).
+  EXPECT_FALSE(j.contains("validation")) << j["validation"].dump();
 }
 
 TEST(InternalsCli, BadInternalsExitTwo) {
