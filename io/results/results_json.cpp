@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
+#include <utility>
+#include <vector>
 
 #include <sstream>
 
@@ -19,31 +20,40 @@ namespace {
 
 double relative_error(double computed, double exact) { return std::abs(computed - exact) / std::abs(exact); }
 
+// The distinct entries of `items` (sorted in place).
+template <class T>
+std::size_t distinct(std::vector<T>& items) {
+  std::sort(items.begin(), items.end());
+  return std::size_t(std::unique(items.begin(), items.end()) - items.begin());
+}
+
 // Number of Lagrange nodes: vertices (P1), plus one per edge (P2), or two per edge and one per
 // face (P3); same count on Gamma0.
 std::pair<long, long> dof_counts(const LiquidMesh& mesh, int order) {
-  std::set<std::pair<int, int>> edges, surface_edges;
-  std::set<int> surface_vertices;
+  // Sorted vectors rather than sets: a picture mesh of 66,000 tetrahedra took 14 % of `mesh`.
+  std::vector<std::pair<int, int>> edge_list, surface_edge_list;
+  std::vector<int> surface_vertex_list;
+  edge_list.reserve(6 * std::size_t(mesh.tetrahedra.rows()));
   for (Eigen::Index t = 0; t < mesh.tetrahedra.rows(); ++t)
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        edges.insert(std::minmax(mesh.tetrahedra(t, i), mesh.tetrahedra(t, j)));
+      for (int j = i + 1; j < 4; ++j) edge_list.push_back(std::minmax(mesh.tetrahedra(t, i), mesh.tetrahedra(t, j)));
   for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) {
     if (mesh.facet_tags[f] != int(BoundaryTag::free_surface)) continue;
     for (int k = 0; k < 3; ++k) {
-      surface_vertices.insert(mesh.facets(f, k));
-      surface_edges.insert(std::minmax(mesh.facets(f, k), mesh.facets(f, (k + 1) % 3)));
+      surface_vertex_list.push_back(mesh.facets(f, k));
+      surface_edge_list.push_back(std::minmax(mesh.facets(f, k), mesh.facets(f, (k + 1) % 3)));
     }
   }
+  const long edges = long(distinct(edge_list)), surface_edges = long(distinct(surface_edge_list));
+  const long surface_vertices = long(distinct(surface_vertex_list));
   const long nv = long(mesh.vertices.rows());
-  if (order == 1) return {nv, long(surface_vertices.size())};
-  if (order == 2) return {nv + long(edges.size()), long(surface_vertices.size() + surface_edges.size())};
+  if (order == 1) return {nv, surface_vertices};
+  if (order == 2) return {nv + edges, surface_vertices + surface_edges};
   // P3: two nodes per edge and one per face (4 T faces, each interior one counted twice: F = 2 T + B / 2).
   const long faces = 2 * long(mesh.tetrahedra.rows()) + long(mesh.facets.rows()) / 2;
   long surface_facets = 0;
   for (Eigen::Index f = 0; f < mesh.facets.rows(); ++f) surface_facets += mesh.facet_tags[f] == int(BoundaryTag::free_surface);
-  return {nv + 2 * long(edges.size()) + faces,
-          long(surface_vertices.size() + 2 * surface_edges.size()) + surface_facets};
+  return {nv + 2 * edges + faces, surface_vertices + 2 * surface_edges + surface_facets};
 }
 
 }  // namespace
