@@ -13,6 +13,7 @@
 #include "fem/liquid_domain.hpp"
 #include "io/formats/geometry_input.hpp"
 #include "io/formats/tank_file.hpp"
+#include "io/pipeline/pipeline_axisymmetric.hpp"
 
 namespace sloshfem {
 namespace {
@@ -141,6 +142,22 @@ TEST(CoaxialDomain, PlanesAcrossTheAxisAndMeshingUseTheTessellations) {
   faceted->tessellate(0.1, V2, F2);
   EXPECT_EQ(F1.rows(), F2.rows());
   EXPECT_EQ(V1.rows(), V2.rows());
+}
+
+// A coaxial domain that ends up on the 3-D route (here: the method switched after the geometry was
+// built) is replaced by the domain of booleans, and the plane by that domain's.
+TEST(CoaxialDomain, TheThreeDRouteGetsTheDomainOfBooleans) {
+  TankAnalysis a;
+  a.problem = parse("  - {type: ring_baffle, height: 1.0, inner_radius: 0.8, thickness: 0.04}\n");
+  a.problem.fill = {true, 0.5};
+  a.geometry = tank_geometry(a.problem);
+  a.plane = tank_free_surface(a.problem, *a.geometry);
+  ASSERT_TRUE(is_coaxial_domain(*a.geometry));
+  a.problem.method = AnalysisMethod::three_d;
+  EXPECT_FALSE(use_axisymmetric_method(a));
+  EXPECT_FALSE(is_coaxial_domain(*a.geometry));
+  const auto faceted = tank_geometry(a.problem, false);
+  EXPECT_EQ(a.plane.offset, tank_free_surface(a.problem, *faceted).offset);
 }
 
 }  // namespace
