@@ -31,6 +31,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(BLAS REQUIRED)  # fem/restricted_solve.cpp calls dgemm_ / dtrsm_ itself
+# modal/lowest_eigenpairs.cpp calls dsyevr_: the generic liblapack.so.3, OpenBLAS's LAPACK on
+# Debian once libopenblas0 is installed, so OpenBLAS stays the one BLAS in the process.
+find_package(LAPACK REQUIRED)
 # fem/schur.cpp sets the OpenMP thread count of CHOLMOD's regions (libgomp, which CHOLMOD links);
 # only the library, not -fopenmp, so that Eigen's products stay single-threaded.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -59,6 +62,7 @@ function(sloshfem_add_layer name below)
   target_link_libraries(${name} PUBLIC ${below})
 endfunction()
 sloshfem_add_layer(sloshfem_modal sloshfem_fem modal/*.cpp)
+target_link_libraries(sloshfem_modal PUBLIC LAPACK::LAPACK)
 sloshfem_add_layer(sloshfem_coupling sloshfem_modal coupling/*.cpp coupling/equivalent/*.cpp)
 target_link_libraries(sloshfem_coupling PUBLIC Ceres::ceres)
 sloshfem_add_layer(sloshfem_io_formats sloshfem_coupling io/formats/*.cpp)

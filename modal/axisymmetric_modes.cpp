@@ -12,6 +12,7 @@
 #include "fem/cholmod_factor.hpp"
 #include "fem/errors.hpp"
 #include "fem/meridian_fe.hpp"
+#include "modal/lowest_eigenpairs.hpp"
 
 namespace sloshfem {
 namespace {
@@ -122,12 +123,13 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const SharedPattern& 
 // B lives on Gamma0 only (B x = E M_G x_G), so K x + sigma E M_G x_G = f gives, with y = K^-1 f and
 // (K^-1)_GG = S^-1 (S = L_TT L_TT^T), (S + sigma M_G) x_G = S y_G and x = y - sigma K^-1 E M_G x_G.
 // S + sigma M_G is the Schur complement of a_m on Gamma0, positive definite for m >= 1.
-Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem& system, const Eigen::MatrixXd& S,
+Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem& system, const Eigen::MatrixXd& L,
                                 const Eigen::MatrixXd& M_G, double sigma, const Eigen::MatrixXd& loads, int m) {
   const Eigen::Index n = Eigen::Index(system.order.size()), nG = system.surface;
   Eigen::MatrixXd f(n, loads.cols());
   for (Eigen::Index i = 0; i < n; ++i) f.row(i) = loads.row(system.order[std::size_t(i)]);
   const Eigen::MatrixXd y = system.factor->solve(f);
+  const Eigen::MatrixXd S = L * L.transpose();
   const Eigen::LLT<Eigen::MatrixXd> schur(S + sigma * M_G);
   if (schur.info() != Eigen::Success)
     throw NumericalError("meridian modes: the Schur complement of a_m on Gamma0 is not positive definite for m = " +
@@ -156,30 +158,33 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
     system.factor = std::make_unique<CholmodFactor>(K, int(nG));
   const CholmodFactor& factor = *system.factor;
   const Eigen::MatrixXd L = factor.trailing_factor();
-  const Eigen::MatrixXd S = L * L.transpose();
   const Eigen::MatrixXd M_G = Eigen::MatrixXd(B.bottomRightCorner(nG, nG));
-  // M_G = C C^T; the symmetric problem C^-1 S C^-T y = mu y, zeta = C^-T y (M_G-orthonormal).
+  // M_G = C C^T and S = L L^T; the symmetric problem C^-1 S C^-T y = mu y, zeta = C^-T y
+  // (M_G-orthonormal), with C^-1 S C^-T = W W^T, W = C^-1 L: one triangular solve and one
+  // symmetric rank update (the lower triangle) instead of forming C^-1 and two full products.
   const Eigen::LLT<Eigen::MatrixXd> mass(M_G);
   if (mass.info() != Eigen::Success)
     throw NumericalError("meridian modes: the free-surface mass is not positive definite for m = " + std::to_string(m));
-  const Eigen::MatrixXd C_inv = mass.matrixL().solve(Eigen::MatrixXd::Identity(nG, nG));
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense(C_inv * S * C_inv.transpose(),
-                                                             potentials ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
-  if (dense.info() != Eigen::Success)
-    throw NumericalError("meridian modes: the surface eigenproblem failed for m = " + std::to_string(m));
-  const Eigen::VectorXd values = dense.eigenvalues().array() + sigma;
-  if (m == 0 && !(std::abs(values[0]) <= 1e-8 * std::abs(values[std::min<Eigen::Index>(wanted, nG - 1)])))
+  Eigen::MatrixXd W = L;
+  mass.matrixL().solveInPlace(W);
+  Eigen::MatrixXd reduced = Eigen::MatrixXd::Zero(nG, nG);
+  reduced.selfadjointView<Eigen::Lower>().rankUpdate(W);
+  // Only the modes kept (for m = 0 after the constant, which the check below compares with the
+  // highest of them).
+  const Eigen::Index k = std::min<Eigen::Index>(wanted, nG - constant);
+  const DenseEigenpairs dense = lowest_eigenpairs(reduced, k + constant, potentials);
+  const Eigen::VectorXd values = dense.values.array() + sigma;
+  if (m == 0 && !(std::abs(values[0]) <= 1e-8 * std::abs(values[k])))
     throw NumericalError("meridian modes: the m = 0 problem has no zero eigenvalue (lowest " +
                          std::to_string(values[0]) + "): the stiffness kernel is not the constants");
   AzimuthalSolve out;
-  if (unshifted_loads.cols() > 0) out.unshifted = solve_unshifted(mesh, system, S, M_G, sigma, unshifted_loads, m);
-  const Eigen::Index k = std::min<Eigen::Index>(wanted, nG - constant);
+  if (unshifted_loads.cols() > 0) out.unshifted = solve_unshifted(mesh, system, L, M_G, sigma, unshifted_loads, m);
   out.lambda = values.segment(constant, k);
   out.applications = 1;
   if (!potentials) return out;
   // (A - sigma B) u = (lambda - sigma) B u, and B u only sees the trace zeta.
   Eigen::MatrixXd load = Eigen::MatrixXd::Zero(n, k);
-  load.bottomRows(nG) = M_G * (mass.matrixL().transpose().solve(dense.eigenvectors().middleCols(constant, k)));
+  load.bottomRows(nG) = M_G * (mass.matrixL().transpose().solve(dense.vectors.middleCols(constant, k)));
   const Eigen::MatrixXd U = factor.solve(load) * (out.lambda.array() - sigma).matrix().asDiagonal();
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), k);
   for (Eigen::Index j = 0; j < k; ++j) {
