@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -142,8 +143,11 @@ Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem&
   return out;
 }
 
+// Potentials are computed for the leading shapes(lambda) of the `wanted` eigenvalues (every one
+// when `shapes` is empty); out.lambda has them all.
 AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system, int m, int wanted,
-                               bool potentials, const Eigen::MatrixXd& unshifted_loads = {}) {
+                               const std::function<Eigen::Index(const Eigen::VectorXd&)>& shapes,
+                               const Eigen::MatrixXd& unshifted_loads = {}) {
   const std::vector<int>& order = system.order;
   const Eigen::Index n = Eigen::Index(order.size()), nG = system.surface;
   const int constant = m == 0 ? 1 : 0;
@@ -172,7 +176,7 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
   // Only the modes kept (for m = 0 after the constant, which the check below compares with the
   // highest of them).
   const Eigen::Index k = std::min<Eigen::Index>(wanted, nG - constant);
-  const DenseEigenpairs dense = lowest_eigenpairs(reduced, k + constant, potentials);
+  const DenseEigenpairs dense = lowest_eigenpairs(reduced, k + constant);
   const Eigen::VectorXd values = dense.values.array() + sigma;
   if (m == 0 && !(std::abs(values[0]) <= 1e-8 * std::abs(values[k])))
     throw NumericalError("meridian modes: the m = 0 problem has no zero eigenvalue (lowest " +
@@ -181,18 +185,20 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
   if (unshifted_loads.cols() > 0) out.unshifted = solve_unshifted(mesh, system, L, M_G, sigma, unshifted_loads, m);
   out.lambda = values.segment(constant, k);
   out.applications = 1;
-  if (!potentials) return out;
+  const Eigen::Index ks = shapes ? std::clamp<Eigen::Index>(shapes(out.lambda), 0, k) : k;
+  if (ks == 0) return out;
+  const Eigen::VectorXd lambda = out.lambda.head(ks);
   // (A - sigma B) u = (lambda - sigma) B u, and B u only sees the trace zeta.
-  Eigen::MatrixXd load = Eigen::MatrixXd::Zero(n, k);
-  load.bottomRows(nG) = M_G * (mass.matrixL().transpose().solve(dense.vectors.middleCols(constant, k)));
-  const Eigen::MatrixXd U = factor.solve(load) * (out.lambda.array() - sigma).matrix().asDiagonal();
-  out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), k);
-  for (Eigen::Index j = 0; j < k; ++j) {
-    const Eigen::VectorXd u = U.col(j), Bu = B * u;
-    // A u = (A - sigma B) u + sigma B u.
-    out.residual = std::max(out.residual, (K * u + (sigma - out.lambda[j]) * Bu).norm() / (out.lambda[j] * Bu.norm()));
-    for (Eigen::Index i = 0; i < n; ++i) out.u(order[std::size_t(i)], j) = u[i];
-  }
+  Eigen::MatrixXd load = Eigen::MatrixXd::Zero(n, ks);
+  load.bottomRows(nG) = M_G * (mass.matrixL().transpose().solve(dense.vectors.middleCols(constant, ks)));
+  const Eigen::MatrixXd U = factor.solve(load) * (lambda.array() - sigma).matrix().asDiagonal();
+  // A u = (A - sigma B) u + sigma B u, every mode in one sparse product with each matrix.
+  const Eigen::MatrixXd BU = B * U;
+  const Eigen::MatrixXd R = K * U + BU * (sigma - lambda.array()).matrix().asDiagonal();
+  for (Eigen::Index j = 0; j < ks; ++j)
+    out.residual = std::max(out.residual, R.col(j).norm() / (out.lambda[j] * BU.col(j).norm()));
+  out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), ks);
+  for (Eigen::Index i = 0; i < n; ++i) out.u.row(order[std::size_t(i)]) = U.row(i);
   return out;
 }
 
@@ -211,11 +217,14 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   std::vector<Candidate> all;
   MeridianModes out;
-  // count-th smallest 3-D eigenvalue among the candidates (infinite while fewer).
-  auto threshold = [&] {
+  // count-th smallest 3-D eigenvalue among the candidates and the eigenvalues `more` of
+  // azimuthal number m_more (infinite while fewer). It only decreases as candidates are added, so
+  // an eigenvalue above it is never among the modes kept and needs no potential.
+  auto threshold = [&](const Eigen::VectorXd& more = {}, int m_more = 0) {
     std::vector<std::pair<double, int>> sorted;
-    sorted.reserve(all.size());
+    sorted.reserve(all.size() + std::size_t(more.size()));
     for (const Candidate& c : all) sorted.emplace_back(c.lambda, c.m == 0 ? 1 : 2);
+    for (const double l : more) sorted.emplace_back(l, m_more == 0 ? 1 : 2);
     std::sort(sorted.begin(), sorted.end());
     int total = 0;
     for (const auto& [l, w] : sorted)
@@ -224,14 +233,18 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
   };
   for (int m = 0; m <= options.max_m; ++m) {
     const int wanted = m == 0 ? options.count : (options.count + 1) / 2;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, true,
+    auto shapes = [&](const Eigen::VectorXd& lambda) {
+      const double limit = threshold(lambda, m);
+      return Eigen::Index(std::count_if(lambda.begin(), lambda.end(), [&](double l) { return l <= limit; }));
+    };
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, shapes,
                                              m == 1 ? options.m1_loads : Eigen::MatrixXd());
     if (m == 1) out.m1_solutions = s.unshifted;
     out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
     out.operator_applications += s.applications;
     const double limit = threshold();
     if (m > 0 && s.lambda[0] > limit) break;
-    for (Eigen::Index k = 0; k < s.lambda.size(); ++k) all.push_back({s.lambda[k], m, int(k), s.u.col(k)});
+    for (Eigen::Index k = 0; k < s.u.cols(); ++k) all.push_back({s.lambda[k], m, int(k), s.u.col(k)});
     if (m == options.max_m)
       throw NumericalError("meridian modes: azimuthal numbers up to " + std::to_string(m) + " do not give " +
                            std::to_string(options.count) + " modes");
@@ -271,7 +284,7 @@ MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianMo
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), like.m.size());
   for (int m = 0; m <= max_m; ++m) {
     if (wanted[std::size_t(m)] == 0) continue;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], true,
+    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], {},
                                              m == 1 ? m1_loads : Eigen::MatrixXd());
     if (m == 1) out.m1_solutions = s.unshifted;
     out.operator_applications += s.applications;
