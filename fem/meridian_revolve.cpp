@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <vector>
 
@@ -55,7 +54,11 @@ RevolvedMesh revolve_meridian_mesh(const MeridianMesh& m, const SurfacePlane& pl
     }
   }
   out.mesh.tetrahedra.resize(Eigen::Index(tets.size()), 4);
-  std::map<std::array<int, 3>, std::pair<std::array<int, 3>, int>> faces;  // sorted -> oriented, count
+  // Every face as (sorted vertices, oriented vertices), sorted: a boundary face is the one face
+  // of its key. One sorted array rather than a map node per face: the revolve fell from 5.4 % to
+  // 3.4 % of `modes` on the sphere filled to 1.75 R at 1e-8 (same facets, same order).
+  std::vector<std::pair<std::array<int, 3>, std::array<int, 3>>> faces;
+  faces.reserve(4 * tets.size());
   for (std::size_t t = 0; t < tets.size(); ++t) {
     const auto& q = tets[t];
     out.mesh.tetrahedra.row(Eigen::Index(t)) << q[0], q[1], q[2], q[3];
@@ -63,13 +66,17 @@ RevolvedMesh revolve_meridian_mesh(const MeridianMesh& m, const SurfacePlane& pl
                                         std::array<int, 3>{q[0], q[3], q[2]}, std::array<int, 3>{q[1], q[2], q[3]}}) {
       std::array<int, 3> key = f;
       std::sort(key.begin(), key.end());
-      auto [it, fresh] = faces.try_emplace(key, f, 0);
-      ++it->second.second;
+      faces.emplace_back(key, f);
     }
   }
+  std::sort(faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::array<int, 3>> boundary;
-  for (const auto& [key, value] : faces)
-    if (value.second == 1) boundary.push_back(value.first);
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j].first == faces[i].first) ++j;
+    if (j == i + 1) boundary.push_back(faces[i].second);
+    i = j;
+  }
   out.mesh.facets.resize(Eigen::Index(boundary.size()), 3);
   out.mesh.facet_tags.resize(Eigen::Index(boundary.size()));
   for (std::size_t f = 0; f < boundary.size(); ++f) {
