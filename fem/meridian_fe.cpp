@@ -1,6 +1,7 @@
 #include "fem/meridian_fe.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -77,19 +78,56 @@ void edge_point(const MeridianMesh& mesh, Eigen::Index e, double t, Eigen::Vecto
   normal = Eigen::Vector2d(tangent.y(), -tangent.x()) / ds;  // domain on the left of the tangent
 }
 
-void add_local(Triplets& triplets, const MeridianMesh& mesh, Eigen::Index t, const Eigen::MatrixXd& local) {
-  for (Eigen::Index i = 0; i < local.rows(); ++i)
-    for (Eigen::Index j = 0; j < local.cols(); ++j)
-      triplets.emplace_back(mesh.triangles(t, i), mesh.triangles(t, j), local(i, j));
+// The element pattern on all nodes: column j holds every node that shares a triangle with j
+// (ascending, values zero), the pattern that assembling every triangle gives.
+Eigen::SparseMatrix<double> element_pattern(const MeridianMesh& mesh) {
+  const Eigen::Index N = mesh.nodes.rows(), T = mesh.triangles.rows(), n_local = mesh.triangles.cols();
+  std::vector<int> start(std::size_t(N) + 1, 0), triangles(std::size_t(T * n_local));
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (Eigen::Index i = 0; i < n_local; ++i) ++start[std::size_t(mesh.triangles(t, i)) + 1];
+  for (Eigen::Index v = 0; v < N; ++v) start[std::size_t(v) + 1] += start[std::size_t(v)];
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (Eigen::Index i = 0; i < n_local; ++i) triangles[std::size_t(next[std::size_t(mesh.triangles(t, i))]++)] = int(t);
+  std::vector<int> outer(std::size_t(N) + 1, 0), inner, column;
+  for (Eigen::Index j = 0; j < N; ++j) {
+    column.clear();
+    for (int k = start[std::size_t(j)]; k < start[std::size_t(j) + 1]; ++k)
+      for (Eigen::Index i = 0; i < n_local; ++i) column.push_back(mesh.triangles(triangles[std::size_t(k)], i));
+    std::sort(column.begin(), column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+    inner.insert(inner.end(), column.begin(), column.end());
+    outer[std::size_t(j) + 1] = int(inner.size());
+  }
+  Eigen::SparseMatrix<double> P(N, N);
+  P.resizeNonZeros(Eigen::Index(inner.size()));
+  std::copy(outer.begin(), outer.end(), P.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), P.innerIndexPtr());
+  std::fill(P.valuePtr(), P.valuePtr() + inner.size(), 0.0);
+  return P;
+}
+
+// Adds the local matrix of triangle t into A, whose pattern holds the element pattern.
+void add_local(Eigen::SparseMatrix<double>& A, const MeridianMesh& mesh, Eigen::Index t, const Eigen::MatrixXd& local) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  for (Eigen::Index j = 0; j < local.cols(); ++j) {
+    const int c = mesh.triangles(t, j);
+    for (Eigen::Index i = 0; i < local.rows(); ++i) {
+      const int* at = std::lower_bound(inner + outer[c], inner + outer[c + 1], mesh.triangles(t, i));
+      A.valuePtr()[at - inner] += local(i, j);
+    }
+  }
 }
 
 }  // namespace
 
 MeridianStiffnessParts meridian_stiffness_parts(const MeridianMesh& mesh) {
-  Triplets grad, axial;
-  const std::size_t n_local = std::size_t(mesh.triangles.cols());
-  grad.reserve(std::size_t(mesh.triangles.rows()) * n_local * n_local);
-  axial.reserve(grad.capacity());
+  // Straight into the element pattern (no triplets): the two triplet lists and their sort were a
+  // third of this assembly.
+  MeridianStiffnessParts out;
+  out.gradient = element_pattern(mesh);
+  out.azimuthal = out.gradient;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     const MeridianRule& q = rule_of(mesh, t);
     const Eigen::MatrixXd X = element_nodes(mesh, t);
@@ -101,14 +139,9 @@ MeridianStiffnessParts meridian_stiffness_parts(const MeridianMesh& mesh) {
       g.noalias() += (w * p.r) * (p.dN * p.dN.transpose());
       a.noalias() += (w / p.r) * (p.N * p.N.transpose());
     }
-    add_local(grad, mesh, t, g);
-    add_local(axial, mesh, t, a);
+    add_local(out.gradient, mesh, t, g);
+    add_local(out.azimuthal, mesh, t, a);
   }
-  MeridianStiffnessParts out;
-  out.gradient.resize(mesh.nodes.rows(), mesh.nodes.rows());
-  out.gradient.setFromTriplets(grad.begin(), grad.end());
-  out.azimuthal.resize(mesh.nodes.rows(), mesh.nodes.rows());
-  out.azimuthal.setFromTriplets(axial.begin(), axial.end());
   return out;
 }
 

@@ -15,7 +15,8 @@
 namespace sloshfem {
 
 // a_m = gradient + m^2 azimuthal: int (u_r v_r + u_z v_z) r dr dz and int u v / r dr dz on all
-// nodes, #N x #N each, assembled once for every m.
+// nodes, #N x #N each, assembled once for every m. Both are compressed on the same pattern, the
+// element pattern (every pair of nodes of a triangle, explicit zeros kept).
 struct MeridianStiffnessParts {
   Eigen::SparseMatrix<double> gradient, azimuthal;
   Eigen::SparseMatrix<double> of(int m) const { return m == 0 ? gradient : Eigen::SparseMatrix<double>(gradient + double(m) * m * azimuthal); }

@@ -20,21 +20,35 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// The two parts of a_m and the surface mass on the union of their nonzero patterns (explicit zeros
-// where only another has an entry), so that every restriction of them shares one pattern too.
+// The two parts of a_m and the surface mass on one nonzero pattern, the element pattern (explicit
+// zeros where only another has an entry), so that every restriction of them shares one pattern too.
 struct SharedPattern {
   SparseMatrix gradient, azimuthal, mass;
 };
 
 SharedPattern shared_pattern(const MeridianStiffnessParts& parts, const SparseMatrix& B) {
-  // Sums of sparse matrices keep the union of the patterns (zero times a matrix keeps its entries).
-  SharedPattern s{parts.gradient + 0.0 * parts.azimuthal + 0.0 * B, 0.0 * parts.gradient + parts.azimuthal + 0.0 * B,
-                  0.0 * parts.gradient + 0.0 * parts.azimuthal + B};
-  s.gradient.makeCompressed();
-  s.azimuthal.makeCompressed();
-  s.mass.makeCompressed();
-  if (s.azimuthal.nonZeros() != s.gradient.nonZeros() || s.mass.nonZeros() != s.gradient.nonZeros())
-    throw NumericalError("meridian modes: the stiffness parts and the surface mass do not share a pattern");
+  // The stiffness parts come on one pattern, the element pattern, which holds the surface mass's
+  // (a free-surface edge lies in one triangle): B's values are scattered onto it.
+  const SparseMatrix& P = parts.gradient;
+  const Eigen::Index nnz = P.nonZeros();
+  const auto same = [&](const SparseMatrix& A) {
+    return A.isCompressed() && A.rows() == P.rows() && A.nonZeros() == nnz &&
+           std::equal(P.outerIndexPtr(), P.outerIndexPtr() + P.outerSize() + 1, A.outerIndexPtr()) &&
+           std::equal(P.innerIndexPtr(), P.innerIndexPtr() + nnz, A.innerIndexPtr());
+  };
+  if (!P.isCompressed() || !same(parts.azimuthal) || B.rows() != P.rows())
+    throw NumericalError("meridian modes: the stiffness parts do not share a pattern");
+  SharedPattern s{P, parts.azimuthal, P};
+  std::fill(s.mass.valuePtr(), s.mass.valuePtr() + nnz, 0.0);
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  for (Eigen::Index j = 0; j < B.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(B, j); it; ++it) {
+      const int* at = std::lower_bound(inner + outer[j], inner + outer[j + 1], int(it.row()));
+      if (at == inner + outer[j + 1] || *at != it.row())
+        throw NumericalError("meridian modes: the surface mass has an entry outside the element pattern");
+      s.mass.valuePtr()[at - inner] += it.value();
+    }
   return s;
 }
 
