@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "fem/cholmod_factor.hpp"
@@ -98,8 +100,40 @@ struct AzimuthalSystem {
   std::vector<int> order;  // node of each unknown
   Eigen::Index surface = 0;
   SparseMatrix gradient, azimuthal, mass;
-  std::unique_ptr<CholmodFactor> factor;  // of the last m solved
 };
+
+// The factors of one worker: of the last m solved of each class (m = 0, m >= 1), refactorised for
+// the next m of its class.
+struct FactorSlots {
+  std::unique_ptr<CholmodFactor> axisymmetric, lateral;
+  std::unique_ptr<CholmodFactor>& of(int m) { return m == 0 ? axisymmetric : lateral; }
+};
+
+// Runs first() here and second() on a thread of its own when `parallel`, else one after the
+// other; rethrows the first one's exception, else the second one's.
+void run_pair(bool parallel, const std::function<void()>& first, const std::function<void()>& second) {
+  if (!parallel) {
+    first();
+    second();
+    return;
+  }
+  std::exception_ptr failure;
+  std::thread other([&] {
+    try {
+      second();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  try {
+    first();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (failure) std::rethrow_exception(failure);
+}
 
 // A - sigma B for the parts of `s` at azimuthal number m, on the shared pattern.
 SparseMatrix shifted_operator(const AzimuthalSystem& s, int m, double sigma) {
@@ -138,12 +172,13 @@ AzimuthalSystem azimuthal_system(const MeridianMesh& mesh, const SharedPattern& 
 // B lives on Gamma0 only (B x = E M_G x_G), so K x + sigma E M_G x_G = f gives, with y = K^-1 f and
 // (K^-1)_GG = S^-1 (S = L_TT L_TT^T), (S + sigma M_G) x_G = S y_G and x = y - sigma K^-1 E M_G x_G.
 // S + sigma M_G is the Schur complement of a_m on Gamma0, positive definite for m >= 1.
-Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem& system, const Eigen::MatrixXd& L,
-                                const Eigen::MatrixXd& M_G, double sigma, const Eigen::MatrixXd& loads, int m) {
+Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem& system, const CholmodFactor& factor,
+                                const Eigen::MatrixXd& L, const Eigen::MatrixXd& M_G, double sigma,
+                                const Eigen::MatrixXd& loads, int m) {
   const Eigen::Index n = Eigen::Index(system.order.size()), nG = system.surface;
   Eigen::MatrixXd f(n, loads.cols());
   for (Eigen::Index i = 0; i < n; ++i) f.row(i) = loads.row(system.order[std::size_t(i)]);
-  const Eigen::MatrixXd y = system.factor->solve(f);
+  const Eigen::MatrixXd y = factor.solve(f);
   const Eigen::MatrixXd S = L * L.transpose();
   const Eigen::LLT<Eigen::MatrixXd> schur(S + sigma * M_G);
   if (schur.info() != Eigen::Success)
@@ -151,7 +186,7 @@ Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem&
                          std::to_string(m));
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, loads.cols());
   g.bottomRows(nG) = M_G * schur.solve(S * y.bottomRows(nG));
-  const Eigen::MatrixXd x = y - sigma * system.factor->solve(g);
+  const Eigen::MatrixXd x = y - sigma * factor.solve(g);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(mesh.nodes.rows(), loads.cols());
   for (Eigen::Index i = 0; i < n; ++i) out.row(system.order[std::size_t(i)]) = x.row(i);
   return out;
@@ -159,7 +194,8 @@ Eigen::MatrixXd solve_unshifted(const MeridianMesh& mesh, const AzimuthalSystem&
 
 // Potentials are computed for the leading shapes(lambda) of the `wanted` eigenvalues (every one
 // when `shapes` is empty); out.lambda has them all.
-AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system, int m, int wanted,
+AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, const AzimuthalSystem& system,
+                               std::unique_ptr<CholmodFactor>& slot, int m, int wanted,
                                const std::function<Eigen::Index(const Eigen::VectorXd&)>& shapes,
                                const Eigen::MatrixXd& unshifted_loads = {}) {
   const std::vector<int>& order = system.order;
@@ -170,11 +206,11 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
   const double sigma = -1.0 / radius;
   const SparseMatrix& B = system.mass;
   const SparseMatrix K = shifted_operator(system, m, sigma);
-  if (system.factor)
-    system.factor->refactorise(K);
+  if (slot)
+    slot->refactorise(K);
   else
-    system.factor = std::make_unique<CholmodFactor>(K, int(nG));
-  const CholmodFactor& factor = *system.factor;
+    slot = std::make_unique<CholmodFactor>(K, int(nG));
+  const CholmodFactor& factor = *slot;
   const Eigen::MatrixXd L = factor.trailing_factor();
   const Eigen::MatrixXd M_G = Eigen::MatrixXd(B.bottomRightCorner(nG, nG));
   // M_G = C C^T and S = L L^T; the symmetric problem C^-1 S C^-T y = mu y, zeta = C^-T y
@@ -196,7 +232,8 @@ AzimuthalSolve solve_azimuthal(const MeridianMesh& mesh, AzimuthalSystem& system
     throw NumericalError("meridian modes: the m = 0 problem has no zero eigenvalue (lowest " +
                          std::to_string(values[0]) + "): the stiffness kernel is not the constants");
   AzimuthalSolve out;
-  if (unshifted_loads.cols() > 0) out.unshifted = solve_unshifted(mesh, system, L, M_G, sigma, unshifted_loads, m);
+  if (unshifted_loads.cols() > 0)
+    out.unshifted = solve_unshifted(mesh, system, factor, L, M_G, sigma, unshifted_loads, m);
   out.lambda = values.segment(constant, k);
   out.applications = 1;
   const Eigen::Index ks = shapes ? std::clamp<Eigen::Index>(shapes(out.lambda), 0, k) : k;
@@ -222,13 +259,33 @@ struct Candidate {
   Eigen::VectorXd u;
 };
 
+// The lowest `count` 3-D modes among the candidates (a pair counting 2), ascending in lambda, into
+// `out`.
+void sorted_modes(const MeridianMesh& mesh, std::vector<Candidate>& all, int count, MeridianModes& out) {
+  std::sort(all.begin(), all.end(),
+            [](const Candidate& a, const Candidate& b) { return a.lambda != b.lambda ? a.lambda < b.lambda : a.m < b.m; });
+  int total = 0;
+  std::size_t keep = 0;
+  while (keep < all.size() && total < count) total += all[keep++].m == 0 ? 1 : 2;
+  out.lambda.resize(Eigen::Index(keep));
+  out.m.resize(Eigen::Index(keep));
+  out.radial_index.resize(Eigen::Index(keep));
+  out.u.resize(mesh.nodes.rows(), Eigen::Index(keep));
+  for (std::size_t k = 0; k < keep; ++k) {
+    out.lambda[k] = all[k].lambda;
+    out.m[k] = all[k].m;
+    out.radial_index[k] = all[k].radial;
+    out.u.col(k) = all[k].u;
+  }
+}
+
 }  // namespace
 
 MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeOptions& options) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
   const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
-  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
+  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   std::vector<Candidate> all;
   MeridianModes out;
   // count-th smallest 3-D eigenvalue among the candidates and the eigenvalues `more` of
@@ -245,61 +302,75 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
       if ((total += w) >= options.count) return l;
     return std::numeric_limits<double>::infinity();
   };
-  for (int m = 0; m <= options.max_m; ++m) {
-    const int wanted = m == 0 ? options.count : (options.count + 1) / 2;
-    auto shapes = [&](const Eigen::VectorXd& lambda) {
-      const double limit = threshold(lambda, m);
-      return Eigen::Index(std::count_if(lambda.begin(), lambda.end(), [&](double l) { return l <= limit; }));
+  // Azimuthal numbers two at a time, one per worker: m + 1 is solved beside m, its potentials for
+  // the eigenvalues below the threshold without m's candidates (a superset, trimmed below), and
+  // dropped when m ends the search. The modes are those of the search one m at a time.
+  FactorSlots slots[2];
+  for (int m = 0; m <= options.max_m; m += 2) {
+    AzimuthalSolve pair[2];
+    const bool both = m + 1 <= options.max_m;
+    auto solve = [&](int j) {
+      const int mj = m + j;
+      auto shapes = [&](const Eigen::VectorXd& lambda) {
+        const double limit = threshold(lambda, mj);
+        return Eigen::Index(std::count_if(lambda.begin(), lambda.end(), [&](double l) { return l <= limit; }));
+      };
+      pair[j] = solve_azimuthal(mesh, mj == 0 ? axisymmetric : lateral, slots[j].of(mj), mj,
+                                mj == 0 ? options.count : (options.count + 1) / 2, shapes,
+                                mj == 1 ? options.m1_loads : Eigen::MatrixXd());
     };
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted, shapes,
-                                             m == 1 ? options.m1_loads : Eigen::MatrixXd());
-    if (m == 1) out.m1_solutions = s.unshifted;
-    out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
-    out.operator_applications += s.applications;
-    const double limit = threshold();
-    if (m > 0 && s.lambda[0] > limit) break;
-    for (Eigen::Index k = 0; k < s.u.cols(); ++k) all.push_back({s.lambda[k], m, int(k), s.u.col(k)});
-    if (m == options.max_m)
-      throw NumericalError("meridian modes: azimuthal numbers up to " + std::to_string(m) + " do not give " +
-                           std::to_string(options.count) + " modes");
+    run_pair(both && options.threads > 1, [&] { solve(0); }, [&] { if (both) solve(1); });
+    for (int j = 0; j < (both ? 2 : 1); ++j) {
+      const int mj = m + j;
+      const AzimuthalSolve& s = pair[j];
+      if (mj > 0 && s.lambda[0] > threshold()) {
+        sorted_modes(mesh, all, options.count, out);
+        return out;
+      }
+      if (mj == 1) out.m1_solutions = s.unshifted;
+      out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
+      out.operator_applications += s.applications;
+      const double keep = threshold(s.lambda, mj);
+      for (Eigen::Index k = 0; k < s.u.cols() && s.lambda[k] <= keep; ++k)
+        all.push_back({s.lambda[k], mj, int(k), s.u.col(k)});
+    }
   }
-  std::sort(all.begin(), all.end(),
-            [](const Candidate& a, const Candidate& b) { return a.lambda != b.lambda ? a.lambda < b.lambda : a.m < b.m; });
-  int total = 0;
-  std::size_t keep = 0;
-  while (keep < all.size() && total < options.count) total += all[keep++].m == 0 ? 1 : 2;
-  out.lambda.resize(Eigen::Index(keep));
-  out.m.resize(Eigen::Index(keep));
-  out.radial_index.resize(Eigen::Index(keep));
-  out.u.resize(mesh.nodes.rows(), Eigen::Index(keep));
-  for (std::size_t k = 0; k < keep; ++k) {
-    out.lambda[k] = all[k].lambda;
-    out.m[k] = all[k].m;
-    out.radial_index[k] = all[k].radial;
-    out.u.col(k) = all[k].u;
-  }
-  return out;
+  throw NumericalError("meridian modes: azimuthal numbers up to " + std::to_string(options.max_m) +
+                       " do not give " + std::to_string(options.count) + " modes");
 }
 
 MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like,
-                                      const Eigen::MatrixXd& m1_loads) {
+                                      const Eigen::MatrixXd& m1_loads, int threads) {
   if (!mesh.has_free_surface || mesh.surface_nodes.size() < 3)
     throw NumericalError("meridian modes: the section has no free surface");
   const SharedPattern full = shared_pattern(meridian_stiffness_parts(mesh), meridian_surface_mass(mesh));
-  AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
+  const AzimuthalSystem axisymmetric = azimuthal_system(mesh, full, 0), lateral = azimuthal_system(mesh, full, 1);
   const int max_m = like.m.size() ? like.m.maxCoeff() : -1;
   std::vector<int> wanted(std::size_t(max_m + 1), 0);
   for (Eigen::Index k = 0; k < like.m.size(); ++k)
     wanted[std::size_t(like.m[k])] = std::max(wanted[std::size_t(like.m[k])], like.radial_index[k] + 1);
+  std::vector<int> numbers;
+  for (int m = 0; m <= max_m; ++m)
+    if (wanted[std::size_t(m)] > 0) numbers.push_back(m);
+  // The azimuthal numbers dealt alternately to two workers, each with factors of its own.
+  std::vector<AzimuthalSolve> solves(numbers.size());
+  FactorSlots slots[2];
+  auto worker = [&](std::size_t first) {
+    for (std::size_t i = first; i < numbers.size(); i += 2) {
+      const int m = numbers[i];
+      solves[i] = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, slots[first].of(m), m,
+                                  wanted[std::size_t(m)], {}, m == 1 ? m1_loads : Eigen::MatrixXd());
+    }
+  };
+  run_pair(threads > 1 && numbers.size() > 1, [&] { worker(0); }, [&] { worker(1); });
   MeridianModes out;
   out.lambda = Eigen::VectorXd::Constant(like.m.size(), std::numeric_limits<double>::quiet_NaN());
   out.m = like.m;
   out.radial_index = like.radial_index;
   out.u = Eigen::MatrixXd::Zero(mesh.nodes.rows(), like.m.size());
-  for (int m = 0; m <= max_m; ++m) {
-    if (wanted[std::size_t(m)] == 0) continue;
-    const AzimuthalSolve s = solve_azimuthal(mesh, m == 0 ? axisymmetric : lateral, m, wanted[std::size_t(m)], {},
-                                             m == 1 ? m1_loads : Eigen::MatrixXd());
+  for (std::size_t i = 0; i < numbers.size(); ++i) {
+    const int m = numbers[i];
+    const AzimuthalSolve& s = solves[i];
     if (m == 1) out.m1_solutions = s.unshifted;
     out.operator_applications += s.applications;
     for (Eigen::Index k = 0; k < like.m.size(); ++k)

@@ -15,6 +15,9 @@ namespace sloshfem {
 struct MeridianModeOptions {
   int count = 10;            // 3-D modes wanted besides the constant, a cos/sin pair counting 2 [10]
   int max_m = 200;           // largest azimuthal number tried [200]
+  // Azimuthal numbers solved at once, each with factors of its own: 1, or 2 and more for two (the
+  // modes do not depend on it) [2].
+  int threads = 2;
   // #N x k node loads f for the unshifted m = 1 problem a_1(u, v) = f(v) on the nodes off the
   // axis, solved with the m = 1 factor of the eigen-solve (MeridianModes::m1_solutions) [none].
   Eigen::MatrixXd m1_loads;
@@ -40,9 +43,9 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
 // The eigenvalues of `mesh` for the (m, radial index) families of `like`, column for column (NaN
 // where the mesh holds fewer modes of that m) and their potentials u (zero columns there). The
 // partner solve of the error estimate, whose shapes also give the shape-dependent bars (modal/meridian_estimate.hpp).
-// m1_loads as MeridianModeOptions::m1_loads.
+// m1_loads as MeridianModeOptions::m1_loads; threads as MeridianModeOptions::threads.
 MeridianModes solve_meridian_families(const MeridianMesh& mesh, const MeridianModes& like,
-                                      const Eigen::MatrixXd& m1_loads = {});
+                                      const Eigen::MatrixXd& m1_loads = {}, int threads = 2);
 
 // Number of 3-D modes of the meridian modes: 1 per m = 0 mode, 2 per m >= 1 mode.
 int three_d_mode_count(const MeridianModes& modes);
