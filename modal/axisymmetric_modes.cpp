@@ -323,13 +323,13 @@ MeridianModes solve_meridian_modes(const MeridianMesh& mesh, const MeridianModeO
     for (int j = 0; j < (both ? 2 : 1); ++j) {
       const int mj = m + j;
       const AzimuthalSolve& s = pair[j];
+      if (mj == 1) out.m1_solutions = s.unshifted;
+      out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
+      out.operator_applications += s.applications;
       if (mj > 0 && s.lambda[0] > threshold()) {
         sorted_modes(mesh, all, options.count, out);
         return out;
       }
-      if (mj == 1) out.m1_solutions = s.unshifted;
-      out.max_relative_residual = std::max(out.max_relative_residual, s.residual);
-      out.operator_applications += s.applications;
       const double keep = threshold(s.lambda, mj);
       for (Eigen::Index k = 0; k < s.u.cols() && s.lambda[k] <= keep; ++k)
         all.push_back({s.lambda[k], mj, int(k), s.u.col(k)});
