@@ -88,7 +88,10 @@ Eigen::SparseMatrix<double> element_pattern(const MeridianMesh& mesh) {
   for (Eigen::Index v = 0; v < N; ++v) start[std::size_t(v) + 1] += start[std::size_t(v)];
   std::vector<int> next(start.begin(), start.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t)
-    for (Eigen::Index i = 0; i < n_local; ++i) triangles[std::size_t(next[std::size_t(mesh.triangles(t, i))]++)] = int(t);
+    for (Eigen::Index i = 0; i < n_local; ++i) {
+      int& slot = next[std::size_t(mesh.triangles(t, i))];
+      triangles[std::size_t(slot++)] = int(t);
+    }
   std::vector<int> outer(std::size_t(N) + 1, 0), inner, column;
   for (Eigen::Index j = 0; j < N; ++j) {
     column.clear();
