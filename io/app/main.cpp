@@ -1,49 +1,48 @@
 #include <malloc.h>
-#include <unistd.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
 
+#include <cstdint>
 #include <cstdlib>
-#include <fstream>
-#include <string>
 
 #include "io/app/cli.hpp"
 
 namespace {
 
-// Whether the kernel gives transparent huge pages to regions that ask for them (madvise or always).
-bool huge_pages_available() {
-  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string line;
-  return std::getline(mode, line) && line.find("[never]") == std::string::npos;
-}
-
-// The heap on transparent huge pages (glibc.malloc.hugetlb=1: glibc advises every heap extension):
-// the solves touch fresh memory of a few hundred MB, one page fault per 4 kB page otherwise, and
-// the baffled cylinder's `modes --accuracy 1e-8` took 54,000 faults and 0.3 s more CPU time than
-// with 1,500 (docs/performance.md, "Page faults"). glibc reads its tunables only at startup, so a
-// run without that tunable starts itself again with it; a tunable set by the user is kept, and a
-// failed exec carries on as before.
-void restart_with_huge_pages(char** argv) {
-  const char* current = std::getenv("GLIBC_TUNABLES");
-  const std::string tunables = current ? current : "";
-  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos || !huge_pages_available()) return;
-  const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
-  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  if (current)
-    setenv("GLIBC_TUNABLES", current, 1);
-  else
-    unsetenv("GLIBC_TUNABLES");
+// Backs the heap with transparent huge pages where the kernel leaves them to madvise (Debian's
+// default): glibc's tunable glibc.malloc.hugetlb=1 does this, but only from the environment. The
+// heap is grown once by a block just below the mmap threshold, marked MADV_HUGEPAGE and freed; it
+// stays the heap's top (below the trim threshold), so the solves' allocations are carved from it
+// and fault in 2 MiB at a time: on the sphere filled to 1.75 R (`modes --accuracy 1e-8 --modes
+// 40`) 25,000 page faults became about 1,200. Only address space is reserved, nothing is touched, so it
+// is skipped under an address-space limit (ulimit -v), whose headroom the memory guard reads.
+void reserve_huge_page_heap(std::size_t bytes) {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur != RLIM_INFINITY) return;
+  void* block = std::malloc(bytes);
+  if (block == nullptr) return;
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(block);
+  const std::uintptr_t lo = (start + kHugePage - 1) & ~(kHugePage - 1), hi = (start + bytes) & ~(kHugePage - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  std::free(block);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  restart_with_huge_pages(argv);
   // The solves allocate and free large temporaries (sparse factors, dense surface blocks, mode
   // arrays) many times. Above glibc's default mmap threshold each is a fresh mapping whose pages
   // fault in again: a quarter of a baffled meridian run's CPU time was system time. Up to 256 MiB
   // they stay in the heap and are reused.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  constexpr int kHeapThreshold = 256 << 20;
+  mallopt(M_MMAP_THRESHOLD, kHeapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kHeapThreshold);
+  // One arena: the worker threads (the meridian path's second azimuthal number, the 3-D path's
+  // restricted solves) allocate from the heap below too, not from arenas of their own that fault
+  // in 4 KiB at a time (the sphere at 1.75 R: 8,800 page faults became 1,800, system time 0.37 s
+  // became 0.24 s). Small blocks still come from each thread's cache without the arena's lock.
+  mallopt(M_ARENA_MAX, 1);
+  reserve_huge_page_heap(std::size_t(kHeapThreshold) - (std::size_t{4} << 20));
   return sloshfem::run_cli(argc, argv);
 }
