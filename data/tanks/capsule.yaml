@@ -14,7 +14,7 @@ body:
   mass: 2000.0
   cg: [0, 0, 3.0]
   inertia: [[12000.0, 0, 0], [0, 12000.0, 0], [0, 0, 4500.0]]
-mesh: {order: 2, curved: true}  # no size: graded for mesh.accuracy 1e-4 (docs/performance.md)
+mesh: {order: auto, curved: true}  # no size: graded for mesh.accuracy 1e-4 (docs/performance.md)
 analysis: {modes: 10}
 # `sloshfem simulate`: a lateral sine sweep through the first sloshing frequencies, applied at
 # the structure's interface ring, integrated with the energy-conserving Newmark scheme.

@@ -10,7 +10,7 @@ liquid: {density: 1000.0, name: water}   # name: viscosity and surface tension f
 gravity: [0, 0, -9.81]
 # No mesh.size: the default mesh graded from the free surface for mesh.accuracy (1e-4 relative
 # eigenvalue error on the first ten modes, docs/performance.md).
-mesh: {accuracy: 1e-4, order: 2, curved: true}
+mesh: {accuracy: 1e-4, order: auto, curved: true}
 # analysis.method auto (the default) runs this tank on the meridian path, damping estimates
 # included (docs/axisymmetric.md); the README's main job passes --method 3d for the 3-D engine.
 analysis: {modes: 10}

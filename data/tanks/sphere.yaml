@@ -6,5 +6,5 @@ fill:
   fraction: 0.5
 liquid: {density: 1000.0}
 gravity: [0, 0, -9.81]
-mesh: {order: 2, curved: true}  # no size: graded for mesh.accuracy 1e-4 (docs/performance.md)
+mesh: {order: auto, curved: true}  # no size: graded for mesh.accuracy 1e-4 (docs/performance.md)
 analysis: {modes: 10}
