@@ -265,8 +265,8 @@ tank '{shape: ellipsoid, semi_axes: [1, 1, 0.001]}' '{fraction: 0.5}' ell.yaml
 row 2 "oblate ellipsoid 1:1000" -- modes ell.yaml --quiet --out edir
 tank '{shape: ellipsoid, semi_axes: [0.001, 0.002, 1]}' '{fraction: 0.5}' ell2.yaml
 row 2 "prolate ellipsoid 1:1000" -- modes ell2.yaml --quiet --out edir
-row 2 "900 modes on the meridian sphere, 20 s budget" -- modes "$here/data/tanks/sphere.yaml" --modes 900 --time-limit 20 --quiet --out mdir
-row 2 "300 modes at 1e-7 on the meridian cylinder" -- modes "$here/data/tanks/cylinder.yaml" --modes 300 --accuracy 1e-7 --quiet --out mdir
+row 2 "900 modes on the meridian sphere at P2, 20 s budget" -- modes "$here/data/tanks/sphere.yaml" --order 2 --modes 900 --time-limit 20 --quiet --out mdir
+row 2 "300 modes at 1e-7 on the meridian cylinder at P2" -- modes "$here/data/tanks/cylinder.yaml" --order 2 --modes 300 --accuracy 1e-7 --quiet --out mdir
 printf 'tank: {shape: cylinder, radius: 1, length: 2}\ninternals:\n  - {type: solid, file: cube.off}\n  - {type: ring_baffle, height: 0.585, inner_radius: 0.3, thickness: 0.03}\nfill: {height: 1.5}\n%s\n' "$liquid" > cube_ring.yaml
 row 2 "a solid cube resting on a ring baffle" -- mesh cube_ring.yaml --quiet
 

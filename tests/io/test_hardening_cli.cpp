@@ -145,7 +145,8 @@ TEST_F(Hardening, ModeCountAndAspectRatioAreDecidedBeforeMeshing) {
                  {"flat.yaml: tank.semi_axes: (1, 1, 0.001) has an aspect ratio of 1000"});
   // The meridian path predicts its time before meshing too (issue 29, row 49: 900 modes on the
   // sphere ran for 70 to 85 s, and nothing refused them up front under a smaller budget).
-  expect_refused({"modes", kSphere, "--modes", "900", "--time-limit", "20", "--out", tmp.file("o"), "--quiet"},
+  // At P2: the bundled sphere's own order auto runs these 900 modes in about 15 s.
+  expect_refused({"modes", kSphere, "--order", "2", "--modes", "900", "--time-limit", "20", "--out", tmp.file("o"), "--quiet"},
                  {"command line: --modes: 900 modes need about", "meridian triangles of order 2",
                   "azimuthal numbers, predicted", "over the time budget of 20 s"});
 }

@@ -173,7 +173,7 @@ TEST(TankFile, ExampleValues) {
   EXPECT_TRUE(cylinder.mesh.graded) << "the automatic sizing of mesh.accuracy";
   EXPECT_EQ(cylinder.mesh.size, 0.0);
   EXPECT_EQ(cylinder.mesh.accuracy, 1e-4);
-  EXPECT_EQ(cylinder.mesh.order, 2);
+  EXPECT_EQ(cylinder.mesh.order, 0) << "order: auto";
   EXPECT_TRUE(cylinder.mesh.curved);
   EXPECT_EQ(cylinder.modes, 10);
   EXPECT_FALSE(cylinder.body.has_value());
