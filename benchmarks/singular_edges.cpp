@@ -5,7 +5,8 @@
 // largest true relative eigenvalue error over the first `modes` modes, the largest estimate, the
 // range of the effectivity (estimate / true error, per mode, where the true error is above
 // kResolvedError), whether the estimates are trusted, and wall time, CPU time (user + sys) and peak
-// RSS of the analysis (mesh, modes, estimate; no coupling). Every analysis runs in its own child
+// RSS of the analysis (mesh, modes, estimate; no coupling). "+ split": the rims' and the bulk's
+// errors were separated by the estimate's third mesh (io/pipeline/route_3d.cpp). Every analysis runs in its own child
 // process, so CPU time and peak RSS are its own.
 //   build/bin/singular_edges [--edge-ratio X] [--modes N] TANK ACCURACY...
 //   TANK: ring:DEPTH:WIDTH (below the surface, in R) | bundled | sphere:FILL_HEIGHT (in R)
@@ -38,7 +39,7 @@ constexpr double kReferenceAccuracy = 1e-9;
 
 struct Outcome {
   bool ok = false;
-  int order = 0, trusted = 0;
+  int order = 0, trusted = 0, split = 0;
   long dofs = 0;
   double wall = 0, cpu = 0, peak_mb = 0, estimate_order = 0;
   std::vector<double> lambda, estimate;
@@ -88,7 +89,9 @@ Outcome analyse(const TankProblem& problem) {
       int trusted = 0;
       for (std::size_t n = 0; n < a.lambda_error_trusted.size() && n < std::size_t(problem.modes); ++n)
         trusted += a.lambda_error_trusted[n];
-      std::fprintf(out, "ok %d %ld %d %.17g %ld\n", order, dofs, trusted, a.lambda_error_order, long(a.modes.lambda.size()));
+      const bool split = a.lambda_error_note.find("third mesh") != std::string::npos;
+      std::fprintf(out, "ok %d %ld %d %.17g %ld %d\n", order, dofs, trusted, a.lambda_error_order,
+                   long(a.modes.lambda.size()), int(split));
       for (Eigen::Index n = 0; n < a.modes.lambda.size(); ++n)
         std::fprintf(out, "%.17g %.17g\n", a.modes.lambda[n],
                      n < a.lambda_error_estimate.size() ? a.lambda_error_estimate[n] : 0.0);
@@ -104,7 +107,7 @@ Outcome analyse(const TankProblem& problem) {
   char word[16] = {};
   if (std::fscanf(in, "%15s", word) == 1 && std::string(word) == "ok") {
     long n = 0;
-    if (std::fscanf(in, "%d %ld %d %lg %ld", &o.order, &o.dofs, &o.trusted, &o.estimate_order, &n) == 5) {
+    if (std::fscanf(in, "%d %ld %d %lg %ld %d", &o.order, &o.dofs, &o.trusted, &o.estimate_order, &n, &o.split) == 6) {
       o.lambda.resize(std::size_t(n));
       o.estimate.resize(std::size_t(n));
       for (long k = 0; k < n; ++k)
@@ -195,9 +198,9 @@ int main(int argc, char** argv) {
     }
     char range[64] = "-";
     if (hi > 0) std::snprintf(range, sizeof range, "%.2f - %.2f", lo, hi);
-    std::printf("| %s | %d | %ld | %.2e | %.2e | %s | %d/%d | %.2f | %.1f | %.1f | %.0f |\n", args[i].c_str(), o.order,
-                o.dofs, worst, worst_estimate, o.trusted > 0 ? range : "-", o.trusted, modes, o.estimate_order, o.wall,
-                o.cpu, o.peak_mb);
+    std::printf("| %s | %d | %ld | %.2e | %.2e | %s | %d/%d | %.2f%s | %.1f | %.1f | %.0f |\n", args[i].c_str(), o.order,
+                o.dofs, worst, worst_estimate, o.trusted > 0 ? range : "-", o.trusted, modes, o.estimate_order,
+                o.split ? " + split" : "", o.wall, o.cpu, o.peak_mb);
     std::printf("|   | per mode: signed error (3-D / meridian - 1), estimate:");
     for (int n = 0; n < modes && n < int(o.lambda.size()); ++n)
       std::printf(" %+.2e %.2e;", o.lambda[std::size_t(n)] / ref.lambda[std::size_t(n)] - 1.0, o.estimate[std::size_t(n)]);

@@ -425,7 +425,12 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     // Where the mesh is finer than the bulk-size tessellation, the wall is tessellated again at
     // the surface size so that the rim and the wall are as fine as the mesh there.
     const DepthGrading grading = grading_for(geometry, plane, options, &liquid_boundary);
-    if (grading.surface_size < 0.5 * options.size) liquid_boundary = liquid_boundary_at(grading.surface_size);
+    // Rims graded finer than the surface size asks (the estimate's third mesh, singular_edge_ratio
+    // between -1 and 0) get the tessellation of the mesh whose rims they copy: a grading finer than
+    // the internal's tessellation can leave Mesh_3's boundary non-manifold there.
+    const double rims = options.singular_edge_ratio < 0 ? -options.singular_edge_ratio : 1.0;
+    const double spacing = std::min(1.0, rims) * grading.surface_size;
+    if (spacing < 0.5 * options.size) liquid_boundary = liquid_boundary_at(spacing);
     summary.surface_size = grading.surface_size;
     felt_depth = kFeltDepthWavelengths / grading.k_min;
     size = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
@@ -439,13 +444,16 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   }
   const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
   record_singular_edges(geometry, singular, summary);
+  summary.ungraded_singular_exponent = summary.smallest_singular_exponent;
   const SizeField ungraded = size;
   if (graded && options.singular_edge_ratio != 0) {
     const GradedEdges g = graded_edges(geometry, singular, options, summary.surface_size, near);
     summary.internal_edges_graded = g.internal_headroom > 0;
     summary.internal_grading_headroom = g.internal_headroom;
     summary.internal_rim_exponent = g.rim_exponent;
-    if (const SizeField edge = singular_edge_size_field(g.edges, g.edge_size, options.order))
+    summary.internal_rim_edge_size = summary.internal_edges_graded ? g.floor * g.edge_size : 0.0;
+    summary.ungraded_singular_exponent = g.ungraded_exponent;
+    if (const SizeField edge = singular_edge_size_field(g.edges, g.edge_size, options.order, g.floor))
       size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
         return std::min(outer ? outer(x) : bulk, edge(x));
       };
@@ -467,6 +475,8 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     summary.internal_edges_graded = false;
     summary.internal_grading_headroom = 0.0;
     summary.internal_rim_exponent = std::numeric_limits<double>::infinity();
+    summary.internal_rim_edge_size = 0.0;
+    summary.ungraded_singular_exponent = summary.smallest_singular_exponent;
     report("meshing the liquid volume again without the rims' grading (CGAL Mesh_3)");
     raw = mesh_polyhedral_volume(liquid_boundary, features, options, ungraded);
     mesh = tagged_mesh(raw, plane, has_free_surface, tol, surface_facets);
@@ -528,13 +538,14 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   const double bottom = geometry.support_min(plane.up);
   const double depth = std::max(plane.offset - bottom, 0.0);
   const bool graded = has_free_surface && options.graded_modes > 0;
-  double cells = 0.0;
+  double cells = 0.0, felt_depth = std::numeric_limits<double>::infinity();
   SizeField outer = [&options](const Eigen::Vector3d&) { return options.size; };
   if (!graded) {
     cells = kTetrahedraPerCube * geometry.clipped_moments(plane).volume / std::pow(options.size, 3);
   } else {
     const DepthGrading grading = grading_for(geometry, plane, options, nullptr);
     e.surface_size = grading.surface_size;
+    felt_depth = kFeltDepthWavelengths / grading.k_min;
     outer = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
     // Slices in depth, each at its mean size; volumes from exact clipped moments.
     constexpr int kSlices = 40;
@@ -554,8 +565,22 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   // rather than at the bound, and grades away from it more slowly than the bound allows. Fitted on
   // ten configurations: estimate / actual 0.54 to 1.8.
   constexpr double kNearInternalsDensityRatio = 5.5;
+  // Fitted on the bundled baffled cylinder's three meshes at 1e-3 (fine, coarse, third: 0.74, 0.61,
+  // 0.78 of the graded field's density): the largest.
+  constexpr double kRimDensityRatio = 0.78;
   cells += kNearInternalsDensityRatio * kTetrahedraPerCube *
            internals_refinement_integral(geometry, plane, has_free_surface, outer);
+  // The rims' grading, which the near-internals term does not see (it under-read graded runs 1.3 to 2.7
+  // times): Mesh_3 fills it at kRimDensityRatio times the field's density (docs/geometry.md, "Mesh
+  // estimate with internals").
+  const SizeField near = graded && options.singular_edge_ratio != 0 ? internals_size_field(geometry, plane, has_free_surface)
+                                                                     : SizeField();
+  if (near) {
+    const SizeField bounded = [&](const Eigen::Vector3d& x) {
+      return std::min(outer(x), options.internal_size_scale * near(x));
+    };
+    cells += kRimDensityRatio * rim_grading_cells(geometry, plane, has_free_surface, options, e.surface_size, felt_depth, bounded);
+  }
   e.tetrahedra = cells;
   e.dofs = cells * (order == 3 ? kNodesPerTetrahedronP3 : order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
   if (has_free_surface) {

@@ -39,8 +39,11 @@ struct MeshingOptions {
   // > 0: the mesh is graded towards the singular edges of the liquid boundary (fem/singular_edges.hpp)
   // from an edge size of this many surface sizes (the uniform size without grading), for elements of
   // `order`; 0: no singular-edge grading; < 0 (automatic): the re-entrant edges on internals (their
-  // rims) are graded from kAutomaticEdgeRatio surface sizes, the others not. A coarser mesh of the
-  // same options scales it with its surface size, as the error estimate's second mesh needs.
+  // rims) are graded from kAutomaticEdgeRatio surface sizes down to -singular_edge_ratio times
+  // kEdgeSizeFloor of that (-1: the default), the others not. A coarser mesh of the same options
+  // scales it with its surface size, as the error estimate's second mesh needs; its third mesh
+  // (io/pipeline/route_3d.cpp) divides it by its ratio, so that its rims' smallest size is the analysis
+  // mesh's inside a coarser bulk.
   double singular_edge_ratio = 0.0;
   int order = 2;
   // Multiplies the edge-length bound near internals (internals_size_field) [1].
@@ -85,6 +88,9 @@ struct MeshingSummary {
   // Exponent that sets the convergence at the graded internals' rims: 1/2 (a slit's end) where the
   // grading reaches farther than the plate is thick, +infinity when none is graded.
   double internal_rim_exponent = std::numeric_limits<double>::infinity();
+  double internal_rim_edge_size = 0.0;  // the grading's smallest size there [m] (0: none graded)
+  // Smallest exponent of the singular edges left ungraded (+infinity: none; all when none is graded).
+  double ungraded_singular_exponent = std::numeric_limits<double>::infinity();
   // > 0: a layered mesh of a thin liquid layer with this many layers (fem/thin_layer.hpp).
   int thin_layer_layers = 0;
 };

@@ -10,14 +10,23 @@
 
 namespace sloshfem {
 
-// The singular edges the mesh is graded towards (MeshingOptions::singular_edge_ratio), their edge size,
+// The singular edges the mesh is graded towards (MeshingOptions::singular_edge_ratio), their edge size and floor,
 // and for those on internals the headroom of MeshingSummary::internal_grading_headroom (0: none graded).
 struct GradedEdges {
   std::vector<SingularEdge> edges;
   double edge_size = 0.0, internal_headroom = 0.0;
+  double floor = kEdgeSizeFloor;  // the grading's smallest size, in edge sizes
   double rim_exponent = std::numeric_limits<double>::infinity();
+  double ungraded_exponent = std::numeric_limits<double>::infinity();  // smallest of the edges not graded
 };
 GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& singular,
                          const MeshingOptions& options, double surface_size, const SizeField& internal_bound);
+
+// For estimate_mesh: the tetrahedra the rims' grading adds to a mesh of size field `outer` (already
+// bounded near internals), 4.47 / h^3 of the graded field over the liquid's angle around each graded
+// edge, less the same of `outer` there; the edges found on the boundary tessellated as mesh_liquid
+// does (spacing: the surface size, or finer for the estimate's third mesh), felt down to felt_depth.
+double rim_grading_cells(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
+                         const MeshingOptions& options, double surface_size, double felt_depth, const SizeField& outer);
 
 }  // namespace sloshfem

@@ -137,18 +137,18 @@ class SegmentGrid {
 
 }  // namespace
 
-SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, double edge_size, int order) {
+SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, double edge_size, int order, double floor) {
   std::vector<SingularEdge> graded;
   for (const SingularEdge& e : edges)
     if (e.exponent < double(order)) graded.push_back(e);
   if (graded.empty() || !(edge_size > 0)) return {};
   const double reach = kGradingReach * edge_size;
   auto grid = std::make_shared<const SegmentGrid>(std::move(graded), reach);
-  return [grid, reach, edge_size, order](const Eigen::Vector3d& x) {
+  return [grid, reach, edge_size, order, floor](const Eigen::Vector3d& x) {
     double size = kInf;
     grid->near(x, [&](const SingularEdge& e, double r) {
       if (r >= reach) return;
-      const double h = edge_size * std::max(kEdgeSizeFloor, std::pow(r / reach, 1.0 - e.exponent / order));
+      const double h = edge_size * std::max(floor, std::pow(r / reach, 1.0 - e.exponent / order));
       size = std::min(size, h);
     });
     return size;

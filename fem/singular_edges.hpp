@@ -44,13 +44,14 @@ double singular_eigenvalue_order(int order, double exponent);
 
 // Size field graded towards the singular edges so that elements of order p keep their rate
 // (docs/performance.md, "Singular-edge grading"): at distance r from an edge of exponent lambda,
-// h(r) = edge_size (r / reach)^(1 - lambda / p) for r below reach, never below kEdgeSizeFloor
-// times edge_size, and infinite beyond reach (the caller's field governs there). reach =
+// h(r) = edge_size (r / reach)^(1 - lambda / p) for r below reach, never below `floor` (kEdgeSizeFloor
+// by default) times edge_size, and infinite beyond reach (the caller's field governs there). reach =
 // kGradingReach edge sizes. Empty when `edges` is empty.
 inline constexpr double kGradingReach = 3.0;
 // Edge size of the automatic grading of internals' rims, in surface sizes (MeshingOptions).
 inline constexpr double kAutomaticEdgeRatio = 0.5;
 inline constexpr double kEdgeSizeFloor = 0.25;
-SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, double edge_size, int order);
+SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, double edge_size, int order,
+                                   double floor = kEdgeSizeFloor);
 
 }  // namespace sloshfem

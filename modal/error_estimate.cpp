@@ -56,6 +56,37 @@ Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Ei
   return estimate;
 }
 
+Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                      double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
+                                      double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,
+                                      double bulk_order) {
+  const Eigen::Index N = fine.size();
+  if (group.size() != N || coarse.size() < N || edges_fine.size() < N)
+    throw std::invalid_argument("split_error_estimates: need N groups and >= N eigenvalues of both other meshes");
+  // Rows: the coarse mesh, the mesh with fine edges; columns: the edges' part a, the bulk's b.
+  const double a1 = std::pow(edge_ratio, edge_order) - 1.0, b1 = std::pow(bulk_ratio, bulk_order) - 1.0;
+  const double a2 = std::pow(edge_ratio_edges_fine, edge_order) - 1.0;
+  const double b2 = std::pow(bulk_ratio_edges_fine, bulk_order) - 1.0;
+  const double det = a1 * b2 - a2 * b1;
+  // The third mesh separates the parts when its edges are much closer to the fine ones than the
+  // coarse mesh's: then det is near a1 b2.
+  if (!(std::isfinite(det) && det > 0.5 * std::abs(a1 * b2)))
+    throw std::invalid_argument("split_error_estimates: the meshes' ratios do not separate the edges' error from the bulk's");
+  const Eigen::VectorXi c1 = richardson_clusters(fine, group, coarse), c2 = richardson_clusters(fine, group, edges_fine);
+  Eigen::VectorXd estimate(N);
+  for (Eigen::Index begin = 0; begin < N;) {
+    Eigen::Index end = begin + 1;
+    while (end < N && (c1(end) == c1(end - 1) || c2(end) == c2(end - 1))) ++end;
+    const Eigen::Index k = end - begin;
+    const double f = fine.segment(begin, k).mean();
+    const double d1 = coarse.segment(begin, k).mean() - f, d2 = edges_fine.segment(begin, k).mean() - f;
+    const double a = (d1 * b2 - d2 * b1) / det, b = (a1 * d2 - a2 * d1) / det;
+    estimate.segment(begin, k).setConstant((std::abs(a) + std::abs(b)) / f);
+    begin = end;
+  }
+  return estimate;
+}
+
 std::vector<int> match_modes_by_rank(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
                                      const Eigen::VectorXi& fine_m, const Eigen::VectorXi& coarse_m, std::string* reason) {
   const Eigen::Index N = fine.size();

@@ -30,6 +30,20 @@ double eigenvalue_error_order(int order, bool exact_geometry, double singular_ex
 // when there are fewer other than fine eigenvalues, ratio <= 0 or ratio == 1.
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,
                                            const Eigen::VectorXd& coarse, double ratio, double error_order);
+// The same on a liquid whose error is the sum of a part at singular edges, of order edge_order in the
+// edges' element size, and a bulk part of order bulk_order in the bulk's, from two other meshes (at
+// least N eigenvalues each): `coarse`, bulk `bulk_ratio` and edges `edge_ratio` times the fine's
+// sizes, and `edges_fine`, bulk `bulk_ratio_edges_fine` times coarser with the edges nearly as fine
+// (`edge_ratio_edges_fine` about 1). Per cluster (of either pair) the two unknown parts a, b of the
+// fine error solve lambda_i - lambda_fine = a (s_i^edge_order - 1) + b (r_i^bulk_order - 1) for
+// both meshes; the estimate is (|a| + |b|) / lambda_fine, which bounds the error whatever the two
+// parts' signs, each with its own order (one order for both would be loose by up to 15 when the bulk
+// dominates, or too small when the edges do). Throws std::invalid_argument on fewer eigenvalues, or
+// when the ratios do not separate the parts (the 2 x 2 system is near singular).
+Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                      double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
+                                      double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,
+                                      double bulk_order);
 // The clusters of that estimate: per fine mode a 0-based cluster index (consecutive modes share it).
 Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
 // Per fine mode the matching mode of the other mesh, for comparing mode-shape quantities: by rank

@@ -320,7 +320,8 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     } catch (const std::exception&) {
       continue;
     }
-    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {}};
+    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {},
+                    coarse.mesh_summary.internal_rim_edge_size, {}, 0.0, 0.0};
     if (coarse.modes.azimuthal) out.azimuthal = coarse.modes.azimuthal->m;
     // Its coupling for the shape-dependent bars; without it the eigenvalue estimate still stands.
     try {

@@ -44,6 +44,13 @@ struct CoarseModes {
   Eigen::VectorXi azimuthal;  // its azimuthal numbers (empty when the tank is not of revolution about up)
   std::optional<LiquidCoupling> liquid;   // its liquid alone about its cg; empty when that stage failed
   std::optional<Eigen::Vector3d> bottom;  // lowest wetted point below its liquid cg
+  double rim_edge_size = 0.0;  // MeshingSummary::internal_rim_edge_size of this mesh
+  // Tanks with graded rims (route_3d.cpp): a third mesh, the bulk as coarse as this one's and the
+  // internals' rims graded down to the analysis mesh's smallest size there (the rims' error follows it),
+  // which separates the rims' error from the bulk's.
+  // Empty when not solved.
+  Eigen::VectorXd rims_fine_lambda;
+  double rims_fine_surface_size = 0.0, rims_fine_edge_size = 0.0;
 };
 struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
 class AnalysisRoute;      // io/pipeline/analysis_route.hpp

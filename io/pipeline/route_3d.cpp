@@ -140,6 +140,21 @@ MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) 
   return options;
 }
 
+// The estimate's third mesh on a tank with graded rims (CoarseModes::rims_fine_lambda): the bulk of
+// the coarse mesh `out`, its rims graded down to the analysis mesh's smallest size there (the
+// automatic floor divided by the coarse mesh's ratio): the elements at a rim set its error. Left empty when it cannot be solved: the two-mesh estimate
+// with the rims' order then stands.
+void add_rims_fine_mesh(const TankProblem& problem, double fine_surface_size, int modes, const CoarseLimits& limits,
+                        const std::atomic<bool>* cancel, CoarseModes& out) {
+  TankProblem rims_fine = problem;
+  rims_fine.mesh.singular_edge_ratio = problem.mesh.singular_edge_ratio * fine_surface_size / out.surface_size;
+  const std::optional<CoarseModes> third = solve_coarse_modes(rims_fine, fine_surface_size, modes, limits, cancel);
+  if (!third || !(third->rim_edge_size > 0)) return;
+  out.rims_fine_lambda = third->lambda;
+  out.rims_fine_surface_size = third->surface_size;
+  out.rims_fine_edge_size = third->rim_edge_size;
+}
+
 // Starts solve_coarse_modes for the analysis whose sizes run_mesh_stage has just resolved; the
 // analysis mesh's surface size is the estimate's (the mesher's own differs by the perimeter of
 // its tessellation, and the ratio actually used is measured afterwards).
@@ -155,7 +170,9 @@ void start_coarse_modes(TankAnalysis& a, const MeshEstimate& estimate) {
   limits.liquid_depth = a.plane.offset - a.geometry->support_min(a.plane.up);
   limits.memory = a.memory_limit;
   a.coarse_modes = CoarseSolve([problem = std::move(problem), surface_size, modes, limits](const std::atomic<bool>* cancel) {
-    return solve_coarse_modes(problem, surface_size, modes, limits, cancel);
+    std::optional<CoarseModes> out = solve_coarse_modes(problem, surface_size, modes, limits, cancel);
+    if (out && out->rim_edge_size > 0) add_rims_fine_mesh(problem, surface_size, modes, limits, cancel, *out);
+    return out;
   });
 }
 
@@ -205,6 +222,32 @@ void set_shape_reference(TankAnalysis& a, const CoarseModes& coarse, double rati
   a.shape_reference_note.clear();
 }
 
+// With the third mesh (add_rims_fine_mesh), the rims' and the bulk's parts of the error, each with
+// its own order, replace the two-mesh estimate; returns the note's addition ("" when not used).
+std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool exact, double ratio) {
+  const MeshingSummary& m = a.mesh_summary;
+  const Eigen::Index n = a.modes.lambda.size();
+  if (!(m.internal_rim_edge_size > 0) || coarse.rims_fine_lambda.size() < n || !(coarse.rims_fine_surface_size > 0))
+    return "";
+  const double bulk_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.ungraded_singular_exponent);
+  const double bulk_ratio = coarse.rims_fine_surface_size / m.surface_size;
+  const double rim_ratio = coarse.rim_edge_size / m.internal_rim_edge_size;
+  const double rim_ratio_fine = coarse.rims_fine_edge_size / m.internal_rim_edge_size;
+  try {
+    a.lambda_error_estimate = split_error_estimates(a.modes.lambda, a.modes.group, coarse.lambda, ratio, rim_ratio,
+                                                    coarse.rims_fine_lambda, bulk_ratio, rim_ratio_fine,
+                                                    a.lambda_error_order, bulk_order);
+  } catch (const std::invalid_argument&) {
+    return "";
+  }
+  char note[240];
+  std::snprintf(note, sizeof note,
+                "; rims and bulk separated by a third mesh (bulk %.3g times coarser, rims %.3g times the analysis "
+                "mesh's), the bulk extrapolated with order %.2f",
+                bulk_ratio, rim_ratio_fine, bulk_order);
+  return note;
+}
+
 void estimate_mode_errors(TankAnalysis& a) {
   std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
   if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
@@ -221,6 +264,7 @@ void estimate_mode_errors(TankAnalysis& a) {
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
   a.lambda_error_note.clear();
+  const std::string split = split_rim_estimate(a, *coarse, exact, ratio);
   set_shape_reference(a, *coarse, ratio);
   if (a.space.order == 3 && a.space.partially_curved_edges > 0) {
     // A wall edge pulled back towards its chord (fold-back) leaves the cubic wall O(h^2) off there,
@@ -238,7 +282,7 @@ void estimate_mode_errors(TankAnalysis& a) {
                 m.smallest_singular_exponent,
                 m.internal_rim_exponent < m.smallest_singular_exponent ? ", graded thin plates' rims as slit ends, 0.5" : "",
                 a.lambda_error_order);
-  a.lambda_error_note = exponent;
+  a.lambda_error_note = exponent + split;
   // Unless the grading sets the sizes at an internal's rims on both meshes, they are its thickness
   // bound on both, and their difference misses the edges' error (20 to 400 times too small on ring
   // baffles).

@@ -9,7 +9,10 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <string>
 
+#include "fem/liquid_mesh.hpp"
+#include "fem/mesh_sizing.hpp"
 #include "fem/singular_edges.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "modal/error_estimate.hpp"
@@ -132,15 +135,15 @@ TEST(SingularEdgeEstimate, ABaffledTankGetsNoTooSmallEstimate) {
   EXPECT_TRUE(graded.lambda_error_trusted[0]);
 }
 
-// The default 3-D analysis of a baffled cylinder (the rims graded automatically) against the meridian
-// path: every estimate of the first modes is trusted and within a factor 3 of the true error. Before
-// the change the rims were not graded and every estimate was "not trusted".
-TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
-  TankProblem problem = baffled_problem(0.15, 0.3, 0.04);
+// The default 3-D analysis of a ring baffle (the rims graded automatically) against the meridian
+// path: every estimate of the first modes is trusted, the errors are within the request and the
+// estimates within a factor 3 of them. Returns the estimate's note.
+std::string expect_honest_estimates(double depth, double width, double thickness, double accuracy) {
+  TankProblem problem = baffled_problem(depth, width, thickness);
   problem.mesh = MeshOptions{};
   problem.mesh.size = 0.0;
   problem.mesh.graded = true;
-  problem.mesh.accuracy = 3e-3;
+  problem.mesh.accuracy = accuracy;
   TankAnalysis a;
   a.problem = problem;
   a.estimate_errors = true;
@@ -153,9 +156,12 @@ TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
   reference.problem = reference_problem;
   reference.picture_mesh = false;
   run_analysis(reference, Stage::modes);
-  ASSERT_GE(reference.modes.lambda.size(), problem.modes);
-  ASSERT_GE(a.modes.lambda.size(), problem.modes);
-  ASSERT_GE(a.lambda_error_trusted.size(), std::size_t(problem.modes));
+  EXPECT_GE(reference.modes.lambda.size(), problem.modes);
+  EXPECT_GE(a.modes.lambda.size(), problem.modes);
+  EXPECT_GE(a.lambda_error_trusted.size(), std::size_t(problem.modes));
+  if (reference.modes.lambda.size() < problem.modes || a.lambda_error_trusted.size() < std::size_t(problem.modes))
+    return a.lambda_error_note;
+  std::printf("%s\n", a.lambda_error_note.c_str());
   for (int n = 0; n < problem.modes; ++n) {
     const double error = std::abs(a.modes.lambda[n] / reference.modes.lambda[n] - 1.0);
     const double estimate = a.lambda_error_estimate[n];
@@ -167,6 +173,44 @@ TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
     EXPECT_GE(estimate / error, 1.0 / 3.0) << "mode " << n + 1;
     EXPECT_LE(estimate / error, 3.0) << "mode " << n + 1;
   }
+  return a.lambda_error_note;
+}
+
+// Before the change the rims were not graded and every estimate was "not trusted".
+TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
+  expect_honest_estimates(0.15, 0.3, 0.04, 3e-3);
+}
+
+// A deep ring, where the bulk carries much of the error: the two-mesh estimate with the rims' order
+// (1) read up to 15 times the error there; the third mesh separates the rims' part from the bulk's.
+TEST(SingularEdgeEstimate, ADeepRingHasEffectivityWithinAFactorThree) {
+  const std::string note = expect_honest_estimates(0.5, 0.3, 0.04, 3e-3);
+  EXPECT_NE(note.find("third mesh"), std::string::npos) << note;
+}
+
+// The memory and time guards' mesh estimate counts the rims' grading: before, it read only the
+// near-internals refinement and predicted graded baffled meshes 1.3 to 2.7 times too small (what it
+// still gives with the grading off, the last expectation).
+TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheRimsGrading) {
+  TankAnalysis a;
+  a.problem = baffled_problem(0.15, 0.3, 0.04);
+  a.problem.mesh.accuracy = 3e-3;
+  a.problem.method = AnalysisMethod::three_d;
+  run_analysis(a, Stage::mesh);
+  MeshingOptions options;
+  options.size = a.problem.mesh.size;
+  options.graded_modes = kAccuracyModes;
+  options.accuracy = a.problem.mesh.accuracy;
+  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
+  const double estimate = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  options.singular_edge_ratio = 0.0;
+  const double without = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  const double tets = double(a.mesh.tetrahedra.rows());
+  std::printf("tetrahedra %.0f, estimate %.0f (without the rims' grading %.0f)\n", tets, estimate, without);
+  EXPECT_TRUE(a.mesh_summary.internal_edges_graded);
+  EXPECT_GT(estimate / tets, 0.67);
+  EXPECT_LT(estimate / tets, 1.5);
+  EXPECT_LT(without / tets, 0.67);
 }
 
 }  // namespace

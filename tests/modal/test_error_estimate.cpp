@@ -43,6 +43,28 @@ TEST(RichardsonEstimate, ModesCloserThanTheShiftsShareOneEstimate) {
   EXPECT_NEAR(estimate(1), (0.5 * (3.0045 + 3.0150) - 3.00015) / 15.0 / 3.00015, 1e-15);
 }
 
+TEST(SplitEstimate, RecoversTheEdgesAndTheBulkPartsWhicheverDominates) {
+  // lambda_h = lambda (1 + A s + B h^4), s the edges' size, h the bulk's: mode 0 edge-dominated,
+  // mode 1 bulk-dominated, mode 2 even. Meshes: fine (s, h), coarse (2.05 s, 2 h), third (1.03 s, 1.97 h).
+  const Eigen::VectorXd exact = (Eigen::VectorXd(3) << 1.0, 2.0, 4.0).finished();
+  const Eigen::VectorXd A = (Eigen::VectorXd(3) << 2e-3, 1e-6, 1e-4).finished();
+  const Eigen::VectorXd B = (Eigen::VectorXd(3) << 1e-3, 5e-1, 2e-2).finished();
+  const double s = 0.1, h = 0.1;
+  const auto eigenvalues = [&](double edge, double bulk) {
+    return Eigen::VectorXd(exact.array() * (1 + A.array() * edge + B.array() * std::pow(bulk, 4)));
+  };
+  const Eigen::VectorXd fine = eigenvalues(s, h), coarse = eigenvalues(2.05 * s, 2 * h);
+  const Eigen::VectorXd third = eigenvalues(1.03 * s, 1.97 * h);
+  const Eigen::VectorXi group = (Eigen::VectorXi(3) << 0, 1, 2).finished();
+  const Eigen::VectorXd estimate = split_error_estimates(fine, group, coarse, 2.0, 2.05, third, 1.97, 1.03, 1.0, 4.0);
+  const Eigen::VectorXd single = richardson_error_estimates(fine, group, coarse, 2.0, 1.0);
+  for (int n = 0; n < 3; ++n) EXPECT_NEAR(estimate(n) / (std::abs(fine(n) - exact(n)) / fine(n)), 1.0, 1e-9) << n;
+  // The one-order estimate (the rims' order) is loose where the bulk dominates.
+  EXPECT_GT(single(1) / (std::abs(fine(1) - exact(1)) / fine(1)), 10.0);
+  // A third mesh whose edges are as coarse as the coarse mesh's separates nothing.
+  EXPECT_THROW(split_error_estimates(fine, group, coarse, 2.0, 2.05, third, 1.97, 2.0, 1.0, 4.0), std::invalid_argument);
+}
+
 TEST(RichardsonEstimate, RejectsTooFewCoarseModes) {
   const Eigen::VectorXd two = Eigen::VectorXd::Ones(2);
   EXPECT_THROW(richardson_error_estimates(two, Eigen::VectorXi::Zero(2), Eigen::VectorXd::Ones(1), 2.0, 4.0),
