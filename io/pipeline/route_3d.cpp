@@ -233,13 +233,13 @@ std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool 
   const double bulk_ratio = coarse.rims_fine_surface_size / m.surface_size;
   const double rim_ratio = coarse.rim_edge_size / m.internal_rim_edge_size;
   // The third mesh's rims share the analysis mesh's floor, but between the floor and the grading's
-  // reach they follow the coarse edge size: h_3 / h = bulk_ratio^(mu / p) there (mu the rims' exponent,
-  // at most 1). Taking that as their ratio attributes any of it to the rims, never to the bulk (whose
-  // factor is 15 times smaller): an over-estimate by at most 1 / (1 - a2 b1 / (a1 b2)) when the floor
-  // alone sets the rims' error, where the floor's ratio 1 made the deep ring's estimate 0.32 of its error.
-  const double mu = std::min(1.0, m.smallest_singular_exponent);
+  // reach they follow the coarse edge size: h_3 / h = bulk_ratio^(mu / p) there, mu < 1 the graded
+  // rims' exponent. Taking the bound mu = 1 as their ratio attributes any of it to the rims, never to
+  // the bulk (whose factor is 15 times smaller): an over-estimate by at most 1 / (1 - a2 b1 / (a1 b2))
+  // (1.7 for P2 at a slit's end) when the floor alone sets the rims' error, where the floor's ratio 1
+  // made the deep ring's estimate 0.32 of its error.
   const double rim_ratio_fine = std::max(coarse.rims_fine_edge_size / m.internal_rim_edge_size,
-                                         std::pow(bulk_ratio, mu / a.problem.mesh.order));
+                                         std::pow(bulk_ratio, 1.0 / a.problem.mesh.order));
   try {
     a.lambda_error_estimate = split_error_estimates(a.modes.lambda, a.modes.group, coarse.lambda, ratio, rim_ratio,
                                                     coarse.rims_fine_lambda, bulk_ratio, rim_ratio_fine,

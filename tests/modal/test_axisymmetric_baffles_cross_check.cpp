@@ -14,7 +14,9 @@
 // estimates read 0.29 to 1.16 of those differences (docs/geometry.md, "Curved P2"). A tube through
 // the free surface (Gamma0 a disc and an annulus) is checked the same way, without the upper bound:
 // its estimates, extrapolated with the order of a slit's end at the tube's rims, read 1.1 to 5.0 of
-// the differences (the rims carry less of the error there).
+// the differences (the rims carry less of the error there). With the third mesh that separates the
+// rims' error from the bulk's (io/pipeline/route_3d.cpp, issue 27g) the ring reads 0.99 to 1.68, the
+// tube 0.34 to 1.88.
 // ctest label: slow
 #include <gtest/gtest.h>
 
