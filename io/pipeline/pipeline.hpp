@@ -49,6 +49,13 @@ struct CoarseModes {
   // from it: its Stokes-Zhukovsky solves serve only the coupling stage's shape bars, so a run that
   // stops at the modes does not pay for them.
   std::shared_ptr<TankAnalysis> analysis;
+  double rim_edge_size = 0.0;  // MeshingSummary::internal_rim_edge_size of this mesh
+  // Tanks with graded rims (route_3d.cpp): a third mesh, the bulk as coarse as this one's and the
+  // internals' rims graded down to the analysis mesh's smallest size there (the rims' error follows it),
+  // which separates the rims' error from the bulk's.
+  // Empty when not solved.
+  Eigen::VectorXd rims_fine_lambda;
+  double rims_fine_surface_size = 0.0, rims_fine_edge_size = 0.0;
 };
 // Fills coarse.liquid and coarse.bottom from coarse.analysis (its Stokes-Zhukovsky solves and
 // coupling; liquid stays empty when they fail) and releases the analysis. No-op without one.
