@@ -349,7 +349,10 @@ std::optional<CoarseModes> solve_coarse_modes(const TankProblem& problem, double
     } catch (const std::exception&) {
       continue;
     }
-    CoarseModes out{coarse.modes.lambda, coarse.mesh_summary.surface_size, coarse.modes.group, {}, {}, {}, {}};
+    CoarseModes out;
+    out.lambda = coarse.modes.lambda;
+    out.surface_size = coarse.mesh_summary.surface_size;
+    out.group = coarse.modes.group;
     out.rim_edge_size = coarse.mesh_summary.internal_rim_edge_size;
     if (coarse.modes.azimuthal) out.azimuthal = coarse.modes.azimuthal->m;
     // Its coupling waits for the coupling stage; the owner's cancel flag may not outlive this solve.
