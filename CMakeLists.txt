@@ -34,7 +34,7 @@ find_package(BLAS REQUIRED)  # fem/restricted_solve.cpp calls dgemm_ / dtrsm_ it
 # modal/lowest_eigenpairs.cpp calls dsyevr_: the generic liblapack.so.3, OpenBLAS's LAPACK on
 # Debian once libopenblas0 is installed, so OpenBLAS stays the one BLAS in the process.
 find_package(LAPACK REQUIRED)
-# fem/schur.cpp sets the OpenMP thread count of CHOLMOD's regions (libgomp, which CHOLMOD links);
+# fem/cholmod_factor.cpp sets the OpenMP thread count of CHOLMOD's regions (libgomp, which CHOLMOD links);
 # only the library, not -fopenmp, so that Eigen's products stay single-threaded.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 

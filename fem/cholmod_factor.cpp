@@ -1,6 +1,7 @@
 #include "fem/cholmod_factor.hpp"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <mutex>
@@ -22,6 +23,28 @@ std::mutex& metis_mutex() {
 namespace {
 
 using Long = SuiteSparse_long;
+
+// The calling thread's OpenMP regions on one thread while it lives. CHOLMOD 3 (SuiteSparse 5.12)
+// clears every large supernode of L in an OpenMP region with a fixed CHOLMOD_OMP_NUM_THREADS = 4
+// threads, beside the factorisation's own BLAS threads; on two cores the extra threads spin and
+// take time from the BLAS ones (P3 cylinder, 72,866 dofs, two BLAS threads, machine shared: 1.8
+// to 2.3 s CPU per factorisation in 11 of 12 runs, 3.2 s once, instead of 2.2 to 4.6 s in 6
+// runs), and the meridian path's many small factorisations paid for a region per supernode. With
+// dyn-var set and nthreads-var 1, libgomp gives those regions the calling thread alone. Both are
+// settings of the calling thread only (another thread factorising keeps its own), restored after.
+struct OneOpenMpThread {
+  int threads = omp_get_max_threads(), dynamic = omp_get_dynamic();
+  OneOpenMpThread() {
+    omp_set_dynamic(1);
+    omp_set_num_threads(1);
+  }
+  OneOpenMpThread(const OneOpenMpThread&) = delete;
+  OneOpenMpThread& operator=(const OneOpenMpThread&) = delete;
+  ~OneOpenMpThread() {
+    omp_set_num_threads(threads);
+    omp_set_dynamic(dynamic);
+  }
+};
 
 void check_status(const cholmod_common& common, const char* call) {
   if (common.status < CHOLMOD_OK)
@@ -162,7 +185,10 @@ struct CholmodFactor::Impl {
 
   // Numeric factorisation of `full` into the analysed `factor`.
   void numeric(const SparseHandle& full) {
-    cholmod_l_factorize(full.matrix, factor, &common);
+    {
+      const OneOpenMpThread one_thread;
+      cholmod_l_factorize(full.matrix, factor, &common);
+    }
     if (common.status == CHOLMOD_NOT_POSDEF) {
       const auto column = static_cast<Long>(factor->minor);
       const Long unknown = static_cast<const Long*>(factor->Perm)[column];

@@ -1,7 +1,5 @@
 #include "fem/schur.hpp"
 
-#include <omp.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -61,28 +59,6 @@ Eigen::SparseMatrix<double> pinned_permuted(const Eigen::SparseMatrix<double>& A
   return B;
 }
 
-// `make()`, a CHOLMOD factorisation, with the calling thread's OpenMP regions on one thread.
-// CHOLMOD 3 (SuiteSparse 5.12) clears every large supernode of L in an OpenMP region with a fixed
-// CHOLMOD_OMP_NUM_THREADS = 4 threads, beside the factorisation's own BLAS threads; on two cores
-// the extra threads spin and take time from the BLAS ones (P3 cylinder, 72,866 dofs, two BLAS
-// threads, machine shared: 1.8 to 2.3 s CPU per factorisation in 11 of 12 runs, 3.2 s once,
-// instead of 2.2 to 4.6 s in 6 runs). With
-// dyn-var set and nthreads-var 1, libgomp gives those regions the calling thread alone. Both are
-// settings of the calling thread only (the coarse solve's thread keeps its own), restored after.
-template <class Make>
-CholmodFactor with_one_openmp_thread(Make&& make) {
-  struct Restore {
-    int threads = omp_get_max_threads(), dynamic = omp_get_dynamic();
-    ~Restore() {
-      omp_set_num_threads(threads);
-      omp_set_dynamic(dynamic);
-    }
-  } restore;
-  omp_set_dynamic(1);
-  omp_set_num_threads(1);
-  return make();
-}
-
 }  // namespace
 
 PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& A,
@@ -91,10 +67,8 @@ PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& 
       surface_last_(ordering == Ordering::surface_last),
       pinned_(surface_nodes.size() > 0 ? surface_nodes(0) : 0),
       shift_(mean_diagonal(A)),
-      factor_(with_one_openmp_thread([&] {
-        return CholmodFactor(pinned_permuted(A, permutation_, pinned_, shift_),
-                             surface_last_ ? static_cast<int>(surface_nodes.size()) : 0);
-      })) {}
+      factor_(pinned_permuted(A, permutation_, pinned_, shift_),
+              surface_last_ ? static_cast<int>(surface_nodes.size()) : 0) {}
 
 PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& A,
                                              const Eigen::VectorXi& surface_nodes,
@@ -105,8 +79,7 @@ PinnedStiffnessFactor::PinnedStiffnessFactor(const Eigen::SparseMatrix<double>& 
       shift_(mean_diagonal(A)),
       // The permutation is the identity here: the pinned term goes in as CHOLMOD's copy is made,
       // without a shifted copy of A (about 40 MB at the peak of the 72,866-dof P3 factorisation).
-      factor_(with_one_openmp_thread(
-          [&] { return CholmodFactor(A, elimination_order, DiagonalShift{pinned_, shift_}); })) {}
+      factor_(A, elimination_order, DiagonalShift{pinned_, shift_}) {}
 
 Eigen::MatrixXd PinnedStiffnessFactor::solve(const Eigen::MatrixXd& B) const {
   if (B.rows() != permutation_.size())

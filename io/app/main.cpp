@@ -38,11 +38,9 @@ int main(int argc, char** argv) {
   constexpr int kHeapThreshold = 256 << 20;
   mallopt(M_MMAP_THRESHOLD, kHeapThreshold);
   mallopt(M_TRIM_THRESHOLD, kHeapThreshold);
-  // One arena: the worker threads (the meridian path's second azimuthal number, the 3-D path's
-  // restricted solves) allocate from the heap below too, not from arenas of their own that fault
-  // in 4 KiB at a time (the sphere at 1.75 R: 8,800 page faults became 1,800, system time 0.37 s
-  // became 0.24 s). Small blocks still come from each thread's cache without the arena's lock.
-  mallopt(M_ARENA_MAX, 1);
+  // Worker threads keep arenas of their own: one shared arena (M_ARENA_MAX 1) cut the sphere's page
+  // faults at 1.75 R but cost more in lock contention between the meridian path's two workers
+  // (40 modes at 1e-8: 1.03 to 1.18 s wall with it, 0.80 to 0.91 s without; docs/performance.md).
   reserve_huge_page_heap(std::size_t(kHeapThreshold) - (std::size_t{4} << 20));
   return sloshfem::run_cli(argc, argv);
 }
