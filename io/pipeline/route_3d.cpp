@@ -142,8 +142,8 @@ MeshingOptions checked_meshing_options(TankAnalysis& a, MeshEstimate& estimate) 
 
 // The estimate's third mesh on a tank with graded rims (CoarseModes::rims_fine_lambda): the bulk of
 // the coarse mesh `out`, its rims graded down to the analysis mesh's smallest size there (the
-// automatic floor divided by the coarse mesh's ratio): the elements at a rim set its error. Left empty when it cannot be solved: the two-mesh estimate
-// with the rims' order then stands.
+// automatic floor divided by the coarse mesh's ratio): the elements at a rim set its error. Left
+// empty when it cannot be solved: the two-mesh estimate with the rims' order then stands.
 void add_rims_fine_mesh(const TankProblem& problem, double fine_surface_size, int modes, const CoarseLimits& limits,
                         const std::atomic<bool>* cancel, CoarseModes& out) {
   TankProblem rims_fine = problem;
