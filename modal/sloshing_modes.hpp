@@ -26,7 +26,11 @@ struct SloshModeOptions {
   // [1000] surface dofs. The dense route's full eigendecomposition grows as n_G^3: at n_G = 3000
   // it took 49 s against 1.1 s for shift_invert (10 modes, 27k dofs), at n_G = 1200 3.6 s vs 0.8 s.
   int dense_limit = 1000;
-  double tolerance = 1e-10;  // block Krylov: relative residual of the shift-inverted pairs [1e-10]
+  // Block Krylov: relative residual of the shift-inverted pairs [1e-7]. A Ritz value's error is of
+  // the order of its square, and the final Rayleigh-Ritz on the harmonic extensions does the rest:
+  // on the P3 cylinder at 1e-5 and 1e-6, 1e-10 took 4 more of 21 and 22 block solves for the same
+  // eigenvalues to 3e-15, estimates to 3e-9 and shape bars to 3e-8 (docs/performance.md).
+  double tolerance = 1e-7;
   double shift = 0.0;        // sigma < 0 of A - sigma B; 0: -1 / sqrt(|Gamma0|) [0]
   // Neighbouring modes whose relative eigenvalue gap is below cluster_tolerance are one degenerate
   // group [1e-8: well above the 1e-12 accuracy of both routes, well below P1/P2 discretisation
