@@ -176,6 +176,23 @@ DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane
                        options.surface_size, options.accuracy, options.order);
 }
 
+// The automatic grading of the singular contact lines (contact_line_size_field, zone
+// kContactZoneWavelengths / k_max, at most half the liquid's depth) joins `size`; where the zone is
+// too small to grade them, their exponent stays in the summary's ungraded one.
+void grade_contact_lines(const TankGeometry& geometry, const SurfacePlane& plane, const std::vector<SingularEdge>& edges,
+                         double k_max, const MeshingOptions& options, SizeField& size, MeshingSummary& summary) {
+  const double depth = plane.offset - geometry.support_min(plane.up);
+  const double zone = std::min(kContactZoneWavelengths / k_max, 0.5 * depth);
+  if (const SizeField contact = contact_line_size_field(edges, summary.surface_size, zone, options.order)) {
+    size = [outer = std::move(size), contact, bulk = options.size](const Eigen::Vector3d& x) {
+      return std::min(outer ? outer(x) : bulk, contact(x));
+    };
+    return;
+  }
+  for (const SingularEdge& e : edges)
+    if (e.contact_line) summary.ungraded_singular_exponent = std::min(summary.ungraded_singular_exponent, e.exponent);
+}
+
 // The singular edges' summary (MeshingSummary).
 void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
                            MeshingSummary& summary) {
@@ -421,6 +438,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   SizeField size;
   summary.surface_size = summary.bulk_size = options.size;
   double felt_depth = std::numeric_limits<double>::infinity();
+  double k_max = 0.0;
   if (graded) {
     // Where the mesh is finer than the bulk-size tessellation, the wall is tessellated again at
     // the surface size so that the rim and the wall are as fine as the mesh there.
@@ -433,6 +451,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     if (spacing < 0.5 * options.size) liquid_boundary = liquid_boundary_at(spacing);
     summary.surface_size = grading.surface_size;
     felt_depth = kFeltDepthWavelengths / grading.k_min;
+    k_max = grading.k_max;
     size = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
   }
   // Thin internals: Mesh_3's restricted Delaunay surface is a faithful copy of a plate only where it
@@ -442,7 +461,8 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     size = [outer = std::move(size), near, bulk = options.size, scale = options.internal_size_scale](
                const Eigen::Vector3d& x) { return std::min(outer ? outer(x) : bulk, scale * near(x)); };
   }
-  const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
+  const std::vector<SingularEdge> singular =
+      find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol, &geometry);
   record_singular_edges(geometry, singular, summary);
   summary.ungraded_singular_exponent = summary.smallest_singular_exponent;
   const SizeField ungraded = size;
@@ -457,6 +477,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
       size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
         return std::min(outer ? outer(x) : bulk, edge(x));
       };
+    if (options.singular_edge_ratio < 0) grade_contact_lines(geometry, plane, singular, k_max, options, size, summary);
   }
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 

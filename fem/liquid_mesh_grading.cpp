@@ -22,11 +22,16 @@ GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<Singula
   for (const SingularEdge& e : singular) {
     const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
     const bool on_internal = distance_to_internals(geometry, mid) < near;
+    // Automatic: a singular contact line gets contact_line_size_field instead, which restores the rate.
+    if (automatic && e.contact_line && e.exponent < double(options.order)) continue;
     if ((automatic && !(on_internal && e.exponent < 1.0)) || !(e.exponent < double(options.order))) {
       g.ungraded_exponent = std::min(g.ungraded_exponent, e.exponent);
       continue;
     }
     g.edges.push_back(e);
+    // This grading keeps an edge's order (it follows the surface size): internals' rims count in
+    // rim_exponent, the other edges here.
+    if (!on_internal) g.ungraded_exponent = std::min(g.ungraded_exponent, e.exponent);
     // The grading is below the bound 2 s + r wherever its floor is below 2 s (its excess over r stays
     // under 0.02 edge_size for the exponents 1 - lambda / p of these edges).
     if (!on_internal || !internal_bound) continue;

@@ -17,7 +17,10 @@ struct GradedEdges {
   double edge_size = 0.0, internal_headroom = 0.0;
   double floor = kEdgeSizeFloor;  // the grading's smallest size, in edge sizes
   double rim_exponent = std::numeric_limits<double>::infinity();
-  double ungraded_exponent = std::numeric_limits<double>::infinity();  // smallest of the edges not graded
+  // Smallest exponent of the edges whose order the mesh keeps: not graded, or graded here but not on an
+  // internal (the internals' rims count in rim_exponent). The automatic mode leaves singular contact
+  // lines out: contact_line_size_field restores their rate.
+  double ungraded_exponent = std::numeric_limits<double>::infinity();
 };
 GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& singular,
                          const MeshingOptions& options, double surface_size, const SizeField& internal_bound);

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "fem/geometry.hpp"
+
 namespace sloshfem {
 namespace {
 
@@ -54,10 +56,26 @@ constexpr double kReliableFaceShape = 0.02;
 
 bool near_integer(double x) { return std::abs(x - std::round(x)) < kIntegerExponentTolerance; }
 
+// The liquid's interior angle at a contact line through `mid`, from the exact wall's outward normal
+// (the implicit function's gradient, by central differences, at the wall point nearest `mid`) and
+// the plane's outward normal `up`: pi - the angle between them.
+double exact_contact_angle(const TankGeometry& tank, const Eigen::Vector3d& mid, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d p = tank.project_to_wall(mid);
+  const double step = 1e-6 * tank.size_scale();
+  Eigen::Vector3d gradient;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = step * Eigen::Vector3d::Unit(i);
+    gradient(i) = tank.implicit(p + d) - tank.implicit(p - d);
+  }
+  if (!(gradient.norm() > 0)) return 0.5 * kPi;
+  return kPi - std::acos(std::clamp(gradient.normalized().dot(up), -1.0, 1.0));
+}
+
 }  // namespace
 
 std::vector<SingularEdge> find_singular_edges(const TriangleSurface& s, const SurfacePlane& plane,
-                                              bool has_free_surface, double max_depth, double tol) {
+                                              bool has_free_surface, double max_depth, double tol,
+                                              const TankGeometry* exact) {
   std::map<std::pair<int, int>, Eigen::Index> first;  // vertex pair, low index first -> first face
   std::vector<SingularEdge> edges;
   for (Eigen::Index f = 0; f < s.F.rows(); ++f)
@@ -71,9 +89,13 @@ std::vector<SingularEdge> find_singular_edges(const TriangleSurface& s, const Su
       const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
       if (plane.offset - plane.up.dot(mid) > max_depth) continue;
       const Eigen::Index g = it->second;
-      if (face_shape(s, f) < kReliableFaceShape || face_shape(s, g) < kReliableFaceShape) continue;
       e.contact_line = has_free_surface && on_plane(s, f, plane, tol) != on_plane(s, g, plane, tol);
-      e.angle = interior_angle(s, g, f, mid);
+      if (e.contact_line && exact) {
+        e.angle = exact_contact_angle(*exact, mid, plane.up);
+      } else {
+        if (face_shape(s, f) < kReliableFaceShape || face_shape(s, g) < kReliableFaceShape) continue;
+        e.angle = interior_angle(s, g, f, mid);
+      }
       e.exponent = kPi / e.angle;
       const bool faceting = e.contact_line ? e.angle < 0.5 * kPi + kContactLineTurn
                                            : std::abs(e.angle - kPi) < kSmoothWallTurn;
@@ -150,6 +172,31 @@ SizeField singular_edge_size_field(const std::vector<SingularEdge>& edges, doubl
       if (r >= reach) return;
       const double h = edge_size * std::max(floor, std::pow(r / reach, 1.0 - e.exponent / order));
       size = std::min(size, h);
+    });
+    return size;
+  };
+}
+
+bool contact_lines_graded(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order) {
+  if (!(corner_size > 0) || !(zone > corner_size)) return false;
+  for (const SingularEdge& e : edges)
+    if (e.contact_line && e.exponent < double(order)) return true;
+  return false;
+}
+
+SizeField contact_line_size_field(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order) {
+  if (!contact_lines_graded(edges, corner_size, zone, order)) return {};
+  std::vector<SingularEdge> contact;
+  for (const SingularEdge& e : edges)
+    if (e.contact_line && e.exponent < double(order)) contact.push_back(e);
+  auto grid = std::make_shared<const SegmentGrid>(std::move(contact), zone);
+  return [grid, corner_size, zone, order](const Eigen::Vector3d& x) {
+    double size = kInf;
+    grid->near(x, [&](const SingularEdge& e, double r) {
+      if (r >= zone) return;
+      const double ratio = e.exponent / order;
+      const double smallest = corner_size * std::pow(corner_size / zone, 1.0 / ratio - 1.0);
+      size = std::min(size, std::max(smallest, corner_size * std::pow(r / zone, 1.0 - ratio)));
     });
     return size;
   };

@@ -268,9 +268,10 @@ void estimate_mode_errors(TankAnalysis& a) {
   const bool exact = a.problem.mesh.order >= 2 && (a.problem.mesh.curved || !curved_wall);
   const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
   const MeshingSummary& m = a.mesh_summary;
-  // A thin plate's rim, graded over more than its thickness, is a slit's end there (exponent 1/2).
+  // A thin plate's rim, graded over more than its thickness, is a slit's end there (exponent 1/2). A
+  // contact line graded to restore the rate (contact_line_size_field) keeps the smooth order.
   a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact,
-                                                std::min(m.smallest_singular_exponent, m.internal_rim_exponent));
+                                                std::min(m.ungraded_singular_exponent, m.internal_rim_exponent));
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
@@ -294,6 +295,9 @@ void estimate_mode_errors(TankAnalysis& a) {
                 m.internal_rim_exponent < m.smallest_singular_exponent ? ", graded thin plates' rims as slit ends, 0.5" : "",
                 a.lambda_error_order);
   a.lambda_error_note = exponent + split;
+  if (std::min(m.ungraded_singular_exponent, m.internal_rim_exponent) > m.smallest_singular_exponent &&
+      m.smallest_singular_exponent < a.problem.mesh.order)
+    a.lambda_error_note += "; the contact lines are graded to keep the element's rate";
   // Unless the grading sets the sizes at an internal's rims on both meshes, they are its thickness
   // bound on both, and their difference misses the edges' error (20 to 400 times too small on ring
   // baffles).

@@ -5,12 +5,15 @@
 // ctest label: slow
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 
+#include "fem/cgal_mesher.hpp"
+#include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/singular_edges.hpp"
@@ -96,6 +99,54 @@ TEST(SingularEdges, TheContactLineAboveASphereEquator) {
   EXPECT_NEAR(s.smallest_singular_exponent, 180.0 / (90.0 + std::asin(0.6) * 180.0 / std::numbers::pi), 0.05);
   p.fill = {false, 0.7};  // below the equator the angle is acute: smooth
   EXPECT_EQ(meshed(p).singular_edges, 0);
+}
+
+// Largest deviation of the contact-line edges' angles found on the tessellation of `tank` at
+// `spacing`, clipped by `plane`, from the exact angle pi/2 + asin(n . up) at their midpoints (`normal`:
+// the wall's outward normal there); sets `length` to their total length (0 when none is found).
+template <class Normal>
+double contact_angle_error(const TankGeometry& tank, const SurfacePlane& plane, double spacing, const TankGeometry* exact,
+                           Normal&& normal, double& length) {
+  TriangleSurface wall;
+  tank.tessellate(spacing, wall.V, wall.F);
+  const TriangleSurface liquid = clip_below_plane(wall, plane);
+  const std::vector<SingularEdge> edges =
+      find_singular_edges(liquid, plane, true, kInf, 1e-9 * tank.size_scale(), exact);
+  double worst = 0.0;
+  length = 0.0;
+  for (const SingularEdge& e : edges) {
+    if (!e.contact_line) continue;
+    length += (e.b - e.a).norm();
+    const double truth = 0.5 * std::numbers::pi + std::asin(normal(0.5 * (e.a + e.b)).normalized().dot(plane.up));
+    worst = std::max(worst, std::abs(e.angle - truth));
+  }
+  return worst;
+}
+
+// The contact line above a dome's equator is found, with its angle, on every tessellation: on the faces
+// next to the plane, clipped and thin, the tessellation's normals missed it on the sphere filled to
+// 1.6 R at the surface size of 1e-4 (order 4 instead of 2.84, errors 1.5 times the request). Here a
+// sphere and an ellipsoid under tilted gravity (the angle varies along the line, from 99 to 152 degrees).
+TEST(SingularEdges, TheContactLineAndItsAngleOnEveryTessellation) {
+  const auto sphere = TankGeometry::create(test_support::sphere(1.0));
+  const SurfacePlane level{Eigen::Vector3d::UnitZ(), 0.6};
+  const Eigen::Vector3d semi(1.0, 0.8, 0.6);
+  const auto ellipsoid = TankGeometry::create(test_support::ellipsoid(semi));
+  const SurfacePlane tilted{Eigen::Vector3d(0.3, 0.2, 1.0).normalized(), 0.35};
+  const auto sphere_normal = [](const Eigen::Vector3d& x) { return x; };
+  const auto ellipsoid_normal = [&semi](const Eigen::Vector3d& x) { return Eigen::Vector3d(x.cwiseQuotient(semi.cwiseAbs2())); };
+  for (const double spacing : {0.2, 0.12, 0.08, 0.05, 0.035, 0.025}) {
+    double length = 0.0;
+    const double error = contact_angle_error(*sphere, level, spacing, sphere.get(), sphere_normal, length);
+    std::printf("spacing %.3f: sphere %.3f m, angle error %.4f rad", spacing, length, error);
+    EXPECT_NEAR(length, 2 * std::numbers::pi * 0.8, 0.05) << "sphere, spacing " << spacing;
+    EXPECT_LT(error, 0.01) << "sphere, spacing " << spacing;
+    const double tilted_error =
+        contact_angle_error(*ellipsoid, tilted, spacing, ellipsoid.get(), ellipsoid_normal, length);
+    std::printf("; tilted ellipsoid %.3f m, angle error %.4f rad\n", length, tilted_error);
+    EXPECT_GT(length, 3.0) << "ellipsoid, spacing " << spacing;
+    EXPECT_LT(tilted_error, 0.01) << "ellipsoid, spacing " << spacing;
+  }
 }
 
 TankAnalysis modes_with_estimate(TankProblem problem, double edge_ratio) {
