@@ -193,6 +193,23 @@ void grade_contact_lines(const TankGeometry& geometry, const SurfacePlane& plane
     if (e.contact_line) summary.ungraded_singular_exponent = std::min(summary.ungraded_singular_exponent, e.exponent);
 }
 
+// For estimate_mesh: contact_line_grading_integral of the contact lines that grade_contact_lines grades,
+// found on a tessellation at grading_for's spacing (their angles come from the exact wall).
+double contact_grading_integral(const TankGeometry& geometry, const SurfacePlane& plane, const MeshingOptions& options,
+                                int order, double surface_size, const SizeField& outer) {
+  TriangleSurface wall;
+  const double spacing = std::max(0.5 * options.size, 0.01 * geometry.size_scale());
+  geometry.tessellate(spacing, wall.V, wall.F);
+  keep_vertices_off_plane(wall, plane, 0.04 * spacing);
+  const double tol = 1e-9 * geometry.size_scale();
+  const TriangleSurface boundary = clip_below_plane(wall, plane);
+  const std::vector<SingularEdge> edges = find_singular_edges(boundary, plane, true, tol, tol, &geometry);
+  const double k_max = grading_for(geometry, plane, options, &boundary).k_max;
+  const double depth = plane.offset - geometry.support_min(plane.up);
+  const double zone = std::min(kContactZoneWavelengths / k_max, 0.5 * depth);
+  return contact_line_grading_integral(edges, surface_size, zone, order, outer);
+}
+
 // The singular edges' summary (MeshingSummary).
 void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
                            MeshingSummary& summary) {
@@ -602,6 +619,9 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
     };
     cells += kRimDensityRatio * rim_grading_cells(geometry, plane, has_free_surface, options, e.surface_size, felt_depth, bounded);
   }
+  // The contact lines' grading (grade_contact_lines), at the field's density.
+  if (graded && options.singular_edge_ratio < 0)
+    cells += kTetrahedraPerCube * contact_grading_integral(geometry, plane, options, order, e.surface_size, outer);
   e.tetrahedra = cells;
   e.dofs = cells * (order == 3 ? kNodesPerTetrahedronP3 : order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
   if (has_free_surface) {

@@ -184,6 +184,30 @@ bool contact_lines_graded(const std::vector<SingularEdge>& edges, double corner_
   return false;
 }
 
+double contact_line_grading_integral(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order,
+                                     const SizeField& outer) {
+  const SizeField graded = contact_line_size_field(edges, corner_size, zone, order);
+  if (!graded) return 0.0;
+  double integral = 0.0;
+  for (const SingularEdge& e : edges) {
+    if (!(e.contact_line && e.exponent < double(order))) continue;
+    const Eigen::Vector3d mid = 0.5 * (e.a + e.b);
+    const double h_out = outer ? outer(mid) : kInf;
+    const double ratio = e.exponent / order;
+    const double smallest = corner_size * std::pow(corner_size / zone, 1.0 / ratio - 1.0);
+    // Midpoint rule on 64 shells in r; the innermost ones lie inside the floor's core.
+    constexpr int kShells = 64;
+    double excess = 0.0;
+    for (int i = 0; i < kShells; ++i) {
+      const double r = zone * (i + 0.5) / kShells;
+      const double h = std::min(h_out, std::max(smallest, corner_size * std::pow(r / zone, 1.0 - ratio)));
+      excess += r * (std::pow(h, -3.0) - std::pow(h_out, -3.0));
+    }
+    integral += e.angle * (e.b - e.a).norm() * excess * zone / kShells;
+  }
+  return integral;
+}
+
 SizeField contact_line_size_field(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order) {
   if (!contact_lines_graded(edges, corner_size, zone, order)) return {};
   std::vector<SingularEdge> contact;

@@ -74,6 +74,11 @@ SizeField contact_line_size_field(const std::vector<SingularEdge>& edges, double
 // largest error was 1.53e-4 ungraded, 1.07e-4 / 8.0e-5 / 6.1e-5 with zones 1 / 2 / 3 (73,657 /
 // 118,465 / 193,766 dofs against 61,143): 2 meets the request with the cylinder's margin.
 inline constexpr double kContactZoneWavelengths = 2.0;
+// Integral of r (h^-3 - outer^-3) dr dtheta over the zone around each contact line that
+// contact_line_size_field grades (h its size, bounded by `outer`), times the line's length: the cells
+// the grading adds to a mesh of size field `outer` are this times the mesher's density (estimate_mesh).
+double contact_line_grading_integral(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order,
+                                     const SizeField& outer);
 // Whether contact_line_size_field grades the contact lines among `edges` with these sizes.
 bool contact_lines_graded(const std::vector<SingularEdge>& edges, double corner_size, double zone, int order);
 

@@ -189,8 +189,7 @@ TEST(SingularEdgeEstimate, ABaffledTankGetsNoTooSmallEstimate) {
 // The default 3-D analysis of a ring baffle (the rims graded automatically) against the meridian
 // path: every estimate of the first modes is trusted, the errors are within the request and the
 // estimates within a factor 3 of them. Returns the estimate's note.
-std::string expect_honest_estimates(double depth, double width, double thickness, double accuracy) {
-  TankProblem problem = baffled_problem(depth, width, thickness);
+std::string expect_honest_estimates(TankProblem problem, double accuracy) {
   problem.mesh = MeshOptions{};
   problem.mesh.size = 0.0;
   problem.mesh.graded = true;
@@ -229,14 +228,52 @@ std::string expect_honest_estimates(double depth, double width, double thickness
 
 // Before the change the rims were not graded and every estimate was "not trusted".
 TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
-  expect_honest_estimates(0.15, 0.3, 0.04, 3e-3);
+  expect_honest_estimates(baffled_problem(0.15, 0.3, 0.04), 3e-3);
 }
 
 // A deep ring, where the bulk carries much of the error: the two-mesh estimate with the rims' order
 // (1) read up to 15 times the error there; the third mesh separates the rims' part from the bulk's.
 TEST(SingularEdgeEstimate, ADeepRingHasEffectivityWithinAFactorThree) {
-  const std::string note = expect_honest_estimates(0.5, 0.3, 0.04, 3e-3);
+  const std::string note = expect_honest_estimates(baffled_problem(0.5, 0.3, 0.04), 3e-3);
   EXPECT_NE(note.find("third mesh"), std::string::npos) << note;
+}
+
+TankProblem sphere_problem(double fill) {
+  TankProblem p = cylinder_problem(0.0);
+  p.shape.kind = ShapeKind::sphere;
+  p.fill = {false, fill};
+  p.modes = 10;
+  return p;
+}
+
+// A sphere filled to 1.6 R (contact line at 126.9 degrees, exponent 1.42): before the contact line was
+// graded its largest error at 1e-3 was 1.24e-3 (the line's part of the error falls like h^2.84 only);
+// graded towards it with the rate-restoring law, its estimate extrapolated with the smooth order 4.
+TEST(SingularEdgeEstimate, ASphereFilledAboveItsEquatorMeetsTheRequest) {
+  const std::string note = expect_honest_estimates(sphere_problem(1.6), 1e-3);
+  EXPECT_NE(note.find("contact lines are graded"), std::string::npos) << note;
+}
+
+// The guards' mesh estimate counts the contact line's grading: without it, it read the sphere filled
+// to 1.6 R at 1e-3 at about half its tetrahedra.
+TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheContactLinesGrading) {
+  TankAnalysis a;
+  a.problem = sphere_problem(1.6);
+  a.problem.mesh.accuracy = 1e-3;
+  run_analysis(a, Stage::mesh);
+  MeshingOptions options;
+  options.size = a.problem.mesh.size;
+  options.graded_modes = kAccuracyModes;
+  options.accuracy = a.problem.mesh.accuracy;
+  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
+  const double estimate = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  options.singular_edge_ratio = 0.0;
+  const double without = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  const double tets = double(a.mesh.tetrahedra.rows());
+  std::printf("tetrahedra %.0f, estimate %.0f (without the contact line's grading %.0f)\n", tets, estimate, without);
+  EXPECT_GT(estimate / tets, 0.67);
+  EXPECT_LT(estimate / tets, 1.5);
+  EXPECT_LT(without / tets, 0.67);
 }
 
 // The memory and time guards' mesh estimate counts the rims' grading: before, it read only the
