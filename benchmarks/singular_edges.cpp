@@ -8,9 +8,11 @@
 // RSS of the analysis (mesh, modes, estimate; no coupling). "+ split": the rims' and the bulk's
 // errors were separated by the estimate's third mesh (io/pipeline/route_3d.cpp). Every analysis runs in its own child
 // process, so CPU time and peak RSS are its own.
-//   build/bin/singular_edges [--edge-ratio X] [--modes N] TANK ACCURACY...
-//   TANK: ring:DEPTH:WIDTH (below the surface, in R) | bundled | sphere:FILL_HEIGHT (in R)
+//   build/bin/singular_edges [--edge-ratio X] [--modes N] [--tilt DEG] TANK ACCURACY...
+//   TANK: ring:DEPTH:WIDTH (below the surface, in R) | bundled | sphere:FILL_HEIGHT (in R) |
+//         file:PATH[:FILL_HEIGHT] (a tank file, filled to that height above its lowest point)
 //   --edge-ratio X: MeshOptions::singular_edge_ratio (0: no grading; default: the automatic one)
+//   --tilt DEG: gravity of the 3-D runs tilted by DEG degrees about y (spheres only: the reference stays upright)
 // Run from the repository root (bundled reads data/tanks/baffled_cylinder.yaml).
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -49,6 +51,13 @@ struct Outcome {
 TankProblem tank(const std::string& spec) {
   TankProblem p;
   if (spec == "bundled") return read_tank_file("data/tanks/baffled_cylinder.yaml");
+  if (spec.rfind("file:", 0) == 0) {  // file:PATH or file:PATH:FILL_HEIGHT (above the tank's lowest point)
+    const std::string rest = spec.substr(5);
+    const auto colon = rest.find(':');
+    p = read_tank_file(rest.substr(0, colon));
+    if (colon != std::string::npos) p.fill = {false, std::atof(rest.substr(colon + 1).c_str())};
+    return p;
+  }
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
   p.source_file = "benchmark:" + spec;
@@ -63,7 +72,7 @@ TankProblem tank(const std::string& spec) {
     p.shape = test_support::sphere(1.0);
     p.fill = {false, std::atof(spec.substr(colon + 1).c_str())};
   } else {
-    std::fprintf(stderr, "unknown tank %s (expected ring:DEPTH:WIDTH, bundled or sphere:FILL_HEIGHT)\n", spec.c_str());
+    std::fprintf(stderr, "unknown tank %s (expected ring:DEPTH:WIDTH, bundled, sphere:FILL_HEIGHT or file:PATH[:FILL_HEIGHT])\n", spec.c_str());
     std::exit(2);
   }
   return p;
@@ -134,12 +143,15 @@ int main(int argc, char** argv) {
   double edge_ratio = -1.0;
   bool ratio_given = false;
   int modes = 10;
+  double tilt = 0.0;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--edge-ratio" && i + 1 < argc) {
       edge_ratio = std::atof(argv[++i]);
       ratio_given = true;
+    } else if (a == "--tilt" && i + 1 < argc) {
+      tilt = std::atof(argv[++i]) * 3.141592653589793 / 180.0;
     } else if (a == "--modes" && i + 1 < argc) {
       modes = std::atoi(argv[++i]);
     } else {
@@ -147,10 +159,14 @@ int main(int argc, char** argv) {
     }
   }
   if (args.size() < 2) {
-    std::fprintf(stderr, "usage: singular_edges [--edge-ratio X] [--modes N] ring:DEPTH:WIDTH|bundled|sphere:FILL ACCURACY...\n");
+    std::fprintf(stderr, "usage: singular_edges [--edge-ratio X] [--modes N] [--tilt DEG] ring:DEPTH:WIDTH|bundled|sphere:FILL|file:PATH[:FILL] ACCURACY...\n");
     return 2;
   }
   const TankProblem base = tank(args[0]);
+  if (tilt != 0.0 && base.shape.kind != ShapeKind::sphere) {
+    std::fprintf(stderr, "--tilt applies to spheres only (their modes do not depend on gravity's direction)\n");
+    return 2;
+  }
   TankProblem ref_problem = base;
   ref_problem.method = AnalysisMethod::axisymmetric;
   ref_problem.mesh = MeshOptions{};
@@ -172,6 +188,9 @@ int main(int argc, char** argv) {
   for (std::size_t i = 1; i < args.size(); ++i) {
     TankProblem p = base;
     p.method = AnalysisMethod::three_d;
+    // A sphere's modes do not depend on the direction of gravity: the 3-D run under tilted gravity
+    // (its free surface crossing the tessellation's latitude rings) against the upright reference.
+    if (tilt != 0.0) p.gravity = 9.81 * Eigen::Vector3d(std::sin(tilt), 0.0, -std::cos(tilt));
     p.mesh.graded = true;
     p.mesh.size = 0.0;
     p.mesh.surface_size = 0.0;
