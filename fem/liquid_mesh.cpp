@@ -13,6 +13,7 @@
 
 #include "fem/cancellation.hpp"
 #include "fem/cgal_mesher.hpp"
+#include "fem/contact_line_grading.hpp"
 #include "fem/errors.hpp"
 #include "fem/liquid_domain.hpp"
 #include "fem/liquid_mesh_grading.hpp"
@@ -174,40 +175,6 @@ DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane
   }
   return depth_grading(options.graded_modes, free_surface_section(geometry, plane).area, perimeter, options.size,
                        options.surface_size, options.accuracy, options.order);
-}
-
-// The automatic grading of the singular contact lines (contact_line_size_field, zone
-// kContactZoneWavelengths / k_max, at most half the liquid's depth) joins `size`; where the zone is
-// too small to grade them, their exponent stays in the summary's ungraded one.
-void grade_contact_lines(const TankGeometry& geometry, const SurfacePlane& plane, const std::vector<SingularEdge>& edges,
-                         double k_max, const MeshingOptions& options, SizeField& size, MeshingSummary& summary) {
-  const double depth = plane.offset - geometry.support_min(plane.up);
-  const double zone = std::min(kContactZoneWavelengths / k_max, 0.5 * depth);
-  if (const SizeField contact = contact_line_size_field(edges, summary.surface_size, zone, options.order)) {
-    size = [outer = std::move(size), contact, bulk = options.size](const Eigen::Vector3d& x) {
-      return std::min(outer ? outer(x) : bulk, contact(x));
-    };
-    return;
-  }
-  for (const SingularEdge& e : edges)
-    if (e.contact_line) summary.ungraded_singular_exponent = std::min(summary.ungraded_singular_exponent, e.exponent);
-}
-
-// For estimate_mesh: contact_line_grading_integral of the contact lines that grade_contact_lines grades,
-// found on a tessellation at grading_for's spacing (their angles come from the exact wall).
-double contact_grading_integral(const TankGeometry& geometry, const SurfacePlane& plane, const MeshingOptions& options,
-                                int order, double surface_size, const SizeField& outer) {
-  TriangleSurface wall;
-  const double spacing = std::max(0.5 * options.size, 0.01 * geometry.size_scale());
-  geometry.tessellate(spacing, wall.V, wall.F);
-  keep_vertices_off_plane(wall, plane, 0.04 * spacing);
-  const double tol = 1e-9 * geometry.size_scale();
-  const TriangleSurface boundary = clip_below_plane(wall, plane);
-  const std::vector<SingularEdge> edges = find_singular_edges(boundary, plane, true, tol, tol, &geometry);
-  const double k_max = grading_for(geometry, plane, options, &boundary).k_max;
-  const double depth = plane.offset - geometry.support_min(plane.up);
-  const double zone = std::min(kContactZoneWavelengths / k_max, 0.5 * depth);
-  return contact_line_grading_integral(edges, surface_size, zone, order, outer);
 }
 
 // The singular edges' summary (MeshingSummary).
@@ -576,7 +543,7 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   const double bottom = geometry.support_min(plane.up);
   const double depth = std::max(plane.offset - bottom, 0.0);
   const bool graded = has_free_surface && options.graded_modes > 0;
-  double cells = 0.0, felt_depth = std::numeric_limits<double>::infinity();
+  double cells = 0.0, felt_depth = std::numeric_limits<double>::infinity(), k_max = 0.0;
   SizeField outer = [&options](const Eigen::Vector3d&) { return options.size; };
   if (!graded) {
     cells = kTetrahedraPerCube * geometry.clipped_moments(plane).volume / std::pow(options.size, 3);
@@ -584,6 +551,7 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
     const DepthGrading grading = grading_for(geometry, plane, options, nullptr);
     e.surface_size = grading.surface_size;
     felt_depth = kFeltDepthWavelengths / grading.k_min;
+    k_max = grading.k_max;
     outer = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
     // Slices in depth, each at its mean size; volumes from exact clipped moments.
     constexpr int kSlices = 40;
@@ -621,7 +589,8 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   }
   // The contact lines' grading (grade_contact_lines), at the field's density.
   if (graded && options.singular_edge_ratio < 0)
-    cells += kTetrahedraPerCube * contact_grading_integral(geometry, plane, options, order, e.surface_size, outer);
+    cells += kTetrahedraPerCube * contact_grading_integral(geometry, plane, std::max(0.5 * options.size, 0.01 * geometry.size_scale()),
+                                                           k_max, order, e.surface_size, outer);
   e.tetrahedra = cells;
   e.dofs = cells * (order == 3 ? kNodesPerTetrahedronP3 : order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
   if (has_free_surface) {
