@@ -89,7 +89,10 @@ struct MeshingSummary {
   // grading reaches farther than the plate is thick, +infinity when none is graded.
   double internal_rim_exponent = std::numeric_limits<double>::infinity();
   double internal_rim_edge_size = 0.0;  // the grading's smallest size there [m] (0: none graded)
-  // Smallest exponent of the singular edges left ungraded (+infinity: none; all when none is graded).
+  // Smallest exponent of the singular edges whose order the mesh keeps (+infinity: none): those left
+  // ungraded and those graded at sizes that follow the surface size (internals' rims apart, in
+  // internal_rim_exponent); contact lines graded to restore the rate (fem/contact_line_grading.hpp)
+  // are left out. All when none is graded.
   double ungraded_singular_exponent = std::numeric_limits<double>::infinity();
   // > 0: a layered mesh of a thin liquid layer with this many layers (fem/thin_layer.hpp).
   int thin_layer_layers = 0;
