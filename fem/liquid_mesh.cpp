@@ -13,6 +13,7 @@
 
 #include "fem/cancellation.hpp"
 #include "fem/cgal_mesher.hpp"
+#include "fem/contact_line_grading.hpp"
 #include "fem/errors.hpp"
 #include "fem/liquid_domain.hpp"
 #include "fem/liquid_mesh_grading.hpp"
@@ -421,6 +422,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
   SizeField size;
   summary.surface_size = summary.bulk_size = options.size;
   double felt_depth = std::numeric_limits<double>::infinity();
+  double k_max = 0.0;
   if (graded) {
     // Where the mesh is finer than the bulk-size tessellation, the wall is tessellated again at
     // the surface size so that the rim and the wall are as fine as the mesh there.
@@ -433,6 +435,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     if (spacing < 0.5 * options.size) liquid_boundary = liquid_boundary_at(spacing);
     summary.surface_size = grading.surface_size;
     felt_depth = kFeltDepthWavelengths / grading.k_min;
+    k_max = grading.k_max;
     size = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
   }
   // Thin internals: Mesh_3's restricted Delaunay surface is a faithful copy of a plate only where it
@@ -442,7 +445,8 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
     size = [outer = std::move(size), near, bulk = options.size, scale = options.internal_size_scale](
                const Eigen::Vector3d& x) { return std::min(outer ? outer(x) : bulk, scale * near(x)); };
   }
-  const std::vector<SingularEdge> singular = find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol);
+  const std::vector<SingularEdge> singular =
+      find_singular_edges(liquid_boundary, plane, has_free_surface, felt_depth, tol, &geometry);
   record_singular_edges(geometry, singular, summary);
   summary.ungraded_singular_exponent = summary.smallest_singular_exponent;
   const SizeField ungraded = size;
@@ -457,6 +461,7 @@ LiquidMesh mesh_with_mesh3(const TankGeometry& geometry, const SurfacePlane& pla
       size = [outer = std::move(size), edge, bulk = options.size](const Eigen::Vector3d& x) {
         return std::min(outer ? outer(x) : bulk, edge(x));
       };
+    if (options.singular_edge_ratio < 0) grade_contact_lines(geometry, plane, singular, k_max, options, size, summary);
   }
   const auto features = feature_polylines(liquid_boundary, plane, has_free_surface, tol);
 
@@ -538,7 +543,7 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
   const double bottom = geometry.support_min(plane.up);
   const double depth = std::max(plane.offset - bottom, 0.0);
   const bool graded = has_free_surface && options.graded_modes > 0;
-  double cells = 0.0, felt_depth = std::numeric_limits<double>::infinity();
+  double cells = 0.0, felt_depth = std::numeric_limits<double>::infinity(), k_max = 0.0;
   SizeField outer = [&options](const Eigen::Vector3d&) { return options.size; };
   if (!graded) {
     cells = kTetrahedraPerCube * geometry.clipped_moments(plane).volume / std::pow(options.size, 3);
@@ -546,6 +551,7 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
     const DepthGrading grading = grading_for(geometry, plane, options, nullptr);
     e.surface_size = grading.surface_size;
     felt_depth = kFeltDepthWavelengths / grading.k_min;
+    k_max = grading.k_max;
     outer = [grading, plane](const Eigen::Vector3d& x) { return graded_size(grading, -plane_distance(plane, x)); };
     // Slices in depth, each at its mean size; volumes from exact clipped moments.
     constexpr int kSlices = 40;
@@ -581,6 +587,10 @@ MeshEstimate estimate_mesh(const TankGeometry& geometry, const SurfacePlane& pla
     };
     cells += kRimDensityRatio * rim_grading_cells(geometry, plane, has_free_surface, options, e.surface_size, felt_depth, bounded);
   }
+  // The contact lines' grading (grade_contact_lines), at the field's density.
+  if (graded && options.singular_edge_ratio < 0)
+    cells += kTetrahedraPerCube * contact_grading_integral(geometry, plane, std::max(0.5 * options.size, 0.01 * geometry.size_scale()),
+                                                           k_max, order, e.surface_size, outer);
   e.tetrahedra = cells;
   e.dofs = cells * (order == 3 ? kNodesPerTetrahedronP3 : order == 2 ? kNodesPerTetrahedronP2 : kVerticesPerTetrahedron);
   if (has_free_surface) {

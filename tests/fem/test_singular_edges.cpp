@@ -5,12 +5,15 @@
 // ctest label: slow
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 
+#include "fem/cgal_mesher.hpp"
+#include "fem/geometry.hpp"
 #include "fem/liquid_mesh.hpp"
 #include "fem/mesh_sizing.hpp"
 #include "fem/singular_edges.hpp"
@@ -98,6 +101,54 @@ TEST(SingularEdges, TheContactLineAboveASphereEquator) {
   EXPECT_EQ(meshed(p).singular_edges, 0);
 }
 
+// Largest deviation of the contact-line edges' angles found on the tessellation of `tank` at
+// `spacing`, clipped by `plane`, from the exact angle pi/2 + asin(n . up) at their midpoints (`normal`:
+// the wall's outward normal there); sets `length` to their total length (0 when none is found).
+template <class Normal>
+double contact_angle_error(const TankGeometry& tank, const SurfacePlane& plane, double spacing, const TankGeometry* exact,
+                           Normal&& normal, double& length) {
+  TriangleSurface wall;
+  tank.tessellate(spacing, wall.V, wall.F);
+  const TriangleSurface liquid = clip_below_plane(wall, plane);
+  const std::vector<SingularEdge> edges =
+      find_singular_edges(liquid, plane, true, kInf, 1e-9 * tank.size_scale(), exact);
+  double worst = 0.0;
+  length = 0.0;
+  for (const SingularEdge& e : edges) {
+    if (!e.contact_line) continue;
+    length += (e.b - e.a).norm();
+    const double truth = 0.5 * std::numbers::pi + std::asin(normal(0.5 * (e.a + e.b)).normalized().dot(plane.up));
+    worst = std::max(worst, std::abs(e.angle - truth));
+  }
+  return worst;
+}
+
+// The contact line above a dome's equator is found, with its angle, on every tessellation: on the faces
+// next to the plane, clipped and thin, the tessellation's normals missed it on the sphere filled to
+// 1.6 R at the surface size of 1e-4 (order 4 instead of 2.84, errors 1.5 times the request). Here a
+// sphere and an ellipsoid under tilted gravity (the angle varies along the line, from 99 to 152 degrees).
+TEST(SingularEdges, TheContactLineAndItsAngleOnEveryTessellation) {
+  const auto sphere = TankGeometry::create(test_support::sphere(1.0));
+  const SurfacePlane level{Eigen::Vector3d::UnitZ(), 0.6};
+  const Eigen::Vector3d semi(1.0, 0.8, 0.6);
+  const auto ellipsoid = TankGeometry::create(test_support::ellipsoid(semi));
+  const SurfacePlane tilted{Eigen::Vector3d(0.3, 0.2, 1.0).normalized(), 0.35};
+  const auto sphere_normal = [](const Eigen::Vector3d& x) { return x; };
+  const auto ellipsoid_normal = [&semi](const Eigen::Vector3d& x) { return Eigen::Vector3d(x.cwiseQuotient(semi.cwiseAbs2())); };
+  for (const double spacing : {0.2, 0.12, 0.08, 0.05, 0.035, 0.025}) {
+    double length = 0.0;
+    const double error = contact_angle_error(*sphere, level, spacing, sphere.get(), sphere_normal, length);
+    std::printf("spacing %.3f: sphere %.3f m, angle error %.4f rad", spacing, length, error);
+    EXPECT_NEAR(length, 2 * std::numbers::pi * 0.8, 0.05) << "sphere, spacing " << spacing;
+    EXPECT_LT(error, 0.01) << "sphere, spacing " << spacing;
+    const double tilted_error =
+        contact_angle_error(*ellipsoid, tilted, spacing, ellipsoid.get(), ellipsoid_normal, length);
+    std::printf("; tilted ellipsoid %.3f m, angle error %.4f rad\n", length, tilted_error);
+    EXPECT_GT(length, 3.0) << "ellipsoid, spacing " << spacing;
+    EXPECT_LT(tilted_error, 0.01) << "ellipsoid, spacing " << spacing;
+  }
+}
+
 TankAnalysis modes_with_estimate(TankProblem problem, double edge_ratio) {
   problem.mesh.singular_edge_ratio = edge_ratio;
   TankAnalysis a;
@@ -138,8 +189,7 @@ TEST(SingularEdgeEstimate, ABaffledTankGetsNoTooSmallEstimate) {
 // The default 3-D analysis of a ring baffle (the rims graded automatically) against the meridian
 // path: every estimate of the first modes is trusted, the errors are within the request and the
 // estimates within a factor 3 of them. Returns the estimate's note.
-std::string expect_honest_estimates(double depth, double width, double thickness, double accuracy) {
-  TankProblem problem = baffled_problem(depth, width, thickness);
+std::string expect_honest_estimates(TankProblem problem, double accuracy) {
   problem.mesh = MeshOptions{};
   problem.mesh.size = 0.0;
   problem.mesh.graded = true;
@@ -178,14 +228,52 @@ std::string expect_honest_estimates(double depth, double width, double thickness
 
 // Before the change the rims were not graded and every estimate was "not trusted".
 TEST(SingularEdgeEstimate, ABaffledTankHasEffectivityWithinAFactorThree) {
-  expect_honest_estimates(0.15, 0.3, 0.04, 3e-3);
+  expect_honest_estimates(baffled_problem(0.15, 0.3, 0.04), 3e-3);
 }
 
 // A deep ring, where the bulk carries much of the error: the two-mesh estimate with the rims' order
 // (1) read up to 15 times the error there; the third mesh separates the rims' part from the bulk's.
 TEST(SingularEdgeEstimate, ADeepRingHasEffectivityWithinAFactorThree) {
-  const std::string note = expect_honest_estimates(0.5, 0.3, 0.04, 3e-3);
+  const std::string note = expect_honest_estimates(baffled_problem(0.5, 0.3, 0.04), 3e-3);
   EXPECT_NE(note.find("third mesh"), std::string::npos) << note;
+}
+
+TankProblem sphere_problem(double fill) {
+  TankProblem p = cylinder_problem(0.0);
+  p.shape.kind = ShapeKind::sphere;
+  p.fill = {false, fill};
+  p.modes = 10;
+  return p;
+}
+
+// A sphere filled to 1.6 R (contact line at 126.9 degrees, exponent 1.42): before the contact line was
+// graded its largest error at 1e-3 was 1.24e-3 (the line's part of the error falls like h^2.84 only);
+// graded towards it with the rate-restoring law, its estimate extrapolated with the smooth order 4.
+TEST(SingularEdgeEstimate, ASphereFilledAboveItsEquatorMeetsTheRequest) {
+  const std::string note = expect_honest_estimates(sphere_problem(1.6), 1e-3);
+  EXPECT_NE(note.find("contact lines are graded"), std::string::npos) << note;
+}
+
+// The guards' mesh estimate counts the contact line's grading: without it, it read the sphere filled
+// to 1.6 R at 1e-3 at about half its tetrahedra.
+TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheContactLinesGrading) {
+  TankAnalysis a;
+  a.problem = sphere_problem(1.6);
+  a.problem.mesh.accuracy = 1e-3;
+  run_analysis(a, Stage::mesh);
+  MeshingOptions options;
+  options.size = a.problem.mesh.size;
+  options.graded_modes = kAccuracyModes;
+  options.accuracy = a.problem.mesh.accuracy;
+  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
+  const double estimate = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  options.singular_edge_ratio = 0.0;
+  const double without = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  const double tets = double(a.mesh.tetrahedra.rows());
+  std::printf("tetrahedra %.0f, estimate %.0f (without the contact line's grading %.0f)\n", tets, estimate, without);
+  EXPECT_GT(estimate / tets, 0.67);
+  EXPECT_LT(estimate / tets, 1.5);
+  EXPECT_LT(without / tets, 0.67);
 }
 
 // The memory and time guards' mesh estimate counts the rims' grading: before, it read only the
