@@ -1,0 +1,125 @@
+// Sloshing eigenvalues of the 3-D FE path on a revolved meridian mesh (fem/revolved_mesh.hpp):
+// the meridian path's graded triangulation at a given accuracy revolved over N sectors into P2/P3
+// tetrahedra, solved by the 3-D assembly and eigensolver, against the meridian path at 1e-9. Per
+// (meridian accuracy, sectors) it prints the dofs, the largest relative error over the first
+// `modes` modes, the error of each distinct mode, and the time of the 3-D part.
+//   build/bin/revolved_modes [--modes N] [--order P] TANK MERIDIAN_ACCURACY:SECTORS...
+//   TANK: ring:DEPTH:WIDTH (below the surface, in R; R = 1, depth 1.2, thickness R/50) | cylinder
+//   (R = 1, depth 1) | bundled (data/tanks/baffled_cylinder.yaml, run from the repository root)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "fem/assembly.hpp"
+#include "fem/neumann.hpp"
+#include "fem/ordering.hpp"
+#include "fem/revolved_mesh.hpp"
+#include "io/formats/tank_file.hpp"
+#include "io/pipeline/pipeline.hpp"
+#include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "modal/sloshing_modes.hpp"
+#include "tests/tank_shapes.hpp"
+
+using namespace sloshfem;
+
+namespace {
+
+TankProblem tank(const std::string& spec) {
+  if (spec == "bundled") return read_tank_file("data/tanks/baffled_cylinder.yaml");
+  TankProblem p;
+  p.source_file = "benchmark:" + spec;
+  if (spec == "cylinder") {
+    p.shape = test_support::cylinder(1.0, 2.0);
+    p.fill = {false, 1.0};
+    return p;
+  }
+  const auto colon = spec.find(':'), second = spec.find(':', colon + 1);
+  if (spec.substr(0, colon) != "ring" || second == std::string::npos) {
+    std::fprintf(stderr, "unknown tank %s (expected ring:DEPTH:WIDTH, cylinder or bundled)\n", spec.c_str());
+    std::exit(2);
+  }
+  p.shape = test_support::cylinder(1.0, 2.0);
+  p.fill = {false, 1.2};
+  p.internals.push_back(test_support::ring_baffle(1.2, std::atof(spec.substr(colon + 1, second - colon - 1).c_str()),
+                                                  std::atof(spec.substr(second + 1).c_str()), 0.02));
+  return p;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int modes = 10, order = 3;
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--modes" && i + 1 < argc) modes = std::atoi(argv[++i]);
+    else if (a == "--order" && i + 1 < argc) order = std::atoi(argv[++i]);
+    else args.push_back(a);
+  }
+  if (args.size() < 2) {
+    std::fprintf(stderr, "usage: revolved_modes [--modes N] [--order P] TANK MERIDIAN_ACCURACY:SECTORS...\n");
+    return 2;
+  }
+  const TankProblem base = tank(args[0]);
+  TankAnalysis ref;
+  ref.problem = base;
+  ref.problem.method = AnalysisMethod::axisymmetric;
+  ref.problem.mesh = MeshOptions{};
+  ref.problem.mesh.order = 0;
+  ref.problem.mesh.accuracy = 1e-9;
+  ref.problem.modes = modes + 10;
+  ref.picture_mesh = false;
+  ref.estimate_errors = false;
+  run_analysis(ref, Stage::modes);
+  std::printf("%s, %d modes, reference meridian at 1e-9\n", args[0].c_str(), modes);
+  std::printf("| meridian accuracy | sectors | tets | dofs | min det ratio | max error | errors of the distinct modes | 3-D seconds |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const auto colon = args[i].find(':');
+    TankAnalysis a;
+    a.problem = base;
+    a.problem.method = AnalysisMethod::axisymmetric;
+    a.problem.mesh = MeshOptions{};
+    a.problem.mesh.order = order;
+    a.problem.mesh.accuracy = std::atof(args[i].substr(0, colon).c_str());
+    a.problem.modes = modes;
+    a.picture_mesh = false;
+    run_analysis(a, Stage::mesh);
+    const int sectors = std::atoi(args[i].substr(colon + 1).c_str());
+    const auto start = std::chrono::steady_clock::now();
+    const RevolvedSpace r = revolved_fe_space(a.meridian->mesh, a.plane, sectors, order);
+    const double t_space = seconds_since(start);
+    const Eigen::SparseMatrix<double> A = stiffness_matrix(r.space), B = free_surface_mass(r.space);
+    const double t_fe = seconds_since(start);
+    SloshModeOptions options;
+    options.count = modes;
+    options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
+    const NeumannSolver solver(r.space, A, vertex_graph_ordering(r.space));
+    const SloshModes s = solve_sloshing_modes(solver.factor(), A, B, r.space.surface_nodes, r.space.nodes, options);
+    const double seconds = seconds_since(start);
+    std::fprintf(stderr, "%ld triangles, surface size %.3g; space %.2f s, assembly %.2f s, modes %.2f s\n", long(a.meridian->mesh.triangles.rows()), a.meridian->mesh.surface_size, t_space, t_fe - t_space, seconds - t_fe);
+    double worst = 0;
+    std::string list;
+    for (int n = 0; n < modes && n < int(s.lambda.size()); ++n) {
+      const double e = s.lambda[n] / ref.modes.lambda[n] - 1.0;
+      worst = std::max(worst, std::abs(e));
+      if (n == 0 || std::abs(ref.modes.lambda[n] / ref.modes.lambda[n - 1] - 1.0) > 1e-9) {
+        char b[32];
+        std::snprintf(b, sizeof b, " %+.2e", e);
+        list += b;
+      }
+    }
+    std::printf("| %s | %d | %ld | %ld | %.3f | %.2e |%s | %.1f |\n", args[i].substr(0, colon).c_str(), sectors,
+                long(r.mesh.tetrahedra.rows()), long(r.space.nodes.rows()), r.min_jacobian_ratio, worst, list.c_str(),
+                seconds);
+    std::fflush(stdout);
+  }
+  return 0;
+}
