@@ -3,7 +3,9 @@
 // tetrahedra, solved by the 3-D assembly and eigensolver, against the meridian path at 1e-9. Per
 // (meridian accuracy, sectors) it prints the dofs, the largest relative error over the first
 // `modes` modes, the error of each distinct mode, and the time of the 3-D part.
-//   build/bin/revolved_modes [--modes N] [--order P] TANK MERIDIAN_ACCURACY:SECTORS...
+// With --ratio S (> 1) a coarse partner (sectors / S, every meridian size times the ratio actually
+// used) gives the Richardson estimate at order 2p and its effectivity (estimate / true error).
+//   build/bin/revolved_modes [--modes N] [--order P] [--ratio S] TANK MERIDIAN_ACCURACY:SECTORS...
 //   TANK: ring:DEPTH:WIDTH (below the surface, in R; R = 1, depth 1.2, thickness R/50) | cylinder
 //   (R = 1, depth 1) | bundled (data/tanks/baffled_cylinder.yaml, run from the repository root)
 #include <chrono>
@@ -48,6 +50,22 @@ TankProblem tank(const std::string& spec) {
   return p;
 }
 
+// Eigenvalues of the revolved P`order` space of `meridian` over `sectors` (the 3-D assembly and
+// the pinned-Neumann eigensolver, as the 3-D route runs them).
+Eigen::VectorXd revolved_eigenvalues(const TankAnalysis& a, const MeridianMesh& meridian, int sectors, int order,
+                                     int modes, long& tets, long& dofs, double& min_det) {
+  const RevolvedSpace r = revolved_fe_space(meridian, a.plane, sectors, order);
+  const Eigen::SparseMatrix<double> A = stiffness_matrix(r.space), B = free_surface_mass(r.space);
+  SloshModeOptions options;
+  options.count = modes;
+  options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
+  const NeumannSolver solver(r.space, A, vertex_graph_ordering(r.space));
+  tets = long(r.mesh.tetrahedra.rows());
+  dofs = long(r.space.nodes.rows());
+  min_det = r.min_jacobian_ratio;
+  return solve_sloshing_modes(solver.factor(), A, B, r.space.surface_nodes, r.space.nodes, options).lambda;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -56,11 +74,13 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
   int modes = 10, order = 3;
+  double ratio = 0;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--modes" && i + 1 < argc) modes = std::atoi(argv[++i]);
     else if (a == "--order" && i + 1 < argc) order = std::atoi(argv[++i]);
+    else if (a == "--ratio" && i + 1 < argc) ratio = std::atof(argv[++i]);
     else args.push_back(a);
   }
   if (args.size() < 2) {
@@ -94,30 +114,41 @@ int main(int argc, char** argv) {
     run_analysis(a, Stage::mesh);
     const int sectors = std::atoi(args[i].substr(colon + 1).c_str());
     const auto start = std::chrono::steady_clock::now();
-    const RevolvedSpace r = revolved_fe_space(a.meridian->mesh, a.plane, sectors, order);
-    const double t_space = seconds_since(start);
-    const Eigen::SparseMatrix<double> A = stiffness_matrix(r.space), B = free_surface_mass(r.space);
-    const double t_fe = seconds_since(start);
-    SloshModeOptions options;
-    options.count = modes;
-    options.axisymmetric = gravity_aligned_axis(*a.geometry, a.plane);
-    const NeumannSolver solver(r.space, A, vertex_graph_ordering(r.space));
-    const SloshModes s = solve_sloshing_modes(solver.factor(), A, B, r.space.surface_nodes, r.space.nodes, options);
+    long tets = 0, dofs = 0, coarse_tets = 0, coarse_dofs = 0;
+    double min_det = 0, coarse_det = 0;
+    const Eigen::VectorXd lambda =
+        revolved_eigenvalues(a, scaled_meridian_mesh(a, order, 1.0), sectors, order, modes, tets, dofs, min_det);
     const double seconds = seconds_since(start);
-    std::fprintf(stderr, "%ld triangles, surface size %.3g; space %.2f s, assembly %.2f s, modes %.2f s\n", long(a.meridian->mesh.triangles.rows()), a.meridian->mesh.surface_size, t_space, t_fe - t_space, seconds - t_fe);
-    double worst = 0;
+    // The estimate's coarse partner: sectors / ratio, every meridian size times the same ratio.
+    Eigen::VectorXd coarse;
+    double s = 0;
+    if (ratio > 1) {
+      const int coarse_sectors = std::max(3, int(std::lround(sectors / ratio)));
+      s = double(sectors) / coarse_sectors;
+      coarse = revolved_eigenvalues(a, scaled_meridian_mesh(a, order, s), coarse_sectors, order, modes + 4,
+                                    coarse_tets, coarse_dofs, coarse_det);
+    }
+    double worst = 0, lo = 1e300, hi = 0;
     std::string list;
-    for (int n = 0; n < modes && n < int(s.lambda.size()); ++n) {
-      const double e = s.lambda[n] / ref.modes.lambda[n] - 1.0;
+    for (int n = 0; n < modes && n < int(lambda.size()); ++n) {
+      const double e = lambda[n] / ref.modes.lambda[n] - 1.0;
       worst = std::max(worst, std::abs(e));
+      double estimate = 0;
+      if (coarse.size() > n) {
+        estimate = std::abs(coarse[n] - lambda[n]) / (std::pow(s, 2.0 * order) - 1.0) / lambda[n];
+        lo = std::min(lo, estimate / std::abs(e));
+        hi = std::max(hi, estimate / std::abs(e));
+      }
       if (n == 0 || std::abs(ref.modes.lambda[n] / ref.modes.lambda[n - 1] - 1.0) > 1e-9) {
-        char b[32];
-        std::snprintf(b, sizeof b, " %+.2e", e);
+        char b[48];
+        std::snprintf(b, sizeof b, coarse.size() > n ? " %+.2e (%.2e)" : " %+.2e", e, estimate);
         list += b;
       }
     }
+    if (ratio > 1)
+      std::printf("|   | coarse: %ld dofs, ratio %.3f, effectivity %.2f - %.2f | | | | | | |\n", coarse_dofs, s, lo, hi);
     std::printf("| %s | %d | %ld | %ld | %.3f | %.2e |%s | %.1f |\n", args[i].substr(0, colon).c_str(), sectors,
-                long(r.mesh.tetrahedra.rows()), long(r.space.nodes.rows()), r.min_jacobian_ratio, worst, list.c_str(),
+                tets, dofs, min_det, worst, list.c_str(),
                 seconds);
     std::fflush(stdout);
   }

@@ -111,6 +111,10 @@ struct TankAnalysis {
   Stage done = Stage::none;                    // the last stage run_analysis has completed
   std::shared_ptr<MeridianAnalysis> meridian;  // the meridian problems when method is axisymmetric
   std::unique_ptr<TankGeometry> geometry;
+  // The 3-D route revolves the meridian mesh of this coaxial domain (io/pipeline/route_3d_revolved.hpp)
+  // instead of meshing `geometry` with CGAL; null: CGAL. Set with the route; the sectors by its mesh stage.
+  std::shared_ptr<const TankGeometry> revolved_domain;
+  int revolved_sectors = 0;
   SurfacePlane plane;
   bool has_free_surface = true;
   LiquidMesh mesh;

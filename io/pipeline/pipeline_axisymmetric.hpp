@@ -45,6 +45,13 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
 // asked for a tank the meridian route cannot run.
 bool use_axisymmetric_method(TankAnalysis& a);
 
+// The order-`order` meridian mesh the meridian route makes for a.problem.mesh.accuracy (a.geometry
+// the coaxial domain, a.plane and a.has_free_surface set, as after its mesh stage), with the
+// surface, bulk and corner sizes and the wall turning scaled by `coarsening` (1: the same sizes;
+// the corners' grading zones kept, corner_accuracy times coarsening^(2 order)): the meshes revolved into the 3-D path's
+// tetrahedra (fem/revolved_mesh.hpp) and their coarser partners for the error estimate.
+MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double coarsening);
+
 // The stages of the meridian route are the MeridianRoute of io/pipeline/pipeline_axisymmetric.cpp
 // (meridian_route(), io/pipeline/analysis_route.hpp), run by run_analysis.
 

@@ -21,6 +21,7 @@
 #include "io/formats/geometry_input.hpp"
 #include "io/pipeline/analysis_route.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "io/pipeline/route_3d_revolved.hpp"
 #include "io/pipeline/blas_info.hpp"
 #include "io/pipeline/memory_guard.hpp"
 #include "io/pipeline/stage_guard.hpp"
@@ -260,6 +261,7 @@ std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool 
 }
 
 void estimate_mode_errors(TankAnalysis& a) {
+  if (a.revolved_sectors > 0) return estimate_revolved_errors(a);
   std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
   if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
     throw NumericalError("error estimate: no second mesh of this liquid could be solved (coarser ones are too "
@@ -310,6 +312,19 @@ void estimate_mode_errors(TankAnalysis& a) {
 class ThreeDRoute final : public AnalysisRoute {
  public:
   void mesh(TankAnalysis& a, const ProgressFunction& progress) const override {
+    if (a.revolved_domain) {  // the meridian mesh revolved (route_3d_revolved.hpp); the guards on its counts
+      report_progress(progress, "meshing: meridian section revolved", 0.0);
+      mesh_revolved(a);
+      MeshEstimate counts;
+      counts.tetrahedra = double(a.mesh.tetrahedra.rows());
+      counts.dofs = double(a.space.nodes.rows());
+      counts.surface_dofs = double(a.space.surface_nodes.size());
+      counts.thin_layer = true;  // its meshing time is made: the time model's fast-mesher rate
+      check_memory(a, counts.tetrahedra, counts.dofs, counts.surface_dofs, "factorising");
+      check_time(a, counts);
+      if (a.estimate_errors && a.has_free_surface) start_revolved_coarse_modes(a);
+      return;
+    }
     MeshEstimate estimate;
     MeshingOptions options = checked_meshing_options(a, estimate);
     MeshOptions& mesh = a.problem.mesh;
@@ -329,7 +344,7 @@ class ThreeDRoute final : public AnalysisRoute {
     report_progress(progress, "assembly (P" + std::to_string(a.problem.mesh.order) + " space)", 0.0);
     check_cancelled(a.cancel, "assembly");
     const bool curved = a.problem.mesh.order >= 2 && a.problem.mesh.curved;
-    a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
+    if (a.revolved_sectors == 0) a.space = build_fe_space(a.mesh, a.problem.mesh.order, curved ? a.geometry.get() : nullptr);
     std::future<Eigen::VectorXi> ordering;
     if (a.space.order >= 2)
       ordering = std::async(std::launch::async, [&space = a.space] { return vertex_graph_ordering(space); });
@@ -446,7 +461,7 @@ void check_mesh_limits(const TankProblem& problem, std::uint64_t memory_limit, b
   a.mesh_only = !solves_modes;
   a.geometry = tank_geometry(a.problem);
   a.plane = tank_free_surface(a.problem, *a.geometry);
-  if (use_axisymmetric_method(a)) return;
+  if (use_axisymmetric_method(a) || a.revolved_domain) return;
   MeshEstimate estimate;
   checked_meshing_options(a, estimate);
 }

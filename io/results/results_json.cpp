@@ -178,6 +178,10 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
 void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
   // A property of the FE space, which `mesh` does not build: written with the modes.
   results["mesh"]["partially_curved_wall_edges"] = a.space.partially_curved_edges;
+  if (a.revolved_sectors > 0) {
+    results["mesh"]["strategy"] = "revolved meridian";
+    results["mesh"]["revolved_sectors"] = a.revolved_sectors;
+  }
   const ModalQuantities& q = a.quantities;
   nlohmann::json modes = nlohmann::json::array();
   for (Eigen::Index n = 0; n < q.lambda.size(); ++n) {
