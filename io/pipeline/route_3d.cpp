@@ -314,14 +314,10 @@ class ThreeDRoute final : public AnalysisRoute {
   void mesh(TankAnalysis& a, const ProgressFunction& progress) const override {
     if (a.revolved_domain) {  // the meridian mesh revolved (route_3d_revolved.hpp); the guards on its counts
       report_progress(progress, "meshing: meridian section revolved", 0.0);
-      mesh_revolved(a);
-      MeshEstimate counts;
-      counts.tetrahedra = double(a.mesh.tetrahedra.rows());
-      counts.dofs = double(a.space.nodes.rows());
-      counts.surface_dofs = double(a.space.surface_nodes.size());
-      counts.thin_layer = true;  // its meshing time is made: the time model's fast-mesher rate
-      check_memory(a, counts.tetrahedra, counts.dofs, counts.surface_dofs, "factorising");
-      check_time(a, counts);
+      mesh_revolved(a, [&a](const MeshEstimate& counts) {
+        check_memory(a, counts.tetrahedra, counts.dofs, counts.surface_dofs, "meshing");
+        check_time(a, counts);
+      });
       if (a.estimate_errors && a.has_free_surface) start_revolved_coarse_modes(a);
       return;
     }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <numbers>
 
@@ -35,6 +36,7 @@ constexpr double kMeridianAccuracyFactor = 10.0, kLargestMeridianAccuracy = 1e-2
 // The estimate's coarse partner: sectors and meridian sizes this many times coarser (about; the
 // sectors are rounded and the ratio actually used is theirs).
 constexpr double kRevolvedCoarsening = 1.5;
+constexpr double kRevolvedNodesPerTetrahedron = 4.7;
 
 // The coaxial analysis whose meridian mesh is revolved: the problem on its coaxial domain.
 TankAnalysis meridian_analysis(const TankProblem& problem, bool has_free_surface) {
@@ -91,7 +93,7 @@ int revolved_max_azimuthal_number(const TankGeometry& geometry, const SurfacePla
   return m;
 }
 
-void mesh_revolved(TankAnalysis& a) {
+void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&)>& check) {
   const auto start = std::chrono::steady_clock::now();
   a.has_free_surface = a.plane.offset < a.revolved_domain->support_max(a.plane.up);
   const TankAnalysis m = meridian_analysis(a.problem, a.has_free_surface);
@@ -100,6 +102,17 @@ void mesh_revolved(TankAnalysis& a) {
   a.revolved_sectors =
       revolved_sectors(a.problem.mesh.accuracy, revolved_max_azimuthal_number(*m.geometry, m.plane, modes));
   const MeridianMesh meridian = scaled_meridian_mesh(m, 3, 1.0);
+  // Counts before revolving: 3 tetrahedra per triangle and sector (fewer at the axis), 4.7 P3 nodes
+  // per tetrahedron (4.66 to 4.68 measured on ring-baffled cylinders), and on Gamma0 the meridian's
+  // surface nodes times 3 per sector (vertices and edge nodes; face nodes left out).
+  MeshEstimate counts;
+  counts.tetrahedra = 3.0 * double(meridian.triangles.rows()) * a.revolved_sectors;
+  counts.dofs = kRevolvedNodesPerTetrahedron * counts.tetrahedra;
+  counts.surface_dofs = 3.0 * double(meridian.surface_nodes.size()) * a.revolved_sectors;
+  counts.surface_size = meridian.surface_size;
+  counts.bulk_size = meridian.bulk_size;
+  counts.thin_layer = true;  // the time model's fast-mesher rate: revolving takes no Mesh_3 time
+  if (check) check(counts);
   RevolvedSpace r = revolved_fe_space(meridian, a.plane, a.revolved_sectors, 3);
   a.mesh = std::move(r.mesh);
   a.space = std::move(r.space);

@@ -7,6 +7,8 @@
 // that isotropic grading cannot give at an edge singularity. The FE assembly, the eigensolver and
 // the coupling run unchanged.
 #pragma once
+#include <functional>
+
 #include "io/pipeline/pipeline.hpp"
 
 namespace sloshfem {
@@ -24,8 +26,9 @@ int revolved_max_azimuthal_number(const TankGeometry& geometry, const SurfacePla
 // The mesh stage of the 3-D route on a.revolved_domain: the meridian mesh for 10 times
 // mesh.accuracy (at most 1e-2), revolved over revolved_sectors; fills a.mesh, a.space (P3, built
 // here: TankAnalysis::revolved_sectors tells the FE stage), a.mesh_summary (the meridian's surface
-// and bulk sizes) and the timing.
-void mesh_revolved(TankAnalysis& a);
+// and bulk sizes) and the timing. `check` gets the predicted counts before the revolved mesh is
+// built (the memory and time guards; it throws to refuse).
+void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&)>& check);
 
 // Starts the error estimate's coarse partner on its own thread (a.coarse_modes): every meridian
 // size kRevolvedCoarsening times larger and the sectors fewer by the same ratio (its
