@@ -4,7 +4,8 @@
 // (meridian accuracy, sectors) it prints the dofs, the largest relative error over the first
 // `modes` modes, the error of each distinct mode, and the time of the 3-D part.
 // With --ratio S (> 1) a coarse partner (sectors / S, every meridian size times the ratio actually
-// used) gives the Richardson estimate at order 2p and its effectivity (estimate / true error).
+// used) gives the Richardson estimate at order 2p and its effectivity (estimate / true error);
+// --meridian-only keeps the sectors (the meridian sizes' part alone).
 //   build/bin/revolved_modes [--modes N] [--order P] [--ratio S] TANK MERIDIAN_ACCURACY:SECTORS...
 //   TANK: ring:DEPTH:WIDTH (below the surface, in R; R = 1, depth 1.2, thickness R/50) | cylinder
 //   (R = 1, depth 1) | bundled (data/tanks/baffled_cylinder.yaml, run from the repository root)
@@ -75,12 +76,14 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 int main(int argc, char** argv) {
   int modes = 10, order = 3;
   double ratio = 0;
+  bool meridian_only = false;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--modes" && i + 1 < argc) modes = std::atoi(argv[++i]);
     else if (a == "--order" && i + 1 < argc) order = std::atoi(argv[++i]);
     else if (a == "--ratio" && i + 1 < argc) ratio = std::atof(argv[++i]);
+    else if (a == "--meridian-only") meridian_only = true;
     else args.push_back(a);
   }
   if (args.size() < 2) {
@@ -123,8 +126,8 @@ int main(int argc, char** argv) {
     Eigen::VectorXd coarse;
     double s = 0;
     if (ratio > 1) {
-      const int coarse_sectors = std::max(3, int(std::lround(sectors / ratio)));
-      s = double(sectors) / coarse_sectors;
+      const int coarse_sectors = meridian_only ? sectors : std::max(3, int(std::lround(sectors / ratio)));
+      s = meridian_only ? ratio : double(sectors) / coarse_sectors;
       coarse = revolved_eigenvalues(a, scaled_meridian_mesh(a, order, s), coarse_sectors, order, modes + 4,
                                     coarse_tets, coarse_dofs, coarse_det);
     }
