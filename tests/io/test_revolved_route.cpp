@@ -1,0 +1,54 @@
+// The 3-D route on a ring-baffled cylinder (io/pipeline/route_3d_revolved.hpp): with order auto it
+// revolves the meridian mesh into P3 tetrahedra, and its eigenvalues are within the request of the
+// meridian path's. On CGAL's isotropic mesh (main before the revolved mesh) ring 0.15:0.3 erred by
+// 1.05e-3 at 1e-3 (docs/performance.md, "Error estimates near singular edges"); the estimates are
+// flagged not trusted, since the coarse partner misses the meridian part of the error.
+// ctest label: slow
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "io/pipeline/pipeline.hpp"
+#include "tests/tank_shapes.hpp"
+
+using namespace sloshfem;
+
+TEST(RevolvedRoute, ARingBaffleOnThe3dPathIsWithinTheRequest) {
+  constexpr double kAccuracy = 1e-3;
+  TankProblem problem;
+  problem.source_file = "test:ring";
+  problem.shape = test_support::cylinder(1.0, 2.0);
+  problem.fill = {false, 1.2};
+  problem.internals.push_back(test_support::ring_baffle(1.2, 0.15, 0.3, 0.02));
+  problem.mesh = MeshOptions{};
+  problem.mesh.size = 0.0;
+  problem.mesh.graded = true;
+  problem.mesh.order = 0;
+  problem.mesh.accuracy = kAccuracy;
+  problem.modes = 4;
+  problem.method = AnalysisMethod::three_d;
+  TankAnalysis a;
+  a.problem = problem;
+  a.estimate_errors = true;
+  run_analysis(a, Stage::modes);
+  EXPECT_GT(a.revolved_sectors, 0) << "the ring's 3-D mesh is not the revolved meridian mesh";
+  EXPECT_EQ(a.space.order, 3);
+  TankAnalysis reference;
+  reference.problem = problem;
+  reference.problem.method = AnalysisMethod::axisymmetric;
+  reference.problem.mesh.accuracy = 1e-8;
+  reference.picture_mesh = false;
+  run_analysis(reference, Stage::modes);
+  ASSERT_GE(a.modes.lambda.size(), problem.modes);
+  ASSERT_GE(reference.modes.lambda.size(), problem.modes);
+  ASSERT_EQ(a.lambda_error_estimate.size(), a.modes.lambda.size());
+  for (int n = 0; n < problem.modes; ++n) {
+    const double error = a.modes.lambda[n] / reference.modes.lambda[n] - 1.0;
+    std::printf("mode %d: %d sectors, %ld dofs, error %+.2e, estimate %.2e\n", n + 1, a.revolved_sectors,
+                long(a.space.nodes.rows()), error, a.lambda_error_estimate[n]);
+    EXPECT_LT(std::abs(error), kAccuracy) << "mode " << n + 1;
+    EXPECT_FALSE(a.lambda_error_trusted[std::size_t(n)]) << "mode " << n + 1;
+  }
+  EXPECT_NE(a.lambda_error_note.find("not trusted"), std::string::npos) << a.lambda_error_note;
+}
