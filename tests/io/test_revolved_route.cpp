@@ -1,8 +1,9 @@
 // The 3-D route on a ring-baffled cylinder (io/pipeline/route_3d_revolved.hpp): with order auto it
 // revolves the meridian mesh into P3 tetrahedra, and its eigenvalues are within the request of the
-// meridian path's. On CGAL's isotropic mesh (main before the revolved mesh) ring 0.15:0.3 erred by
-// 1.05e-3 at 1e-3 (docs/performance.md, "Error estimates near singular edges"); the estimates are
-// flagged not trusted, since the coarse partner misses the meridian part of the error.
+// meridian path's. On CGAL's isotropic mesh (main 99372b7, `sloshfem modes --method 3d`, the same
+// ring, 4 modes at 1e-3) the first pair erred by 1.05e-3 with 172,549 dofs (65.7 s CPU); revolved
+// over 8 sectors: 1.6e-5 and 2.1e-4 with 75,524 dofs (6.2 s CPU). The estimates are flagged not
+// trusted, since the coarse partner misses the meridian part of the error.
 // ctest label: slow
 #include <gtest/gtest.h>
 
