@@ -186,11 +186,8 @@ int three_d_auto_order(const MeshOptions& mesh) {
   return mesh.accuracy <= kThreeDCubicAccuracy ? 3 : 2;
 }
 
-// The coaxial domain the 3-D route revolves the meridian mesh of (io/pipeline/route_3d_revolved.hpp),
-// or null when CGAL meshes the tank: a graded mesh of order auto or 3 without an explicit surface
-// size, a free surface, a tank of revolution about the apparent gravity with at least one internal,
-// all of them coaxial (the tanks the meridian path takes). Bare tanks keep CGAL's mesh
-// (docs/performance.md, "Revolved meshes on the 3-D path").
+// The coaxial domain whose meridian mesh the 3-D route revolves (route_3d_revolved.hpp; null: CGAL):
+// graded, order auto or 3, no explicit surface size, a free surface, internals all coaxial.
 std::shared_ptr<const TankGeometry> revolvable_domain(const TankAnalysis& a) {
   const MeshOptions& mesh = a.problem.mesh;
   if (a.problem.internals.empty() || !mesh.graded || mesh.surface_size > 0 || (mesh.order != 0 && mesh.order != 3))
@@ -207,8 +204,7 @@ std::shared_ptr<const TankGeometry> revolvable_domain(const TankAnalysis& a) {
   return std::shared_ptr<const TankGeometry>(std::move(probe.geometry));
 }
 
-// The 3-D path has P1, P2 and P3: auto picks three_d_auto_order (P3 on a revolved mesh), and order 4
-// is refused.
+// The 3-D path has P1, P2, P3: auto picks P3 on a revolved mesh, else three_d_auto_order; 4 is refused.
 bool three_d(TankAnalysis& a) {
   if (!a.revolved_domain) a.revolved_domain = revolvable_domain(a);
   if (a.problem.mesh.order == 0) a.problem.mesh.order = a.revolved_domain ? 3 : three_d_auto_order(a.problem.mesh);
@@ -250,10 +246,7 @@ MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double coars
   options.grading.bulk_size *= coarsening;
   options.wall_turning *= coarsening;
   options.corner_request_size *= coarsening;  // else the corners' zones grow with the sizes there
-  // The element touching a rim errs like corner_accuracy: scaled so that its error grows like the
-  // rest, coarsening^(2 order) (with the floor kept, a coarse partner at 1.5 read 0.03 of a ring
-  // baffle's first mode's error, 5.1e-7 against 1.1e-5).
-  options.corner_accuracy *= std::pow(coarsening, 2.0 * order);
+  options.corner_accuracy *= std::pow(coarsening, 2.0 * order);  // the rim element's error, like the rest
   return mesh_meridian(bare_tank(*a.geometry), meridian_frame(*a.geometry, a.plane.up), a.plane, a.has_free_surface,
                        options);
 }
