@@ -195,7 +195,11 @@ std::shared_ptr<const TankGeometry> revolvable_domain(const TankAnalysis& a) {
   TankAnalysis probe;
   probe.problem = a.problem;
   probe.problem.method = AnalysisMethod::automatic;  // tank_geometry's coaxial domain where it can
-  probe.geometry = tank_geometry(probe.problem);
+  try {
+    probe.geometry = tank_geometry(probe.problem);
+  } catch (const std::exception&) {
+    return nullptr;  // the 3-D path's own domain reports what is wrong with the tank
+  }
   if (!is_coaxial_domain(*probe.geometry)) return nullptr;
   probe.plane = tank_free_surface(probe.problem, *probe.geometry);
   if (!(probe.plane.offset < probe.geometry->support_max(probe.plane.up))) return nullptr;
