@@ -18,6 +18,7 @@
 #include "fem/stopwatch.hpp"
 #include "io/formats/geometry_input.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "modal/axisymmetric_modes.hpp"
 #include "modal/error_estimate.hpp"
 #include "modal/sloshing_modes.hpp"
 
@@ -74,6 +75,36 @@ CoarseModes revolved_modes(const TankAnalysis& m, const SurfacePlane& plane, dou
   return out;
 }
 
+// Largest azimuthal number among the first `modes` 3-D modes (m >= 1 counted twice) of a coarse
+// meridian solve (P2 at kAzimuthalProbeAccuracy): a baffle reorders the modes, so the bare free
+// surface's m_max can be one short (ring 0.05:0.1, 10 modes: the tenth is m = 5, not 4). 0 when the
+// solve fails (the caller falls back on revolved_max_azimuthal_number).
+constexpr double kAzimuthalProbeAccuracy = 1e-3;
+int meridian_max_azimuthal_number(const TankProblem& problem, int modes) {
+  try {
+    TankAnalysis probe;
+    probe.problem = problem;
+    probe.problem.method = AnalysisMethod::axisymmetric;
+    probe.problem.mesh.order = 2;
+    probe.problem.mesh.accuracy = kAzimuthalProbeAccuracy;
+    probe.problem.modes = modes + 2;
+    probe.picture_mesh = false;
+    probe.estimate_errors = false;
+    run_analysis(probe, Stage::modes);
+    const MeridianModes& mm = probe.meridian->modes;
+    int count = 0, m_max = 0;
+    for (Eigen::Index k = 0; k < mm.lambda.size() && count < modes; ++k) {
+      count += mm.m[k] == 0 ? 1 : 2;
+      m_max = std::max(m_max, int(mm.m[k]));
+    }
+    return count >= modes ? m_max : 0;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 }  // namespace
 
 int revolved_sectors(double accuracy, int max_azimuthal_number) {
@@ -99,8 +130,9 @@ void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&
   const TankAnalysis m = meridian_analysis(a.problem, a.has_free_surface);
   a.plane = m.plane;  // Gamma0 of the coaxial domain, which the meridian mesh has
   const int modes = std::max(a.problem.modes, 1);
-  a.revolved_sectors =
-      revolved_sectors(a.problem.mesh.accuracy, revolved_max_azimuthal_number(*m.geometry, m.plane, modes));
+  int m_max = meridian_max_azimuthal_number(a.problem, modes);
+  if (m_max == 0) m_max = revolved_max_azimuthal_number(*m.geometry, m.plane, modes);
+  a.revolved_sectors = revolved_sectors(a.problem.mesh.accuracy, m_max);
   const MeridianMesh meridian = scaled_meridian_mesh(m, 3, 1.0);
   // Counts before revolving: 3 tetrahedra per triangle and sector (fewer at the axis), 4.7 P3 nodes
   // per tetrahedron (4.66 to 4.68 measured on ring-baffled cylinders), and on Gamma0 the meridian's

@@ -13,7 +13,9 @@
 
 namespace sloshfem {
 
-// Sectors for the relative eigenvalue error `accuracy` on modes up to azimuthal number m_max: the
+// Sectors for the relative eigenvalue error `accuracy` on modes up to azimuthal number m_max (the
+// mesh stage takes it from a coarse meridian solve of the tank, else from
+// revolved_max_azimuthal_number): the
 // P3 interpolation of cos(m theta) over sectors of angle dtheta costs about kRevolvedAzimuthalError
 // (m dtheta)^6 of the eigenvalue, held to half the request (the meridian sizes take the rest).
 int revolved_sectors(double accuracy, int max_azimuthal_number);
