@@ -5,7 +5,6 @@
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
-#include <CGAL/Mesh_3/Triangulation_helpers.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
@@ -167,69 +166,13 @@ class BudgetedRandomPerturbation final : public RandomPerturbation {
                                             const FT& sliver_bound, std::vector<Vertex_handle>& modified_vertices,
                                             bool* could_lock_zone) const override {
     if (failures_ >= budget_) return {false, v};
-    auto result = random_moves(v, slivers, c3t3, domain, criterion, sliver_bound, modified_vertices, could_lock_zone);
+    auto result = RandomPerturbation::do_perturb(v, slivers, c3t3, domain, criterion, sliver_bound,
+                                                 modified_vertices, could_lock_zone);
     if (!result.first) ++failures_;
     return result;
   }
 
  private:
-  using Tr = Complex::Triangulation;
-  using TriangulationHelpers = CGAL::Mesh_3::Triangulation_helpers<Tr>;
-  // A search gives up after this many moves without raising the star's smallest angle, but only
-  // where that angle is already at least kEarlyStopAngle [deg], the smallest dihedral angle the
-  // meshes are held to (test_liquid_mesh): slivers below it get all 100 moves, as before. Giving up
-  // below it too let the low-fill ellipsoid at h = 0.1 end at 8.0 deg.
-  static constexpr unsigned int kHopelessMoves = 30;
-  static constexpr double kEarlyStopAngle = 10.0;
-
-  // CGAL 5.5's Li_random_perturbation::apply_perturbation, move for move and draw for draw, but a
-  // search on a star whose smallest angle is at least kEarlyStopAngle gives up after kHopelessMoves
-  // moves of which none raised that angle: on the P3 cylinder at 1e-5, 3 of 16 searches ran all
-  // 100 moves and took half of the random perturbation's time, each move re-triangulating the star
-  // with its surface intersections.
-  std::pair<bool, Vertex_handle> random_moves(const Vertex_handle& v, const std::vector<Cell_handle>& slivers,
-                                              Complex& c3t3, const Domain& domain, const SliverCriterion& criterion,
-                                              const FT& sliver_bound, std::vector<Vertex_handle>& modified_vertices,
-                                              bool* could_lock_zone) const {
-    Tr& tr = c3t3.triangulation();
-    const auto point = tr.geom_traits().construct_point_3_object();
-    const auto weighted = tr.geom_traits().construct_weighted_point_3_object();
-    const auto translate = tr.geom_traits().construct_translated_point_3_object();
-    const auto vector = tr.geom_traits().construct_vector_3_object();
-    modified_vertices.clear();
-    CGAL::Mesh_3::C3T3_helpers<Complex, Domain> helper(c3t3, domain);
-    const FT sq_norm = this->compute_perturbation_sq_amplitude(v, c3t3, this->sphere_sq_radius());
-    const Tr::Bare_point initial = point(tr.point(v));
-    bool improved = false;
-    double smallest = criterion.get_max_value();
-    for (const Cell_handle& c : slivers) smallest = std::min(smallest, criterion(c));
-    const bool may_stop = smallest >= kEarlyStopAngle;
-    Vertex_handle moving = v;
-    Vertex_set moved_vertices;
-    for (unsigned int attempt = 1; attempt <= this->max_try_nb(); ++attempt) {
-      if (may_stop && !improved && attempt > kHopelessMoves) break;
-      Tr::Bare_point p = translate(initial, this->random_vector(c3t3, sq_norm, false));
-      if (c3t3.in_dimension(moving) < 3) p = helper.project_on_surface(moving, p);
-      if (TriangulationHelpers().inside_protecting_balls(tr, moving, p)) continue;
-      const Vector_3 move = vector(initial, p);
-      const Weighted_point target = weighted(p);
-      std::vector<Vertex_handle> changed;
-      const std::pair<bool, Vertex_handle> update =
-          helper.update_mesh(moving, move, target, criterion, std::back_inserter(changed), could_lock_zone);
-      if (could_lock_zone && !*could_lock_zone) return {false, Vertex_handle()};
-      moving = update.second;
-      if (!update.first) continue;
-      improved = true;
-      moved_vertices.insert(changed.begin(), changed.end());
-      if (helper.number_of_incident_slivers(moving, criterion, sliver_bound) < slivers.size()) {
-        std::copy(moved_vertices.begin(), moved_vertices.end(), std::back_inserter(modified_vertices));
-        return {true, moving};
-      }
-    }
-    if (improved) std::copy(moved_vertices.begin(), moved_vertices.end(), std::back_inserter(modified_vertices));
-    return {improved, moving};
-  }
-
   std::size_t budget_;
   mutable std::size_t failures_ = 0;
 };
