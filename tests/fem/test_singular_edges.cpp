@@ -11,6 +11,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "fem/cgal_mesher.hpp"
 #include "fem/geometry.hpp"
@@ -254,6 +255,19 @@ TEST(SingularEdgeEstimate, ASphereFilledAboveItsEquatorMeetsTheRequest) {
   EXPECT_NE(note.find("contact lines are graded"), std::string::npos) << note;
 }
 
+// The guards' P2 tetrahedron count for the analysed tank's meshing options, with its singular
+// edges graded as the analysis did and with the grading off.
+std::pair<double, double> graded_and_ungraded_mesh_estimates(const TankAnalysis& a) {
+  MeshingOptions options;
+  options.size = a.problem.mesh.size;
+  options.graded_modes = kAccuracyModes;
+  options.accuracy = a.problem.mesh.accuracy;
+  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
+  const double graded = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  options.singular_edge_ratio = 0.0;
+  return {graded, estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra};
+}
+
 // The guards' mesh estimate counts the contact line's grading: without it, it read the sphere filled
 // to 1.6 R at 1e-3 at about half its tetrahedra.
 TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheContactLinesGrading) {
@@ -261,14 +275,7 @@ TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheContactLinesGrading) {
   a.problem = sphere_problem(1.6);
   a.problem.mesh.accuracy = 1e-3;
   run_analysis(a, Stage::mesh);
-  MeshingOptions options;
-  options.size = a.problem.mesh.size;
-  options.graded_modes = kAccuracyModes;
-  options.accuracy = a.problem.mesh.accuracy;
-  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
-  const double estimate = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
-  options.singular_edge_ratio = 0.0;
-  const double without = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  const auto [estimate, without] = graded_and_ungraded_mesh_estimates(a);
   const double tets = double(a.mesh.tetrahedra.rows());
   std::printf("tetrahedra %.0f, estimate %.0f (without the contact line's grading %.0f)\n", tets, estimate, without);
   EXPECT_GT(estimate / tets, 0.67);
@@ -285,14 +292,7 @@ TEST(SingularEdgeEstimate, TheMeshEstimateCountsTheRimsGrading) {
   a.problem.mesh.accuracy = 3e-3;
   a.problem.method = AnalysisMethod::three_d;
   run_analysis(a, Stage::mesh);
-  MeshingOptions options;
-  options.size = a.problem.mesh.size;
-  options.graded_modes = kAccuracyModes;
-  options.accuracy = a.problem.mesh.accuracy;
-  options.singular_edge_ratio = a.problem.mesh.singular_edge_ratio;
-  const double estimate = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
-  options.singular_edge_ratio = 0.0;
-  const double without = estimate_mesh(*a.geometry, a.plane, true, options, 2).tetrahedra;
+  const auto [estimate, without] = graded_and_ungraded_mesh_estimates(a);
   const double tets = double(a.mesh.tetrahedra.rows());
   std::printf("tetrahedra %.0f, estimate %.0f (without the rims' grading %.0f)\n", tets, estimate, without);
   EXPECT_TRUE(a.mesh_summary.internal_edges_graded);
