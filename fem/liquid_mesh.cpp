@@ -177,20 +177,6 @@ DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane
                        options.surface_size, options.accuracy, options.order);
 }
 
-// The singular edges' summary (MeshingSummary).
-void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
-                           MeshingSummary& summary) {
-  summary.singular_edges = int(edges.size());
-  summary.singular_edge_length = 0.0;
-  summary.singular_edges_on_internals = false;
-  const double near = 1e-3 * geometry.size_scale();
-  for (const SingularEdge& e : edges) {
-    summary.singular_edge_length += (e.b - e.a).norm();
-    if (distance_to_internals(geometry, 0.5 * (e.a + e.b)) < near) summary.singular_edges_on_internals = true;
-  }
-  summary.smallest_singular_exponent = smallest_singular_exponent(edges);
-}
-
 // Rim neighbours of every vertex: the other ends of its edges shared by a wall and a
 // free-surface facet.
 std::vector<std::vector<int>> rim_neighbours(const LiquidMesh& mesh) {

@@ -76,4 +76,17 @@ double rim_grading_cells(const TankGeometry& geometry, const SurfacePlane& plane
   return cells;
 }
 
+void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
+                           MeshingSummary& summary) {
+  summary.singular_edges = int(edges.size());
+  summary.singular_edge_length = 0.0;
+  summary.singular_edges_on_internals = false;
+  const double near = 1e-3 * geometry.size_scale();
+  for (const SingularEdge& e : edges) {
+    summary.singular_edge_length += (e.b - e.a).norm();
+    if (distance_to_internals(geometry, 0.5 * (e.a + e.b)) < near) summary.singular_edges_on_internals = true;
+  }
+  summary.smallest_singular_exponent = smallest_singular_exponent(edges);
+}
+
 }  // namespace sloshfem

@@ -32,4 +32,9 @@ GradedEdges graded_edges(const TankGeometry& geometry, const std::vector<Singula
 double rim_grading_cells(const TankGeometry& geometry, const SurfacePlane& plane, bool has_free_surface,
                          const MeshingOptions& options, double surface_size, double felt_depth, const SizeField& outer);
 
+// MeshingSummary's singular-edge fields from the edges found: their count and total length,
+// whether one lies on an internal, and their smallest exponent.
+void record_singular_edges(const TankGeometry& geometry, const std::vector<SingularEdge>& edges,
+                           MeshingSummary& summary);
+
 }  // namespace sloshfem
