@@ -160,6 +160,7 @@ void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&
   std::tie(s.min_dihedral_deg, s.max_dihedral_deg) = dihedral_angle_range(a.mesh);
   s.connected_components = s.boundary_components = 1;
   a.problem.mesh.surface_size = s.surface_size;
+  a.problem.mesh.size = s.bulk_size;  // what results.json's input.mesh reports as the sizes used
   s.seconds = seconds_since(start);
   a.timings["mesh"] = s.seconds;
 }

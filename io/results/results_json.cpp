@@ -1,5 +1,6 @@
 #include "io/results/results_json.hpp"
 #include "io/results/trusted_estimate.hpp"
+#include "fem/assembly.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -178,6 +179,12 @@ void add_liquid_blocks(nlohmann::json& results, const TankProblem& problem, cons
 void add_modes_block(nlohmann::json& results, const TankAnalysis& a) {
   // A property of the FE space, which `mesh` does not build: written with the modes.
   results["mesh"]["partially_curved_wall_edges"] = a.space.partially_curved_edges;
+  // The volume the FE model integrates over (curved elements): on a revolved mesh with few sectors
+  // the straight tetrahedra's volume_relative_error is percents while this one is round-off.
+  // The meridian path's `space` is only the P1 picture of its revolved mesh: no such value there.
+  if (a.method == AnalysisMethod::three_d)
+    results["mesh"]["fe_volume_relative_error"] =
+        relative_error(volume_moments(a.space).volume, a.geometry->clipped_moments(a.plane).volume);
   if (a.revolved_sectors > 0) {
     results["mesh"]["strategy"] = "revolved meridian";
     results["mesh"]["revolved_sectors"] = a.revolved_sectors;

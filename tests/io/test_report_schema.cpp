@@ -83,8 +83,8 @@ TEST(ResultsSchema, ModesResultsValidateAndBrokenCopiesFail) {
     doc["modes"][0]["lambda"] = nullptr;  // what a NaN becomes
     broken.emplace_back("null lambda", doc);
     doc = good;
-    doc["mesh"]["order"] = 3;
-    broken.emplace_back("order 3", doc);
+    doc["mesh"]["order"] = 4;
+    broken.emplace_back("order 4", doc);
     doc = good;
     doc["free_surface"].erase("normal");
     broken.emplace_back("no free_surface.normal", doc);
@@ -100,6 +100,32 @@ TEST(ResultsSchema, ModesResultsValidateAndBrokenCopiesFail) {
     for (const auto& [what, document] : broken) {
       const std::string path = tmp.write("broken.json", document.dump(2));
       EXPECT_NE(validate(path, tmp, messages), 0) << what << " was accepted";
+    }
+  }
+}
+
+// The 3-D path's P3 elements and its revolved mesh of a baffled tank write results.json files that
+// validate (before the schema knew them, `mesh.order: 3` and `mesh.strategy: "revolved meridian"` were
+// rejected), and the curved FE model's volume is the exact one where the straight tetrahedra's is not.
+TEST(ResultsSchema, CubicAndRevolvedMeshResultsValidate) {
+  ASSERT_FALSE(binary().empty()) << "SLOSHFEM_BIN is not set (ctest sets it)";
+  ASSERT_TRUE(have_jsonschema()) << kNoJsonschema;
+  TempDir tmp;
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"cylinder.yaml", " --method 3d --order 3 --size 0.4"}, {"baffled_cylinder.yaml", " --method 3d --accuracy 1e-2"}};
+  for (const auto& [tank, options] : runs) {
+    const std::string out = tmp.file("modes_" + tank), log = tmp.file("modes.log");
+    const int status =
+        run(quote(binary()) + " modes " + quote(kSourceDir + "/data/tanks/" + tank) + options + " --quiet --out " + quote(out), log);
+    ASSERT_EQ(status, 0) << tank << ": " << read_file(log);
+    std::string messages;
+    EXPECT_EQ(validate(out + "/results.json", tmp, messages), 0) << tank << ": " << messages;
+    const json mesh = json::parse(read_file(out + "/results.json")).at("mesh");
+    EXPECT_EQ(mesh.at("order").get<int>(), 3) << tank;
+    EXPECT_LT(mesh.at("fe_volume_relative_error").get<double>(), 1e-4) << tank;
+    if (tank == "baffled_cylinder.yaml") {
+      EXPECT_EQ(mesh.at("strategy").get<std::string>(), "revolved meridian");
+      EXPECT_GT(mesh.at("volume_relative_error").get<double>(), 10 * mesh.at("fe_volume_relative_error").get<double>());
     }
   }
 }
