@@ -168,8 +168,15 @@ std::string section_mesh(const json& r) {
       {"simply connected", "simply_connected"}
   });
   s += kv_table(rows);
+  const json* strategy = at(mesh, "strategy");
+  const bool anisotropic = strategy && strategy->is_string() && strategy->get<std::string>() == "revolved meridian";
+  // A revolved section's elements are thin across a rim and long around the axis by design; what
+  // bounds their interpolation error is the largest angle (the maximum-angle condition), not the smallest.
   if (const auto d = num(at(mesh, "min_dihedral_deg")); d && *d < 5.0)
-    s += "<p class=\"warn\">The smallest dihedral angle is below 5&deg;: expect degraded accuracy.</p>\n";
+    s += anisotropic ? "<p>The smallest dihedral angle is that of the revolved section's anisotropic elements (thin "
+                       "across the rims, long around the axis); the largest angle is the one that bounds their "
+                       "interpolation error.</p>\n"
+                     : "<p class=\"warn\">The smallest dihedral angle is below 5&deg;: expect degraded accuracy.</p>\n";
   return s + "</section>\n";
 }
 

@@ -282,6 +282,19 @@ TEST(ReportHtml, SummaryLineStatesTheSolvedMesh) {
   EXPECT_EQ(meridian.find("8668 tetrahedra"), meridian.find("8668 tetrahedra", meridian.find("id=\"mesh\"")));
 }
 
+// A thin dihedral angle warns on an isotropic mesh, not on the revolved section's anisotropic elements,
+// where it is by design (the warning was printed on every revolved baffled tank).
+TEST(ReportHtml, SmallDihedralAnglesWarnOnlyOnIsotropicMeshes) {
+  const std::string warning = "expect degraded accuracy";
+  json d = minimal_document();
+  d["mesh"]["min_dihedral_deg"] = 0.02;
+  EXPECT_NE(render_report_html(d, ReportGeometry()).find(warning), std::string::npos);
+  d["mesh"]["strategy"] = "revolved meridian";
+  const std::string revolved = render_report_html(d, ReportGeometry());
+  EXPECT_EQ(revolved.find(warning), std::string::npos);
+  EXPECT_NE(revolved.find("anisotropic elements"), std::string::npos);
+}
+
 TEST(ReportHtml, MinimalDocumentSaysNotComputed) {
   const std::string html = render_report_html(minimal_document(), ReportGeometry());
   EXPECT_TRUE(well_formed(html));
