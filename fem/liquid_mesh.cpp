@@ -137,8 +137,9 @@ std::vector<std::vector<Eigen::Vector3d>> feature_polylines(const TriangleSurfac
   return chain_polylines(s.V, features);
 }
 
-// Length of the rim of the clipped surface: the edges between cap and wall triangles.
-double rim_length(const TriangleSurface& s, const SurfacePlane& plane, double tol) {
+// Length of the rim of the clipped surface (the edges between cap and wall triangles), each edge
+// weighted by contact_line_weight of the exact wall's contact angle at its midpoint.
+double weighted_rim_length(const TriangleSurface& s, const SurfacePlane& plane, double tol, const TankGeometry& exact) {
   std::map<std::pair<int, int>, int> cap_count, count;
   for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
     const bool cap = on_free_surface(s.V, s.F.row(f), plane, tol);
@@ -151,27 +152,31 @@ double rim_length(const TriangleSurface& s, const SurfacePlane& plane, double to
   }
   double length = 0.0;
   for (const auto& [edge, n] : count)
-    if (n == 2 && cap_count[edge] == 1) length += (s.V.row(edge.first) - s.V.row(edge.second)).norm();
+    if (n == 2 && cap_count[edge] == 1) {
+      const Eigen::Vector3d a = s.V.row(edge.first), b = s.V.row(edge.second);
+      length += contact_line_weight(exact_contact_angle(exact, 0.5 * (a + b), plane.up)) * (a - b).norm();
+    }
   return length;
 }
 
 // Vertices of the tagged boundary go onto the exact wall and the plane; rim vertices (both)
 // alternate between the two projections, ending on the plane so that Gamma0 is exactly flat.
-// Size field of a graded mesh. Its wavenumbers need the perimeter of Gamma0: the rim of the
-// bulk-size tessellation `bulk_boundary` when the caller has it, else of a tessellation at half the
-// bulk size but no finer than 1/100 of the tank (the estimate must stay cheap for any mesh.size).
+// Size field of a graded mesh. Its wavenumbers need the perimeter of Gamma0, weighted by the contact
+// angles: the rim of the bulk-size tessellation `bulk_boundary` when the caller has it, else of a
+// tessellation at half the bulk size but no finer than 1/100 of the tank (the estimate must stay
+// cheap for any mesh.size).
 DepthGrading grading_for(const TankGeometry& geometry, const SurfacePlane& plane, const MeshingOptions& options,
                          const TriangleSurface* bulk_boundary) {
   const double tol = 1e-9 * geometry.size_scale();
   double perimeter = 0.0;
   if (bulk_boundary != nullptr) {
-    perimeter = rim_length(*bulk_boundary, plane, tol);
+    perimeter = weighted_rim_length(*bulk_boundary, plane, tol, geometry);
   } else {
     const double spacing = std::max(0.5 * options.size, 0.01 * geometry.size_scale());
     TriangleSurface wall;
     geometry.tessellate(spacing, wall.V, wall.F);
     keep_vertices_off_plane(wall, plane, 0.04 * spacing);
-    perimeter = rim_length(clip_below_plane(wall, plane), plane, tol);
+    perimeter = weighted_rim_length(clip_below_plane(wall, plane), plane, tol, geometry);
   }
   return depth_grading(options.graded_modes, free_surface_section(geometry, plane).area, perimeter, options.size,
                        options.surface_size, options.accuracy, options.order);

@@ -17,6 +17,8 @@ double weyl_wavenumber(int n, double area, double perimeter) {
   return (-perimeter + std::sqrt(perimeter * perimeter + 4.0 * area * c)) / (2.0 * area);
 }
 
+double contact_line_weight(double omega) { return std::min(1.0, 0.5 * std::numbers::pi / omega); }
+
 double surface_size_times_wavenumber(double accuracy, int order) {
   if (!(accuracy > 0)) throw NumericalError("mesh sizing needs a positive eigenvalue accuracy");
   const GradedErrorModel model = graded_error_model(order);

@@ -36,6 +36,15 @@ struct DepthGrading {
 // (the constant mode is counted). Within a few % for the cylinder and the box.
 double weyl_wavenumber(int n, double area, double perimeter);
 
+// Weight of a contact line where the wall meets the free surface at the liquid's interior angle
+// `omega` [rad] in the perimeter P of weyl_wavenumber. The two-term asymptotics of sloshing eigenvalues
+// (Levitin, Parnovski, Polterovich and Sher, "Sloshing, Steklov and corners") give such a line
+// pi / (2 omega) times the boundary term of a vertical wall: an overhanging wall (a dome filled above
+// its equator) lowers the count and raises k_N. Only omega > pi/2 is weighted (the weight is at most 1):
+// below it the Neumann term already over-estimates k_N (by 8 % on the half-full sphere) and the
+// sizing stays as measured.
+double contact_line_weight(double omega);
+
 // k_N h_s at which the graded meshes' error model of the element order (fem/mesh_error_model.hpp;
 // orders 1 and 2 share P2's) gives kAccuracyMargin times `accuracy`.
 double surface_size_times_wavenumber(double accuracy, int order = 2);

@@ -56,9 +56,8 @@ constexpr double kReliableFaceShape = 0.02;
 
 bool near_integer(double x) { return std::abs(x - std::round(x)) < kIntegerExponentTolerance; }
 
-// The liquid's interior angle at a contact line through `mid`, from the exact wall's outward normal
-// (the implicit function's gradient, by central differences, at the wall point nearest `mid`) and
-// the plane's outward normal `up`: pi - the angle between them.
+}  // namespace
+
 double exact_contact_angle(const TankGeometry& tank, const Eigen::Vector3d& mid, const Eigen::Vector3d& up) {
   const Eigen::Vector3d p = tank.project_to_wall(mid);
   const double step = 1e-6 * tank.size_scale();
@@ -70,8 +69,6 @@ double exact_contact_angle(const TankGeometry& tank, const Eigen::Vector3d& mid,
   if (!(gradient.norm() > 0)) return 0.5 * kPi;
   return kPi - std::acos(std::clamp(gradient.normalized().dot(up), -1.0, 1.0));
 }
-
-}  // namespace
 
 std::vector<SingularEdge> find_singular_edges(const TriangleSurface& s, const SurfacePlane& plane,
                                               bool has_free_surface, double max_depth, double tol,

@@ -42,6 +42,11 @@ std::vector<SingularEdge> find_singular_edges(const TriangleSurface& boundary, c
                                               bool has_free_surface, double max_depth, double tol,
                                               const TankGeometry* exact = nullptr);
 
+// The liquid's interior angle [rad] at a contact line through `mid`, from the exact wall's outward
+// normal (the implicit function's gradient at the wall point nearest `mid`) and the plane's outward
+// normal `up`: pi - the angle between them (pi/2 on a vertical wall, above it on an overhanging one).
+double exact_contact_angle(const TankGeometry& tank, const Eigen::Vector3d& mid, const Eigen::Vector3d& up);
+
 // Smallest singular exponent pi / omega of the edges; +infinity when there are none.
 double smallest_singular_exponent(const std::vector<SingularEdge>& edges);
 

@@ -5,9 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
+#include "fem/liquid_mesh.hpp"
 #include "fem/mesh_error_model.hpp"
 #include "fem/mesh_sizing.hpp"
+#include "io/formats/geometry_input.hpp"
+#include "tests/tank_shapes.hpp"
 
 namespace sloshfem {
 namespace {
@@ -21,6 +26,38 @@ TEST(MeshSizing, WeylEstimateIsWithinAFewPercent) {
   // Box 1.2 x 0.8: 6th mode (0,2)/(3,0) at k = 2 pi / 0.8.
   EXPECT_NEAR(weyl_wavenumber(6, 0.96, 4.0) / (2 * pi / 0.8), 1.0, 0.03);
   EXPECT_LT(weyl_wavenumber(1, 0.96, 4.0), weyl_wavenumber(2, 0.96, 4.0));
+}
+
+// The graded 3-D sizing's k_N (from its free-surface size, surface_size_times_wavenumber / h_s)
+// against the 10th eigenvalue of a unit sphere, lambda ~ k in deep liquid (meridian path at 1e-6:
+// 7.5868 at fill 1.6 R, 14.7576 at 1.9 R, 5.2755 at 1.0 R). Above the equator the wall overhangs the
+// free surface and the unweighted Weyl law gave 0.94 and 0.887 of them: the 1.9 R mesh at 1e-5 then
+// missed the request (1.005e-5). A vertical contact line keeps the unweighted law.
+TEST(MeshSizing, OverhangingWallsRaiseTheSizingWavenumber) {
+  const std::vector<std::pair<double, double>> fills = {{1.6, 7.5868}, {1.9, 14.7576}, {1.0, 5.2755}};
+  for (const auto& [fill, lambda_10] : fills) {
+    TankProblem problem;
+    problem.shape = test_support::sphere(1.0);
+    problem.fill = FillSpec{false, fill};
+    const auto geometry = tank_geometry(problem);
+    const SurfacePlane plane = tank_free_surface(problem, *geometry);
+    MeshingOptions options;
+    options.size = 0.1;
+    options.graded_modes = kAccuracyModes;
+    options.accuracy = 1e-5;
+    options.order = 3;
+    const MeshEstimate estimate = estimate_mesh(*geometry, plane, true, options, 3);
+    const double k_max = surface_size_times_wavenumber(options.accuracy, 3) / estimate.surface_size;
+    const double a = std::sqrt(1.0 - (fill - 1.0) * (fill - 1.0));  // free-surface radius
+    if (fill > 1.0) {
+      EXPECT_GE(k_max / lambda_10, 0.93) << "fill " << fill;
+    } else {
+      EXPECT_NEAR(k_max, weyl_wavenumber(kAccuracyModes, pi * a * a, 2 * pi * a), 2e-3 * k_max) << "fill " << fill;
+    }
+  }
+  EXPECT_EQ(contact_line_weight(0.5 * pi), 1.0);
+  EXPECT_EQ(contact_line_weight(0.3 * pi), 1.0);
+  EXPECT_NEAR(contact_line_weight(0.75 * pi), 2.0 / 3.0, 1e-15);
 }
 
 TEST(MeshSizing, AutomaticSurfaceSizeMeetsTheErrorModel) {
