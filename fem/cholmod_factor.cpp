@@ -1,13 +1,18 @@
 #include "fem/cholmod_factor.hpp"
 
 #include <cholmod.h>
+#include <malloc.h>
 #include <omp.h>
+#include <sys/mman.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "fem/errors.hpp"
@@ -45,6 +50,94 @@ struct OneOpenMpThread {
     omp_set_dynamic(dynamic);
   }
 };
+
+// CHOLMOD's blocks of at least kPopulatedBlock bytes (in practice the values of a large supernodal
+// factor) come from anonymous mappings populated at once (MAP_POPULATE): the kernel maps every page
+// in one call instead of taking a fault per 4 KiB page on first touch, when the numeric
+// factorisation clears each supernode of L. On this project's 2-core virtual machine a fault costs
+// about 9 us: the 256 MiB factor of the 72,866-dof P3 cylinder at 1e-6 took 88,000 faults, 0.77 s
+// inside the factorisation on its calling thread, against 0.07 s to populate its mapping
+// (benchmarks/cylinder_factor.cpp, docs/performance.md). The bound is the sloshfem binary's mmap
+// threshold (io/app/main.cpp): smaller blocks stay in its heap, backed by transparent huge pages and
+// reused. Fresh mappings hold zeros, which calloc needs.
+constexpr std::size_t kPopulatedBlock = std::size_t(256) << 20;
+
+struct PopulatedBlocks {
+  std::mutex mutex;
+  std::unordered_map<void*, std::size_t> length;  // mapping -> its length in bytes
+};
+
+PopulatedBlocks& populated_blocks() {
+  static PopulatedBlocks blocks;
+  return blocks;
+}
+
+// Length of the populated mapping at p, 0 when p came from malloc.
+std::size_t populated_length(void* p) {
+  PopulatedBlocks& blocks = populated_blocks();
+  const std::lock_guard<std::mutex> lock(blocks.mutex);
+  const auto it = blocks.length.find(p);
+  return it == blocks.length.end() ? 0 : it->second;
+}
+
+void* populated_malloc(std::size_t size) {
+  if (size < kPopulatedBlock) return std::malloc(size);
+  void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+  if (p == MAP_FAILED) return std::malloc(size);
+  PopulatedBlocks& blocks = populated_blocks();
+  const std::lock_guard<std::mutex> lock(blocks.mutex);
+  blocks.length[p] = size;
+  return p;
+}
+
+void* populated_calloc(std::size_t count, std::size_t size) {
+  if (size != 0 && count > std::size_t(-1) / size) return nullptr;
+  if (count * size < kPopulatedBlock) return std::calloc(count, size);
+  void* p = populated_malloc(count * size);
+  // A fallback to malloc is not zeroed; a fresh mapping is.
+  if (p != nullptr && populated_length(p) == 0) std::memset(p, 0, count * size);
+  return p;
+}
+
+void populated_free(void* p) {
+  if (p == nullptr) return;
+  std::size_t length = 0;
+  {
+    PopulatedBlocks& blocks = populated_blocks();
+    const std::lock_guard<std::mutex> lock(blocks.mutex);
+    const auto it = blocks.length.find(p);
+    if (it != blocks.length.end()) {
+      length = it->second;
+      blocks.length.erase(it);
+    }
+  }
+  if (length > 0) {
+    munmap(p, length);
+  } else {
+    std::free(p);
+  }
+}
+
+void* populated_realloc(void* p, std::size_t size) {
+  const std::size_t old = p != nullptr ? populated_length(p) : 0;
+  if (old == 0 && size < kPopulatedBlock) return std::realloc(p, size);
+  void* q = populated_malloc(size);
+  if (q == nullptr) return nullptr;
+  if (p != nullptr) std::memcpy(q, p, std::min(old > 0 ? old : malloc_usable_size(p), size));
+  populated_free(p);
+  return q;
+}
+
+// SuiteSparse's allocation hooks are process-wide and must not change while a thread calls
+// CHOLMOD: they are set during static initialisation, before main and any thread. A block malloc
+// gave before (none in this project) is still freed by free, since it is not in the table.
+const bool kPopulatedHooks = [] {
+  SuiteSparse_config.malloc_func = populated_malloc;
+  SuiteSparse_config.calloc_func = populated_calloc;
+  SuiteSparse_config.realloc_func = populated_realloc;
+  SuiteSparse_config.free_func = populated_free;
+  return true;
+}();
 
 void check_status(const cholmod_common& common, const char* call) {
   if (common.status < CHOLMOD_OK)

@@ -1,8 +1,10 @@
 // CholmodFactor: solves, the fixed-tail Schur property of the trailing block, refactorisation on
-// one pattern, failure modes.
+// one pattern, failure modes, CHOLMOD's large blocks (populated mappings) through SuiteSparse's hooks.
+#include <SuiteSparse_config.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <Eigen/SparseCore>
 #include <string>
 #include <vector>
@@ -120,6 +122,31 @@ TEST(FemCholmod, DiagonalShiftFactorisesTheShiftedMatrix) {
   hole.coeffRef(pinned, pinned) = 0.0;
   hole.prune(0.0);
   EXPECT_THROW(CholmodFactor(hole, order, DiagonalShift{pinned, 1.0}), NumericalError);
+}
+
+// Blocks of 256 MiB and more come from populated mappings (fem/cholmod_factor.cpp) instead of
+// malloc, through SuiteSparse's hooks: calloc must still give zeros, realloc keep the contents in
+// both directions across the bound, and free release either kind.
+TEST(FemCholmod, LargeBlocksAreZeroedKeptOnReallocAndFreed) {
+  const std::size_t small = 1000, large = (std::size_t(256) << 20) / sizeof(double) + 1;
+  auto* zeros = static_cast<double*>(SuiteSparse_calloc(large, sizeof(double)));
+  ASSERT_NE(zeros, nullptr);
+  for (std::size_t i = 0; i < large; i += 4096) ASSERT_EQ(zeros[i], 0.0) << i;
+  EXPECT_EQ(zeros[large - 1], 0.0);
+  EXPECT_EQ(SuiteSparse_free(zeros), nullptr);
+  auto* x = static_cast<double*>(SuiteSparse_malloc(small, sizeof(double)));
+  ASSERT_NE(x, nullptr);
+  for (std::size_t i = 0; i < small; ++i) x[i] = double(i);
+  int ok = 0;
+  x = static_cast<double*>(SuiteSparse_realloc(large, small, sizeof(double), x, &ok));
+  ASSERT_TRUE(ok);
+  for (std::size_t i = 0; i < small; ++i) ASSERT_EQ(x[i], double(i)) << i;
+  x[large - 1] = 7.0;
+  EXPECT_EQ(x[large - 1], 7.0);
+  x = static_cast<double*>(SuiteSparse_realloc(small, large, sizeof(double), x, &ok));
+  ASSERT_TRUE(ok);
+  for (std::size_t i = 0; i < small; ++i) ASSERT_EQ(x[i], double(i)) << i;
+  EXPECT_EQ(SuiteSparse_free(x), nullptr);
 }
 
 }  // namespace
