@@ -4,7 +4,9 @@
 // factorisation's wall and CPU time (this process, user + sys) and its minor page faults.
 //   build/bin/cylinder_factor [--accuracy E] [--threads T] [--repeat K] [VARIANT...]
 //   VARIANT: ORDERING or ORDERING-malloc, ORDERING: vertex (the route's vertex_graph_ordering, the
-//            default) | amd | metis | nesdis | default (CHOLMOD's own choice); the memory: the
+//            default) | amd | metis | nesdis | default (CHOLMOD's own choice, all three on the P3
+//            graph) | camd | ndvertex (both from CHOLMOD's nested dissection of the vertex graph,
+//            see vertex_components_camd); the memory: the
 //            library's (large blocks populated at once, fem/cholmod_factor.cpp), -malloc plain
 //            malloc (before that change); vertex-huge: huge-page mappings advised, faulting in on first
 //            touch; vertex-hugepop: the same populated at once (MADV_POPULATE_WRITE); vertex-touched:
@@ -15,6 +17,7 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -23,6 +26,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fem/assembly.hpp"
@@ -126,6 +130,85 @@ cholmod_sparse* pinned_upper(const Eigen::SparseMatrix<double>& A, int pinned, d
   return M;
 }
 
+constexpr int kEdgeVertices[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+
+// "camd": CHOLMOD's nested dissection (cholmod_l_nested_dissection) of the vertex graph gives each
+// vertex a component of the separator tree (postordered: children first); every node takes the
+// first component of its vertices, and CAMD orders the P3 graph of M within those constraint sets.
+// "ndvertex": the route's extension of a vertex order (fem/ordering.cpp: each edge or face node after
+// the earliest of its vertices) applied to that nested dissection's vertex order instead of METIS's.
+std::vector<Long> vertex_components_camd(const FeSpace& space, cholmod_sparse* M, cholmod_common* c, double& seconds_nd,
+                                         bool extend_vertex_order) {
+  const Eigen::Index n = space.nodes.rows();
+  const int vertices = int(space.elements.rightCols(space.elements.cols() - 4).minCoeff());
+  std::vector<std::vector<Long>> rows(vertices);
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const int a = space.elements(t, i), b = space.elements(t, j);
+        if (a <= b) rows[b].push_back(a);
+      }
+  Long nnz = 0;
+  for (auto& column : rows) {
+    std::sort(column.begin(), column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+    nnz += Long(column.size());
+  }
+  cholmod_sparse* G = cholmod_l_allocate_sparse(vertices, vertices, nnz, 1, 1, 1, CHOLMOD_PATTERN, c);
+  auto* p = static_cast<Long*>(G->p);
+  auto* i = static_cast<Long*>(G->i);
+  p[0] = 0;
+  for (int column = 0; column < vertices; ++column) {
+    std::copy(rows[column].begin(), rows[column].end(), i + p[column]);
+    p[column + 1] = p[column] + Long(rows[column].size());
+  }
+  const auto start = Clock::now();
+  std::vector<Long> vperm(vertices), cparent(vertices), cmember(vertices);
+  const Long components = cholmod_l_nested_dissection(G, nullptr, 0, vperm.data(), cparent.data(), cmember.data(), c);
+  seconds_nd = seconds_since(start);
+  cholmod_l_free_sparse(&G, c);
+  for (Long k = 0; k < components; ++k)
+    if (cparent[k] >= 0 && cparent[k] <= k) std::printf("component tree not postordered at %ld\n", long(k));
+  std::vector<Long> member(n, components);
+  for (int v = 0; v < vertices; ++v) member[v] = cmember[v];
+  const int per = space.order - 1;
+  for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+    for (int e = 0; e < 6; ++e) {
+      const Long m = std::min(cmember[space.elements(t, kEdgeVertices[e][0])], cmember[space.elements(t, kEdgeVertices[e][1])]);
+      for (int j = 0; j < per; ++j) member[space.elements(t, 4 + per * e + j)] = m;
+    }
+    for (int f = 0; f < 4 && space.order == 3; ++f) {
+      Long m = components;
+      for (int v : kTetFaces[f]) m = std::min(m, cmember[space.elements(t, v)]);
+      member[space.elements(t, 16 + f)] = m;
+    }
+  }
+  if (extend_vertex_order) {
+    std::vector<Long> rank(vertices);
+    for (int k = 0; k < vertices; ++k) rank[vperm[k]] = k;
+    std::vector<std::tuple<Long, Long, int>> key(n);
+    for (int v = 0; v < vertices; ++v) key[v] = {rank[v], 0, v};
+    for (Eigen::Index t = 0; t < space.elements.rows(); ++t) {
+      for (int e = 0; e < 6; ++e) {
+        const Long ra = rank[space.elements(t, kEdgeVertices[e][0])], rb = rank[space.elements(t, kEdgeVertices[e][1])];
+        for (int j = 0; j < per; ++j) key[space.elements(t, 4 + per * e + j)] = {std::min(ra, rb), 1 + std::max(ra, rb), int(space.elements(t, 4 + per * e + j))};
+      }
+      for (int f = 0; f < 4 && space.order == 3; ++f) {
+        Long lo = vertices, hi = 0;
+        for (int v : kTetFaces[f]) lo = std::min(lo, rank[space.elements(t, v)]), hi = std::max(hi, rank[space.elements(t, v)]);
+        key[space.elements(t, 16 + f)] = {lo, 1 + hi, int(space.elements(t, 16 + f))};
+      }
+    }
+    std::sort(key.begin(), key.end());
+    std::vector<Long> order(n);
+    for (Eigen::Index k = 0; k < n; ++k) order[k] = std::get<2>(key[k]);
+    return order;
+  }
+  std::vector<Long> perm(n);
+  if (!cholmod_l_camd(M, nullptr, 0, member.data(), perm.data(), c)) std::printf("camd failed %d\n", c->status);
+  return perm;
+}
+
 // SuiteSparse's allocation hooks for a variant: the library's own (fem/cholmod_factor.cpp: large
 // blocks populated at once), plain malloc (main before the change), or huge-page mappings.
 struct Hooks {
@@ -161,7 +244,15 @@ void run_variant(const std::string& name, const TankAnalysis& a, const Eigen::Sp
   const auto start = Clock::now();
   cholmod_factor* L = nullptr;
   const std::string ordering = name.substr(0, name.find('-'));
-  if (ordering == "vertex") {
+  double nd_seconds = 0.0;
+  if (ordering == "camd" || ordering == "ndvertex") {
+    const std::vector<Long> perm = vertex_components_camd(a.space, M, &c, nd_seconds, ordering == "ndvertex");
+    std::printf("(nested dissection of the vertex graph %.3f s)\n", nd_seconds);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.postorder = 1;
+    L = cholmod_l_analyze_p(M, const_cast<Long*>(perm.data()), nullptr, 0, &c);
+  } else if (ordering == "vertex") {
     const Eigen::VectorXi order = vertex_graph_ordering(a.space);
     std::vector<Long> perm(order.data(), order.data() + order.size());
     c.nmethods = 1;
