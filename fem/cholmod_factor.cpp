@@ -80,6 +80,8 @@ std::size_t populated_length(void* p) {
   return it == blocks.length.end() ? 0 : it->second;
 }
 
+// malloc for CHOLMOD: a populated mapping from kPopulatedBlock bytes (malloc's block if the
+// mapping fails), recorded so that populated_free unmaps it.
 void* populated_malloc(std::size_t size) {
   if (size < kPopulatedBlock) return std::malloc(size);
   void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
@@ -90,6 +92,7 @@ void* populated_malloc(std::size_t size) {
   return p;
 }
 
+// calloc for CHOLMOD: count * size zeroed bytes (null on overflow), populated as populated_malloc.
 void* populated_calloc(std::size_t count, std::size_t size) {
   if (size != 0 && count > std::size_t(-1) / size) return nullptr;
   if (count * size < kPopulatedBlock) return std::calloc(count, size);
@@ -99,6 +102,7 @@ void* populated_calloc(std::size_t count, std::size_t size) {
   return p;
 }
 
+// free for CHOLMOD: unmaps a populated mapping, frees anything else.
 void populated_free(void* p) {
   if (p == nullptr) return;
   std::size_t length = 0;
@@ -118,6 +122,8 @@ void populated_free(void* p) {
   }
 }
 
+// realloc for CHOLMOD: malloc's realloc while both sizes are below the bound; across it or on a
+// mapping, a new block with the old contents copied (up to the smaller size) and the old one freed.
 void* populated_realloc(void* p, std::size_t size) {
   const std::size_t old = p != nullptr ? populated_length(p) : 0;
   if (old == 0 && size < kPopulatedBlock) return std::realloc(p, size);
