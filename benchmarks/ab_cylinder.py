@@ -2,7 +2,8 @@
 """A/B timing of two sloshfem binaries on the P3 cylinder of issue 27 (R = h = 1, 10 modes,
 `modes --method 3d --order 3`), the runs alternating A, B, A, B... so that a shared machine's load
 falls on both alike. Per run: wall, CPU (user + sys, wait4), sys alone, peak memory, minor page
-faults and the stages of results.json (mesh, assembly, factorisation, eigensolve); then the median
+faults (ru_minflt, which also counts the pages a MAP_POPULATE maps; `perf stat -e page-faults`
+counts the trapped ones only) and the stages of results.json (mesh, assembly, factorisation, eigensolve); then the median
 of each column per binary and request, and the largest relative difference between the two
 binaries' results.json numbers (timings, machine resources and the software block left out),
 relative to the largest magnitude of the same field.
