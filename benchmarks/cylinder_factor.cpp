@@ -141,27 +141,7 @@ std::vector<Long> vertex_components_camd(const FeSpace& space, cholmod_sparse* M
                                          bool extend_vertex_order) {
   const Eigen::Index n = space.nodes.rows();
   const int vertices = int(space.elements.rightCols(space.elements.cols() - 4).minCoeff());
-  std::vector<std::vector<Long>> rows(vertices);
-  for (Eigen::Index t = 0; t < space.elements.rows(); ++t)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        const int a = space.elements(t, i), b = space.elements(t, j);
-        if (a <= b) rows[b].push_back(a);
-      }
-  Long nnz = 0;
-  for (auto& column : rows) {
-    std::sort(column.begin(), column.end());
-    column.erase(std::unique(column.begin(), column.end()), column.end());
-    nnz += Long(column.size());
-  }
-  cholmod_sparse* G = cholmod_l_allocate_sparse(vertices, vertices, nnz, 1, 1, 1, CHOLMOD_PATTERN, c);
-  auto* p = static_cast<Long*>(G->p);
-  auto* i = static_cast<Long*>(G->i);
-  p[0] = 0;
-  for (int column = 0; column < vertices; ++column) {
-    std::copy(rows[column].begin(), rows[column].end(), i + p[column]);
-    p[column + 1] = p[column] + Long(rows[column].size());
-  }
+  cholmod_sparse* G = vertex_graph(space.elements, vertices, c);
   const auto start = Clock::now();
   std::vector<Long> vperm(vertices), cparent(vertices), cmember(vertices);
   const Long components = cholmod_l_nested_dissection(G, nullptr, 0, vperm.data(), cparent.data(), cmember.data(), c);

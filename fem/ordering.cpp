@@ -21,32 +21,6 @@ using Long = SuiteSparse_long;
 // Local vertex pairs of the six edges of a tetrahedron, whose nodes follow the vertices (fe_space.hpp order).
 constexpr int kEdgeVertices[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
 
-// Upper-triangular pattern (values 1) of the vertex adjacency of the tetrahedra, diagonal included.
-cholmod_sparse* vertex_graph(const Eigen::MatrixXi& elements, int vertices, cholmod_common* common) {
-  std::vector<std::vector<Long>> rows(vertices);
-  for (Eigen::Index t = 0; t < elements.rows(); ++t)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        const int a = elements(t, i), b = elements(t, j);
-        if (a <= b) rows[b].push_back(a);
-      }
-  Long nnz = 0;
-  for (auto& column : rows) {
-    std::sort(column.begin(), column.end());
-    column.erase(std::unique(column.begin(), column.end()), column.end());
-    nnz += Long(column.size());
-  }
-  cholmod_sparse* graph = cholmod_l_allocate_sparse(vertices, vertices, nnz, 1, 1, 1, CHOLMOD_PATTERN, common);
-  if (graph == nullptr) throw NumericalError("vertex_graph_ordering: CHOLMOD could not allocate the vertex graph");
-  auto* p = static_cast<Long*>(graph->p);
-  auto* i = static_cast<Long*>(graph->i);
-  p[0] = 0;
-  for (int column = 0; column < vertices; ++column) {
-    std::copy(rows[column].begin(), rows[column].end(), i + p[column]);
-    p[column + 1] = p[column] + Long(rows[column].size());
-  }
-  return graph;
-}
 
 std::vector<Long> metis_vertex_order(const Eigen::MatrixXi& elements, int vertices) {
   cholmod_common common;
@@ -72,6 +46,32 @@ std::vector<Long> metis_vertex_order(const Eigen::MatrixXi& elements, int vertic
 }
 
 }  // namespace
+
+cholmod_sparse* vertex_graph(const Eigen::MatrixXi& elements, int vertices, cholmod_common* common) {
+  std::vector<std::vector<Long>> rows(vertices);
+  for (Eigen::Index t = 0; t < elements.rows(); ++t)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const int a = elements(t, i), b = elements(t, j);
+        if (a <= b) rows[b].push_back(a);
+      }
+  Long nnz = 0;
+  for (auto& column : rows) {
+    std::sort(column.begin(), column.end());
+    column.erase(std::unique(column.begin(), column.end()), column.end());
+    nnz += Long(column.size());
+  }
+  cholmod_sparse* graph = cholmod_l_allocate_sparse(vertices, vertices, nnz, 1, 1, 1, CHOLMOD_PATTERN, common);
+  if (graph == nullptr) throw NumericalError("vertex_graph_ordering: CHOLMOD could not allocate the vertex graph");
+  auto* p = static_cast<Long*>(graph->p);
+  auto* i = static_cast<Long*>(graph->i);
+  p[0] = 0;
+  for (int column = 0; column < vertices; ++column) {
+    std::copy(rows[column].begin(), rows[column].end(), i + p[column]);
+    p[column + 1] = p[column] + Long(rows[column].size());
+  }
+  return graph;
+}
 
 Eigen::VectorXi vertex_graph_ordering(const FeSpace& space) {
   const Eigen::Index n = space.nodes.rows();

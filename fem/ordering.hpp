@@ -3,6 +3,7 @@
 // of the P2 unknowns and a tenth of the edges (docs/performance.md, "Ordering").
 #pragma once
 #include <Eigen/Core>
+#include <cholmod.h>
 
 #include "fem/fe_space.hpp"
 
@@ -13,5 +14,10 @@ namespace sloshfem {
 // of its vertices, so every separator of the vertex graph stays a separator of the P2 / P3 graph.
 // For P1 it is the vertex ordering itself. Throws NumericalError when METIS fails.
 Eigen::VectorXi vertex_graph_ordering(const FeSpace& space);
+
+// Upper-triangular pattern (values 1) of the vertex adjacency of the tetrahedra `elements` (their first
+// four columns, vertex indices below `vertices`), diagonal included; the caller frees it with `common`.
+// Throws NumericalError when CHOLMOD cannot allocate it.
+cholmod_sparse* vertex_graph(const Eigen::MatrixXi& elements, int vertices, cholmod_common* common);
 
 }  // namespace sloshfem
