@@ -283,6 +283,18 @@ int main(int argc, char** argv) {
     else if (arg == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else variants.push_back(arg);
   }
+  const std::vector<std::string> orderings = {"vertex", "amd", "metis", "nesdis", "default", "camd", "ndvertex"};
+  for (const std::string& v : variants) {
+    const std::string base = v.size() > 7 && v.ends_with("-malloc") ? v.substr(0, v.size() - 7) : v;
+    const bool known = std::find(orderings.begin(), orderings.end(), base) != orderings.end() ||
+                       v == "vertex-huge" || v == "vertex-hugepop" || v == "vertex-touched";
+    if (!known) {
+      std::fprintf(stderr, "cylinder_factor: unknown variant '%s' (expected ORDERING or ORDERING-malloc, ORDERING one of "
+                           "vertex amd metis nesdis default camd ndvertex; or vertex-huge, vertex-hugepop, vertex-touched)\n",
+                   v.c_str());
+      return 2;
+    }
+  }
   if (variants.empty()) variants = {"vertex"};
   TankAnalysis a;
   a.problem.source_file = "benchmark:cylinder";
