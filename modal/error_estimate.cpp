@@ -35,6 +35,26 @@ Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::Ve
   return cluster;
 }
 
+Eigen::VectorXd partner_group_spread(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse) {
+  const Eigen::Index N = fine.size();
+  const Eigen::VectorXi cluster = richardson_clusters(fine, group, coarse);
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(N);
+  for (Eigen::Index begin = 0; begin < N;) {
+    Eigen::Index end = begin + 1;
+    while (end < N && cluster(end) == cluster(begin)) ++end;
+    const Eigen::Index k = end - begin;
+    // Only a cluster that is one group keeps its ranks on both meshes.
+    if (k >= 2 && (group.segment(begin, k).array() == group(begin)).all()) {
+      const Eigen::VectorXd other = coarse.segment(begin, k);
+      const double shift = std::abs(other.mean() - fine.segment(begin, k).mean());
+      const double width = other.maxCoeff() - other.minCoeff();
+      spread.segment(begin, k).setConstant(shift > 0 ? width / shift : width > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+    }
+    begin = end;
+  }
+  return spread;
+}
+
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,
                                            const Eigen::VectorXd& coarse, double ratio, double error_order) {
   const Eigen::Index N = fine.size();

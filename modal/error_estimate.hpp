@@ -44,6 +44,17 @@ Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::
                                       double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
                                       double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,
                                       double bulk_order);
+// Per fine mode of a degenerate group that is a cluster of its own (two or more consecutive modes
+// sharing `group`, none closer to a neighbour than the coarse-fine shifts): the spread (largest
+// minus smallest) of the other mesh's eigenvalues at the group's ranks over |their mean - the fine
+// group's mean|, the shift the estimate extrapolates; 0 for every other mode. A degenerate group has
+// one exact eigenvalue, so that spread is an error of the other mesh that does not follow C h^p (the
+// asymmetry of its unstructured mesh): when it is not small against the shift, the shift is not the
+// asymptotic (ratio^p - 1) C h^p either (the lowest modes of the P3 cylinder: spread 0.6 to 1.4
+// times the shift, estimates 0.13 to 0.25 of the true error). Same arguments as richardson_clusters.
+Eigen::VectorXd partner_group_spread(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
+// partner_group_spread above which a mode's estimate is not trusted.
+inline constexpr double kPartnerSpreadLimit = 0.3;
 // The clusters of that estimate: per fine mode a 0-based cluster index (consecutive modes share it).
 Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
 // Per fine mode the matching mode of the other mesh, for comparing mode-shape quantities: by rank

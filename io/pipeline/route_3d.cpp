@@ -260,8 +260,9 @@ std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool 
   return note;
 }
 
-void estimate_mode_errors(TankAnalysis& a) {
-  if (a.revolved_sectors > 0) return estimate_revolved_errors(a);
+// The Richardson estimate of the modes against the second mesh (split into rims and bulk by a third
+// one where solved), its order from the singular edges, and its trust by the geometry and the edges.
+void estimate_from_partner(TankAnalysis& a) {
   std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
   if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
     throw NumericalError("error estimate: no second mesh of this liquid could be solved (coarser ones are too "
@@ -311,6 +312,35 @@ void estimate_mode_errors(TankAnalysis& a) {
                                : "; not trusted: the mesh is not graded towards the internals' rims, so the second "
                                  "mesh is as fine there as this one";
   }
+}
+
+// Marks as not trusted the modes whose degenerate group the second mesh splits by more than
+// kPartnerSpreadLimit times its shift from this mesh (partner_group_spread): that mesh's error is
+// not the asymptotic C h^p there.
+void flag_split_partner_groups(TankAnalysis& a) {
+  if (!a.coarse || a.coarse->lambda.size() < a.modes.lambda.size()) return;
+  const Eigen::VectorXd spread = partner_group_spread(a.modes.lambda, a.modes.group, a.coarse->lambda);
+  std::string modes;
+  double largest = 0.0;
+  for (Eigen::Index n = 0; n < spread.size(); ++n) {
+    if (!(spread(n) > kPartnerSpreadLimit) || !a.lambda_error_trusted[std::size_t(n)]) continue;
+    a.lambda_error_trusted[std::size_t(n)] = false;
+    modes += (modes.empty() ? "" : ", ") + std::to_string(n + 1);
+    largest = std::max(largest, spread(n));
+  }
+  if (modes.empty()) return;
+  char why[300];
+  std::snprintf(why, sizeof why,
+                " not trusted: the second mesh splits their degenerate group by up to %.3g times its shift from this "
+                "mesh, so its error is not the asymptotic C h^p the extrapolation assumes",
+                largest);
+  a.lambda_error_note += (a.lambda_error_note.empty() ? "modes " : "; modes ") + modes + why;
+}
+
+void estimate_mode_errors(TankAnalysis& a) {
+  if (a.revolved_sectors > 0) return estimate_revolved_errors(a);
+  estimate_from_partner(a);
+  flag_split_partner_groups(a);
 }
 
 class ThreeDRoute final : public AnalysisRoute {
