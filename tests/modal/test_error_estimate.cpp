@@ -65,6 +65,21 @@ TEST(SplitEstimate, RecoversTheEdgesAndTheBulkPartsWhicheverDominates) {
   EXPECT_THROW(split_error_estimates(fine, group, coarse, 2.0, 2.05, third, 1.97, 2.0, 1.0, 4.0), std::invalid_argument);
 }
 
+TEST(PartnerGroupSpread, MeasuresTheOtherMeshsSplitOfADegenerateGroupAgainstItsShift) {
+  // A pair (group 1) and two single modes; the other mesh splits the pair by 2e-4 around a shift of 1e-3.
+  const Eigen::VectorXd fine = (Eigen::VectorXd(4) << 1.0, 2.0, 2.0, 3.0).finished();
+  const Eigen::VectorXi group = (Eigen::VectorXi(4) << 0, 1, 1, 2).finished();
+  const Eigen::VectorXd coarse = (Eigen::VectorXd(5) << 1.001, 2.0009, 2.0011, 3.002, 4.0).finished();
+  const Eigen::VectorXd spread = partner_group_spread(fine, group, coarse);
+  EXPECT_EQ(spread(0), 0.0);
+  EXPECT_NEAR(spread(1), 0.2, 1e-9);
+  EXPECT_NEAR(spread(2), 0.2, 1e-9);
+  EXPECT_EQ(spread(3), 0.0);
+  // Split by more than the shift: beyond the trust limit.
+  const Eigen::VectorXd noisy = (Eigen::VectorXd(5) << 1.001, 2.0002, 2.0018, 3.002, 4.0).finished();
+  EXPECT_GT(partner_group_spread(fine, group, noisy)(1), kPartnerSpreadLimit);
+}
+
 TEST(RichardsonEstimate, RejectsTooFewCoarseModes) {
   const Eigen::VectorXd two = Eigen::VectorXd::Ones(2);
   EXPECT_THROW(richardson_error_estimates(two, Eigen::VectorXi::Zero(2), Eigen::VectorXd::Ones(1), 2.0, 4.0),
@@ -154,6 +169,42 @@ TEST_P(CylinderEffectivity, EstimateWithinAFactorThreeOfTheTrueError) {
 }
 
 INSTANTIATE_TEST_SUITE_P(DepthOverRadius, CylinderEffectivity, ::testing::Values(0.5, 1.0, 2.0));
+
+// Curved P3 on the cylinder R = h = 1 at 1e-5 (30k dofs): every trusted estimate within a factor
+// three of its mode's true error. The lowest pair's error (-4.7e-8, 200 times below the request) comes
+// from the deep, coarse cells, and the second mesh splits that pair by 1.4 times its shift: its
+// estimate was 0.25 of the error and trusted. It is now flagged, and the other modes hold.
+TEST(P3CylinderEffectivity, EveryTrustedEstimateWithinAFactorThreeOfItsMode) {
+  TankProblem p = upright_cylinder(1.0, 1.0, 10);
+  p.shape.length = 2.0;
+  p.mesh.order = 3;
+  p.mesh.accuracy = 1e-5;
+  const TankAnalysis a = modes_of(p);
+  std::vector<double> exact;
+  for (int m = 0; m <= 10; ++m)
+    for (int n = 1; n <= 4; ++n) {
+      exact.push_back(cylinder_lambda(m, n, 1.0, 1.0));
+      if (m > 0) exact.push_back(exact.back());  // the cos / sin pair
+    }
+  std::sort(exact.begin(), exact.end());
+  int trusted = 0;
+  for (Eigen::Index n = 0; n < a.modes.lambda.size(); ++n) {
+    const double error = std::abs(a.modes.lambda(n) - exact[std::size_t(n)]) / exact[std::size_t(n)];
+    const bool mode_trusted = a.lambda_error_trusted[std::size_t(n)];
+    std::printf("P3 cylinder mode %ld: error %.2e estimate %.2e%s\n", long(n + 1), error, a.lambda_error_estimate(n),
+                mode_trusted ? "" : " (not trusted)");
+    EXPECT_LT(error, 1e-5) << "mode " << n + 1;
+    if (!mode_trusted || error < 1e-8) continue;
+    ++trusted;
+    EXPECT_GE(a.lambda_error_estimate(n) / error, 1.0 / 3.0) << "mode " << n + 1;
+    EXPECT_LE(a.lambda_error_estimate(n) / error, 3.0) << "mode " << n + 1;
+  }
+  // The flag is for the modes whose second mesh is out of its asymptotic range, not for all.
+  EXPECT_GE(trusted, 6);
+  if (trusted < int(a.modes.lambda.size())) {
+    EXPECT_NE(a.lambda_error_note.find("degenerate group"), std::string::npos);
+  }
+}
 
 TEST(BoxEffectivity, EstimateWithinAFactorThreeOfTheTrueError) {
   const double a = 1.3, b = 0.7, depth = 0.4;
