@@ -15,6 +15,11 @@ double eigenvalue_error_order(int order, bool exact_geometry) {
   return 2.0 * order;
 }
 
+double curved_wall_error_order(int order) {
+  if (order < 2) return eigenvalue_error_order(order, true);
+  return std::min(2.0 * order, order + 2.0);
+}
+
 double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent) {
   const double smooth = eigenvalue_error_order(order, exact_geometry);
   if (!(singular_exponent < std::numeric_limits<double>::infinity())) return smooth;

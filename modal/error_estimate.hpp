@@ -14,6 +14,16 @@ namespace sloshfem {
 // 3 for straight-sided P2 or P3 on a curved wall, whose geometric error dominates (measured on
 // boxes and cylinders: docs/performance.md, "P3").
 double eigenvalue_error_order(int order, bool exact_geometry);
+// The smooth order of isoparametric elements of order p >= 2 on a curved wall of an unstructured
+// mesh: p + 2, capped at 2p. The wall nodes lie on the wall and the mean offset of every curved edge
+// and wall facet vanishes (fem/fe_space.hpp), so the wall is O(h^(p+1)) off with zero mean on each
+// facet; the eigenvalue follows that offset weighted by a smooth function of the mode, whose
+// variation over a facet leaves O(h) of it: O(h^(p+2)). That is 4 = 2p for P2, and 5 for P3 (not
+// 6: measured on unstructured graded meshes at ratio 2, the second mesh's P3 error is 10 to 68 times
+// the first's on the cylinder, the half-full sphere, the capsule and the sphere filled above its
+// equator, lowest on the lowest modes, whose error lives deepest, in the largest cells; on a
+// structured cylinder mesh the offsets' symmetry restores 6, tests/modal/test_p3_modes.cpp).
+double curved_wall_error_order(int order);
 // The same on a liquid whose boundary has singular edges of smallest exponent pi / omega =
 // `singular_exponent` (+infinity: none; fem/singular_edges.hpp): the smaller of the smooth order and
 // 2 min(order, singular_exponent). Since the conforming eigenvalue errors of the smooth part and

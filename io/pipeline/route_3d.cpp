@@ -227,6 +227,16 @@ void set_shape_reference(TankAnalysis& a, const CoarseModes& coarse, double rati
   a.shape_reference_note.clear();
 }
 
+// The order of the analysis mesh's eigenvalue error for estimate_mode_errors: the element's, capped
+// by the singular edges of exponent singular_exponent, and on a curved wall with isoparametric
+// elements by curved_wall_error_order (5 for P3).
+double estimate_order(const TankAnalysis& a, bool exact, double singular_exponent) {
+  const bool curved_wall = a.problem.shape.kind != ShapeKind::box && a.problem.shape.kind != ShapeKind::surface;
+  const int order = a.problem.mesh.order;
+  const double smooth = eigenvalue_error_order(order, exact, singular_exponent);
+  return exact && curved_wall ? std::min(smooth, curved_wall_error_order(order)) : smooth;
+}
+
 // With the third mesh (add_rims_fine_mesh), the rims' and the bulk's parts of the error, each with
 // its own order, replace the two-mesh estimate; returns the note's addition ("" when not used).
 std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool exact, double ratio) {
@@ -234,7 +244,7 @@ std::string split_rim_estimate(TankAnalysis& a, const CoarseModes& coarse, bool 
   const Eigen::Index n = a.modes.lambda.size();
   if (!(m.internal_rim_edge_size > 0) || coarse.rims_fine_lambda.size() < n || !(coarse.rims_fine_surface_size > 0))
     return "";
-  const double bulk_order = eigenvalue_error_order(a.problem.mesh.order, exact, m.ungraded_singular_exponent);
+  const double bulk_order = estimate_order(a, exact, m.ungraded_singular_exponent);
   const double bulk_ratio = coarse.rims_fine_surface_size / m.surface_size;
   const double rim_ratio = coarse.rim_edge_size / m.internal_rim_edge_size;
   // The third mesh's rims share the analysis mesh's floor, but between the floor and the grading's
@@ -273,8 +283,7 @@ void estimate_from_partner(TankAnalysis& a) {
   const MeshingSummary& m = a.mesh_summary;
   // A thin plate's rim, graded over more than its thickness, is a slit's end there (exponent 1/2). A
   // contact line graded to restore the rate (contact_line_size_field) keeps the smooth order.
-  a.lambda_error_order = eigenvalue_error_order(a.problem.mesh.order, exact,
-                                                std::min(m.ungraded_singular_exponent, m.internal_rim_exponent));
+  a.lambda_error_order = estimate_order(a, exact, std::min(m.ungraded_singular_exponent, m.internal_rim_exponent));
   a.lambda_error_estimate =
       richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), true);
@@ -288,7 +297,7 @@ void estimate_from_partner(TankAnalysis& a) {
     a.lambda_error_trusted.assign(a.lambda_error_trusted.size(), false);
     a.lambda_error_note = "not trusted: " + std::to_string(a.space.partially_curved_edges) +
                           " curved P3 wall edges stop short of the wall (pulled back where an element folded), so "
-                          "the geometry is not exact there and the order-6 extrapolation does not hold";
+                          "the geometry is not exact there and the extrapolation's order does not hold";
     return;
   }
   if (m.singular_edges == 0) return;
@@ -337,10 +346,39 @@ void flag_split_partner_groups(TankAnalysis& a) {
   a.lambda_error_note += (a.lambda_error_note.empty() ? "modes " : "; modes ") + modes + why;
 }
 
+// On a tank from a surface file the facets are the geometry, but the mesh cuts across the facet
+// edges it does not follow (CGAL puts the wall vertices on the facets, not on their edges), so the
+// discrete liquid is not the file's: an error of the geometry that does not converge at the element's
+// order (on the 128-facet cylinder of data/tanks at the default 1e-4: -2.0e-4 on the first modes
+// against the polygon's exact eigenvalues, with estimates of 3.9e-5; 1.37e-3 of the volume off). A
+// mode whose estimate is below that relative volume defect is not trusted: an eigenvalue moves by
+// about a third to a half of a relative change of the volume, and the defect does not follow the
+// extrapolation.
+void flag_surface_geometry(TankAnalysis& a) {
+  if (a.problem.shape.kind != ShapeKind::surface) return;
+  const double exact = a.geometry->clipped_moments(a.plane).volume;
+  const double defect = std::abs(volume_moments(a.space).volume - exact) / exact;
+  std::string modes;
+  for (Eigen::Index n = 0; n < a.lambda_error_estimate.size(); ++n) {
+    if (!(a.lambda_error_estimate(n) < defect) || !a.lambda_error_trusted[std::size_t(n)]) continue;
+    a.lambda_error_trusted[std::size_t(n)] = false;
+    modes += (modes.empty() ? "" : ", ") + std::to_string(n + 1);
+  }
+  if (modes.empty()) return;
+  char why[300];
+  std::snprintf(why, sizeof why,
+                " not trusted: the discrete liquid's volume is %.2g (relative) off the surface file's, more than "
+                "their estimates (the mesh cuts across facet edges; a geometric error the extrapolation does not "
+                "model)",
+                defect);
+  a.lambda_error_note += (a.lambda_error_note.empty() ? "modes " : "; modes ") + modes + why;
+}
+
 void estimate_mode_errors(TankAnalysis& a) {
   if (a.revolved_sectors > 0) return estimate_revolved_errors(a);
   estimate_from_partner(a);
   flag_split_partner_groups(a);
+  flag_surface_geometry(a);
 }
 
 class ThreeDRoute final : public AnalysisRoute {
