@@ -102,16 +102,21 @@ def distinct_errors(modes, reference, count=6):
             groups[-1]["members"].append(m)
         else:
             groups.append({"members": [m]})
-    worst_true, worst_estimate, ratios = 0.0, 0.0, []
+    worst_true, worst_estimate, ratios, trusted_groups = 0.0, 0.0, [], 0
     for g, ref in zip(groups[:count], reference[:count]):
         lam = sum(m["lambda"] for m in g["members"]) / len(g["members"])
         true = abs(lam - ref) / ref
-        est = max(m.get("relative_error_estimate", float("nan")) for m in g["members"])
         worst_true = max(worst_true, true)
+        # A mode whose estimate is not trusted has none in results.json: "-" when no mode has one.
+        estimates = [m["relative_error_estimate"] for m in g["members"] if "relative_error_estimate" in m]
+        if not estimates:
+            continue
+        est = max(estimates)
         worst_estimate = max(worst_estimate, est)
+        trusted_groups += 1
         if true > 1e-8:
             ratios.append(est / true)
-    return worst_true, worst_estimate, ratios
+    return worst_true, (worst_estimate if trusted_groups else float("nan")), ratios
 
 
 def run(binary, command, tank, out, extra=()):
