@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fem/mesh_sizing.hpp"
+#include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "modal/analytic_modes.hpp"
 #include "modal/error_estimate.hpp"
@@ -203,6 +204,37 @@ TEST(P3CylinderEffectivity, EveryTrustedEstimateWithinAFactorThreeOfItsMode) {
   EXPECT_GE(trusted, 6);
   if (trusted < int(a.modes.lambda.size())) {
     EXPECT_NE(a.lambda_error_note.find("degenerate group"), std::string::npos);
+  }
+}
+
+// Curved P3 on the bundled capsule (R = 1.5, ellipsoidal domes, 60 % full) at 1e-5 (39k dofs), against
+// the meridian path at 1e-9: the second mesh's error is 18 to 60 times the first's, not 2^6 = 64 (the
+// curved wall's zero-mean offset errs at order 5), and with order 6 the estimates read 0.29 to 0.92
+// of the errors. With order 5 (curved_wall_error_order) every estimate is within a factor three.
+TEST(P3CapsuleEffectivity, CurvedWallsAreExtrapolatedWithOrderFive) {
+  TankProblem p = read_tank_file(std::string(SLOSHFEM_SOURCE_DIR) + "/data/tanks/capsule.yaml");
+  p.mesh = MeshOptions{};
+  p.mesh.graded = true;
+  p.mesh.size = 0.0;
+  p.mesh.order = 0;
+  p.mesh.accuracy = 1e-9;
+  p.modes = 20;
+  TankAnalysis reference;
+  reference.problem = p;
+  reference.problem.method = AnalysisMethod::axisymmetric;
+  run_analysis(reference, Stage::modes);
+  p.mesh.order = 3;
+  p.mesh.accuracy = 1e-5;
+  p.modes = 10;
+  const TankAnalysis a = modes_of(p);
+  EXPECT_DOUBLE_EQ(a.lambda_error_order, 5.0);
+  for (Eigen::Index n = 0; n < a.modes.lambda.size() && n < p.modes; ++n) {
+    const double exact = reference.modes.lambda(n), error = std::abs(a.modes.lambda(n) - exact) / exact;
+    std::printf("P3 capsule mode %ld: error %.2e estimate %.2e\n", long(n + 1), error, a.lambda_error_estimate(n));
+    ASSERT_TRUE(a.lambda_error_trusted[std::size_t(n)]) << "mode " << n + 1 << ": " << a.lambda_error_note;
+    EXPECT_LT(error, 1e-5) << "mode " << n + 1;
+    EXPECT_GE(a.lambda_error_estimate(n) / error, 1.0 / 3.0) << "mode " << n + 1;
+    EXPECT_LE(a.lambda_error_estimate(n) / error, 3.0) << "mode " << n + 1;
   }
 }
 
