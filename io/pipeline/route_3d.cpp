@@ -353,11 +353,14 @@ void flag_split_partner_groups(TankAnalysis& a) {
 // against the polygon's exact eigenvalues, with estimates of 3.9e-5; 1.37e-3 of the volume off). A
 // mode whose estimate is below that relative volume defect is not trusted: an eigenvalue moves by
 // about a third to a half of a relative change of the volume, and the defect does not follow the
-// extrapolation.
+// extrapolation. The defect is the larger of the straight mesh's and the FE space's: curved P2 / P3
+// wall nodes pulled onto the facets round a cut edge off with bulges of both signs, whose net volume
+// can vanish (9.1e-7 on the 48-facet OBJ cylinder at 1e-5, 1.8e-3 straight) while their shape does not.
 void flag_surface_geometry(TankAnalysis& a) {
   if (a.problem.shape.kind != ShapeKind::surface) return;
   const double exact = a.geometry->clipped_moments(a.plane).volume;
-  const double defect = std::abs(volume_moments(a.space).volume - exact) / exact;
+  const double straight = mesh_moments(a.mesh).volume, discrete = volume_moments(a.space).volume;
+  const double defect = std::max(std::abs(straight - exact), std::abs(discrete - exact)) / exact;
   std::string modes;
   for (Eigen::Index n = 0; n < a.lambda_error_estimate.size(); ++n) {
     if (!(a.lambda_error_estimate(n) < defect) || !a.lambda_error_trusted[std::size_t(n)]) continue;
