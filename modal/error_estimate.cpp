@@ -15,6 +15,11 @@ double eigenvalue_error_order(int order, bool exact_geometry) {
   return 2.0 * order;
 }
 
+double curved_wall_error_order(int order) {
+  if (order < 2) return eigenvalue_error_order(order, true);
+  return std::min(2.0 * order, order + 2.0);
+}
+
 double eigenvalue_error_order(int order, bool exact_geometry, double singular_exponent) {
   const double smooth = eigenvalue_error_order(order, exact_geometry);
   if (!(singular_exponent < std::numeric_limits<double>::infinity())) return smooth;
@@ -33,6 +38,26 @@ Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::Ve
     cluster(n) = joins ? id : ++id;
   }
   return cluster;
+}
+
+Eigen::VectorXd partner_group_spread(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse) {
+  const Eigen::Index N = fine.size();
+  const Eigen::VectorXi cluster = richardson_clusters(fine, group, coarse);
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(N);
+  for (Eigen::Index begin = 0; begin < N;) {
+    Eigen::Index end = begin + 1;
+    while (end < N && cluster(end) == cluster(begin)) ++end;
+    const Eigen::Index k = end - begin;
+    // Only a cluster that is one group keeps its ranks on both meshes.
+    if (k >= 2 && (group.segment(begin, k).array() == group(begin)).all()) {
+      const Eigen::VectorXd other = coarse.segment(begin, k);
+      const double shift = std::abs(other.mean() - fine.segment(begin, k).mean());
+      const double width = other.maxCoeff() - other.minCoeff();
+      spread.segment(begin, k).setConstant(shift > 0 ? width / shift : width > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+    }
+    begin = end;
+  }
+  return spread;
 }
 
 Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group,

@@ -14,6 +14,16 @@ namespace sloshfem {
 // 3 for straight-sided P2 or P3 on a curved wall, whose geometric error dominates (measured on
 // boxes and cylinders: docs/performance.md, "P3").
 double eigenvalue_error_order(int order, bool exact_geometry);
+// The smooth order of isoparametric elements of order p >= 2 on a curved wall of an unstructured
+// mesh: p + 2, capped at 2p. The wall nodes lie on the wall and the mean offset of every curved edge
+// and wall facet vanishes (fem/fe_space.hpp), so the wall is O(h^(p+1)) off with zero mean on each
+// facet; the eigenvalue follows that offset weighted by a smooth function of the mode, whose
+// variation over a facet leaves O(h) of it: O(h^(p+2)). That is 4 = 2p for P2, and 5 for P3 (not
+// 6: measured on unstructured graded meshes at ratio 2, the second mesh's P3 error is 10 to 68 times
+// the first's on the cylinder, the half-full sphere, the capsule and the sphere filled above its
+// equator, lowest on the lowest modes, whose error lives deepest, in the largest cells; on a
+// structured cylinder mesh the offsets' symmetry restores 6, tests/modal/test_p3_modes.cpp).
+double curved_wall_error_order(int order);
 // The same on a liquid whose boundary has singular edges of smallest exponent pi / omega =
 // `singular_exponent` (+infinity: none; fem/singular_edges.hpp): the smaller of the smooth order and
 // 2 min(order, singular_exponent). Since the conforming eigenvalue errors of the smooth part and
@@ -44,6 +54,17 @@ Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::
                                       double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
                                       double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,
                                       double bulk_order);
+// Per fine mode of a degenerate group that is a cluster of its own (two or more consecutive modes
+// sharing `group`, none closer to a neighbour than the coarse-fine shifts): the spread (largest
+// minus smallest) of the other mesh's eigenvalues at the group's ranks over |their mean - the fine
+// group's mean|, the shift the estimate extrapolates; 0 for every other mode. A degenerate group has
+// one exact eigenvalue, so that spread is an error of the other mesh that does not follow C h^p (the
+// asymmetry of its unstructured mesh): when it is not small against the shift, the shift is not the
+// asymptotic (ratio^p - 1) C h^p either (the lowest modes of the P3 cylinder: spread 0.6 to 1.4
+// times the shift, estimates 0.13 to 0.25 of the true error). Same arguments as richardson_clusters.
+Eigen::VectorXd partner_group_spread(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
+// partner_group_spread above which a mode's estimate is not trusted.
+inline constexpr double kPartnerSpreadLimit = 0.3;
 // The clusters of that estimate: per fine mode a 0-based cluster index (consecutive modes share it).
 Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
 // Per fine mode the matching mode of the other mesh, for comparing mode-shape quantities: by rank
