@@ -6,7 +6,10 @@
 // With --ratio S (> 1) a coarse partner (sectors / S, every meridian size times the ratio actually
 // used) gives the Richardson estimate at order 2p and its effectivity (estimate / true error);
 // --meridian-only keeps the sectors (the meridian sizes' part alone).
-//   build/bin/revolved_modes [--modes N] [--order P] [--ratio S] TANK MERIDIAN_ACCURACY:SECTORS...
+// --section: the section alone as the 3-D route sizes it for a third of MERIDIAN_ACCURACY
+// (size_revolved_section; SECTORS ignored): its scale, and per meridian mode true error, estimate,
+// effectivity and observed order.
+//   build/bin/revolved_modes [--modes N] [--order P] [--ratio S] [--section] TANK MERIDIAN_ACCURACY:SECTORS...
 //   TANK: ring:DEPTH:WIDTH (below the surface, in R; R = 1, depth 1.2, thickness R/50) | cylinder
 //   (R = 1, depth 1) | bundled (data/tanks/baffled_cylinder.yaml, run from the repository root)
 #include <chrono>
@@ -23,6 +26,8 @@
 #include "io/formats/tank_file.hpp"
 #include "io/pipeline/pipeline.hpp"
 #include "io/pipeline/pipeline_axisymmetric.hpp"
+#include "io/pipeline/route_3d_revolved.hpp"
+#include "modal/axisymmetric_modes.hpp"
 #include "modal/sloshing_modes.hpp"
 #include "tests/tank_shapes.hpp"
 
@@ -71,12 +76,36 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// The section's part alone, as the 3-D route sizes it (size_revolved_section for a third of the
+// meridian accuracy, partner ratio `ratio`): the scale found, and per meridian mode the section's
+// true error (the meridian route's modes on it against the reference), the estimate, its
+// effectivity and the observed order.
+void print_section_errors(const TankAnalysis& a, const TankAnalysis& ref, double ratio, int modes) {
+  const RevolvedSection s = size_revolved_section(a, modes, ratio, a.problem.mesh.accuracy / 3.0);
+  const MeridianModes& r = ref.meridian->modes;
+  std::printf("section at %.0e: scale %.3f, %ld triangles, ratio %.3f, %s\n", a.problem.mesh.accuracy, s.scale,
+              long(scaled_meridian_mesh(a, 3, s.scale).triangles.rows()), ratio,
+              s.asymptotic ? "asymptotic" : "NOT asymptotic");
+  double lo = 1e300, hi = 0;
+  for (Eigen::Index k = 0; k < s.fine.size(); ++k) {
+    Eigen::Index j = -1;  // the reference mode of the same m nearest in eigenvalue
+    for (Eigen::Index i = 0; i < r.lambda.size(); ++i)
+      if (r.m[i] == s.m[k] && (j < 0 || std::abs(r.lambda[i] - s.fine[k]) < std::abs(r.lambda[j] - s.fine[k]))) j = i;
+    if (j < 0) continue;
+    const double e = s.fine[k] / r.lambda[j] - 1.0;
+    if (std::abs(e) > 1e-9) lo = std::min(lo, s.estimate[k] / std::abs(e)), hi = std::max(hi, s.estimate[k] / std::abs(e));
+    std::printf("  m %d: section error %+.3e, estimate %.3e, effectivity %.2f, observed order %.2f\n", int(s.m[k]), e,
+                s.estimate[k], s.estimate[k] / std::abs(e), s.observed_order[k]);
+  }
+  std::printf("  effectivity %.2f - %.2f (errors above 1e-9)\n", lo, hi);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int modes = 10, order = 3;
   double ratio = 0;
-  bool meridian_only = false;
+  bool meridian_only = false, section = false;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -84,6 +113,7 @@ int main(int argc, char** argv) {
     else if (a == "--order" && i + 1 < argc) order = std::atoi(argv[++i]);
     else if (a == "--ratio" && i + 1 < argc) ratio = std::atof(argv[++i]);
     else if (a == "--meridian-only") meridian_only = true;
+    else if (a == "--section") section = true;
     else args.push_back(a);
   }
   if (args.size() < 2) {
@@ -116,6 +146,10 @@ int main(int argc, char** argv) {
     a.picture_mesh = false;
     run_analysis(a, Stage::mesh);
     const int sectors = std::atoi(args[i].substr(colon + 1).c_str());
+    if (section) {
+      print_section_errors(a, ref, ratio > 1 ? ratio : 1.5, modes);
+      continue;
+    }
     const auto start = std::chrono::steady_clock::now();
     long tets = 0, dofs = 0, coarse_tets = 0, coarse_dofs = 0;
     double min_det = 0, coarse_det = 0;

@@ -56,6 +56,17 @@ Eigen::VectorXd richardson_error_estimates(const Eigen::VectorXd& fine, const Ei
   return estimate;
 }
 
+Eigen::VectorXd revolved_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                         const Eigen::VectorXd& section_error, const Eigen::VectorXd& section_shift,
+                                         double sector_ratio, double sector_order) {
+  const Eigen::Index N = fine.size();
+  if (section_error.size() != N || section_shift.size() != N || coarse.size() < N)
+    throw std::invalid_argument("revolved_error_estimates: need N section errors and shifts, >= N other eigenvalues");
+  Eigen::VectorXd sectors_only = coarse;
+  sectors_only.head(N) -= section_shift.cwiseProduct(fine);
+  return section_error + richardson_error_estimates(fine, group, sectors_only, sector_ratio, sector_order);
+}
+
 Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
                                       double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
                                       double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,

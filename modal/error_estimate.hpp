@@ -44,6 +44,17 @@ Eigen::VectorXd split_error_estimates(const Eigen::VectorXd& fine, const Eigen::
                                       double bulk_ratio, double edge_ratio, const Eigen::VectorXd& edges_fine,
                                       double bulk_ratio_edges_fine, double edge_ratio_edges_fine, double edge_order,
                                       double bulk_order);
+// The same on a revolved mesh (fem/revolved_mesh.hpp), whose error is the sum of a part from the
+// meridian section and a part from the sectors, from a partner mesh (`coarse`, at least N
+// eigenvalues) with `sector_ratio` times larger sectors and a coarser section: per fine mode,
+// section_error (N) is the section part's relative estimate, found apart (on the section alone),
+// and section_shift (N) the relative change (lambda_section(partner) - lambda_section(fine)) /
+// lambda_fine that the partner's coarser section makes. The partner's eigenvalues less that shift
+// give the sectors' part by Richardson at sector_order; the estimate is the sum of both parts, which
+// have one sign (conforming Galerkin errors). Throws std::invalid_argument on wrong sizes.
+Eigen::VectorXd revolved_error_estimates(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse,
+                                         const Eigen::VectorXd& section_error, const Eigen::VectorXd& section_shift,
+                                         double sector_ratio, double sector_order);
 // The clusters of that estimate: per fine mode a 0-based cluster index (consecutive modes share it).
 Eigen::VectorXi richardson_clusters(const Eigen::VectorXd& fine, const Eigen::VectorXi& group, const Eigen::VectorXd& coarse);
 // Per fine mode the matching mode of the other mesh, for comparing mode-shape quantities: by rank

@@ -61,6 +61,7 @@ struct CoarseModes {
 // coupling; liquid stays empty when they fail) and releases the analysis. No-op without one.
 void complete_coarse_coupling(CoarseModes& coarse);
 struct MeridianAnalysis;  // io/pipeline/pipeline_axisymmetric.hpp
+struct RevolvedSection;   // io/pipeline/route_3d_revolved.hpp
 class AnalysisRoute;      // io/pipeline/analysis_route.hpp
 
 // The stages of an analysis, in the order run_analysis runs them.
@@ -115,6 +116,7 @@ struct TankAnalysis {
   // instead of meshing `geometry` with CGAL; null: CGAL. Set with the route; the sectors by its mesh stage.
   std::shared_ptr<const TankGeometry> revolved_domain;
   int revolved_sectors = 0;
+  std::shared_ptr<const RevolvedSection> revolved_section;  // its section's scale and error; set with the sectors
   SurfacePlane plane;
   bool has_free_surface = true;
   LiquidMesh mesh;

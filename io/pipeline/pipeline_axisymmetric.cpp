@@ -243,13 +243,18 @@ bool choose_axisymmetric_method(TankAnalysis& a) {
 
 }  // namespace
 
-MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double coarsening) {
+MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double scale) {
   MeridianMeshOptions options = meridian_options(a, order);
-  options.grading.surface_size *= coarsening;
-  options.grading.bulk_size *= coarsening;
-  options.wall_turning *= coarsening;
-  options.corner_request_size *= coarsening;  // else the corners' zones grow with the sizes there
-  options.corner_accuracy *= std::pow(coarsening, 2.0 * order);  // the rim element's error, like the rest
+  options.grading.surface_size *= scale;
+  options.grading.bulk_size *= scale;
+  options.wall_turning *= scale;
+  // Every part of the section's error then goes like scale^(2 order): the corners' zones are fixed
+  // lengths (not shrunk with the size there, which left a rim's error of order 2 mu in the sizes:
+  // 1.17e-5 at scale 1 and 1.58e-5 at 1.5 on a ring baffle), the grading aims at the element order,
+  // and the element touching a rim errs like corner_accuracy.
+  options.corner_request_size = 0.0;
+  options.corner_order = order;
+  options.corner_accuracy *= std::pow(scale, 2.0 * order);
   return mesh_meridian(bare_tank(*a.geometry), meridian_frame(*a.geometry, a.plane.up), a.plane, a.has_free_surface,
                        options);
 }

@@ -45,12 +45,13 @@ std::string axisymmetric_refusal(const TankGeometry& geometry, const SurfacePlan
 // asked for a tank the meridian route cannot run.
 bool use_axisymmetric_method(TankAnalysis& a);
 
-// The order-`order` meridian mesh the meridian route makes for a.problem.mesh.accuracy (a.geometry
-// the coaxial domain, a.plane and a.has_free_surface set, as after its mesh stage), with the
-// surface, bulk and corner sizes and the wall turning scaled by `coarsening` (1: the same sizes;
-// the corners' grading zones kept, corner_accuracy times coarsening^(2 order)): the meshes revolved into the 3-D path's
-// tetrahedra (fem/revolved_mesh.hpp) and their coarser partners for the error estimate.
-MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double coarsening);
+// The order-`order` meridian section of the 3-D route's revolved mesh (fem/revolved_mesh.hpp) for
+// a.problem.mesh.accuracy (a.geometry the coaxial domain, a.plane and a.has_free_surface set, as
+// after the meridian route's mesh stage): the meridian route's surface and bulk sizes and wall
+// turning times `scale`, the corners graded for `order` over zones that do not depend on the sizes,
+// and the element at a rim held to corner_accuracy times scale^(2 order), so that the section's part
+// of the eigenvalue error goes like scale^(2 order) (docs/performance.md, "Revolved meshes").
+MeridianMesh scaled_meridian_mesh(const TankAnalysis& a, int order, double scale);
 
 // The stages of the meridian route are the MeridianRoute of io/pipeline/pipeline_axisymmetric.cpp
 // (meridian_route(), io/pipeline/analysis_route.hpp), run by run_analysis.

@@ -2,8 +2,11 @@
 // revolves the meridian mesh into P3 tetrahedra, and its eigenvalues are within the request of the
 // meridian path's. On CGAL's isotropic mesh (main 99372b7, `sloshfem modes --method 3d`, the same
 // ring, 4 modes at 1e-3) the first pair erred by 1.05e-3 with 172,549 dofs (65.7 s CPU); revolved
-// over 8 sectors: 1.6e-5 and 2.1e-4 with 75,524 dofs (6.2 s CPU). The estimates are flagged not
-// trusted, since the coarse partner misses the meridian part of the error.
+// over 8 sectors: 1.6e-5 and 2.1e-4 with 75,524 dofs (6.2 s CPU). Its estimate holds (estimate /
+// true error in [1/3, 3]) and is trusted: the section's part is found on the section alone and the
+// sectors' part against the partner. Before (acc74d5) the partner was 1.5 times coarser in
+// sectors and in sizes that left the rims' error nearly unchanged; the estimates read 0.03 of the
+// section-dominated errors and were flagged not trusted.
 // ctest label: slow
 #include <gtest/gtest.h>
 
@@ -15,7 +18,7 @@
 
 using namespace sloshfem;
 
-TEST(RevolvedRoute, ARingBaffleOnThe3dPathIsWithinTheRequest) {
+TEST(RevolvedRoute, ARingBaffleOnThe3dPathIsWithinTheRequestAndItsEstimateHolds) {
   constexpr double kAccuracy = 1e-3;
   TankProblem problem;
   problem.source_file = "test:ring";
@@ -49,7 +52,12 @@ TEST(RevolvedRoute, ARingBaffleOnThe3dPathIsWithinTheRequest) {
     std::printf("mode %d: %d sectors, %ld dofs, error %+.2e, estimate %.2e\n", n + 1, a.revolved_sectors,
                 long(a.space.nodes.rows()), error, a.lambda_error_estimate[n]);
     EXPECT_LT(std::abs(error), kAccuracy) << "mode " << n + 1;
-    EXPECT_FALSE(a.lambda_error_trusted[std::size_t(n)]) << "mode " << n + 1;
+    EXPECT_TRUE(a.lambda_error_trusted[std::size_t(n)]) << "mode " << n + 1 << ": " << a.lambda_error_note;
+    // Errors at the reference's level have no effectivity to check.
+    if (std::abs(error) > 1e-7) {
+      EXPECT_GT(a.lambda_error_estimate[n] / std::abs(error), 1.0 / 3.0) << "mode " << n + 1;
+      EXPECT_LT(a.lambda_error_estimate[n] / std::abs(error), 3.0) << "mode " << n + 1;
+    }
   }
-  EXPECT_NE(a.lambda_error_note.find("not trusted"), std::string::npos) << a.lambda_error_note;
+  EXPECT_EQ(a.lambda_error_note.find("not trusted"), std::string::npos) << a.lambda_error_note;
 }

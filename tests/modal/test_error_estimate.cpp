@@ -65,6 +65,26 @@ TEST(SplitEstimate, RecoversTheEdgesAndTheBulkPartsWhicheverDominates) {
   EXPECT_THROW(split_error_estimates(fine, group, coarse, 2.0, 2.05, third, 1.97, 2.0, 1.0, 4.0), std::invalid_argument);
 }
 
+TEST(RevolvedEstimate, AddsTheSectionsPartToTheSectorsPartOfThePartner) {
+  // lambda_h = lambda (1 + A h^6 + B d^5.5), h the section's size and d the sectors' angle; the
+  // partner has both 1.6 times larger. Given the section's part and the partner's section shift
+  // (found on the section alone), the estimate is the whole error, whichever part dominates.
+  const Eigen::VectorXd exact = (Eigen::VectorXd(3) << 1.0, 2.0, 2.0).finished();
+  const Eigen::VectorXd A = (Eigen::VectorXd(3) << 5e-2, 1e-3, 1e-3).finished();
+  const Eigen::VectorXd B = (Eigen::VectorXd(3) << 1e-6, 4e-3, 4e-3).finished();
+  const double h = 0.2, d = 0.3, r = 1.6;
+  const auto eigenvalues = [&](double section, double sectors) {
+    return Eigen::VectorXd(exact.array() * (1 + A.array() * std::pow(section, 6) + B.array() * std::pow(sectors, 5.5)));
+  };
+  const Eigen::VectorXd fine = eigenvalues(h, d), coarse = eigenvalues(r * h, r * d);
+  const Eigen::VectorXd section = (exact.array() * A.array() * std::pow(h, 6) / fine.array()).matrix();
+  const Eigen::VectorXd shift = (exact.array() * A.array() * (std::pow(r * h, 6) - std::pow(h, 6)) / fine.array()).matrix();
+  const Eigen::VectorXi group = (Eigen::VectorXi(3) << 0, 1, 1).finished();
+  const Eigen::VectorXd estimate = revolved_error_estimates(fine, group, coarse, section, shift, r, 5.5);
+  for (int n = 0; n < 3; ++n) EXPECT_NEAR(estimate(n) / ((fine(n) - exact(n)) / fine(n)), 1.0, 1e-9) << n;
+  EXPECT_THROW(revolved_error_estimates(fine, group, coarse, section.head(2), shift, r, 5.5), std::invalid_argument);
+}
+
 TEST(RichardsonEstimate, RejectsTooFewCoarseModes) {
   const Eigen::VectorXd two = Eigen::VectorXd::Ones(2);
   EXPECT_THROW(richardson_error_estimates(two, Eigen::VectorXi::Zero(2), Eigen::VectorXd::Ones(1), 2.0, 4.0),
