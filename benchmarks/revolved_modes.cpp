@@ -7,8 +7,8 @@
 // used) gives the Richardson estimate at order 2p and its effectivity (estimate / true error);
 // --meridian-only keeps the sectors (the meridian sizes' part alone).
 // --section: the section alone as the 3-D route sizes it for a third of MERIDIAN_ACCURACY
-// (size_revolved_section; SECTORS ignored): its scale, and per meridian mode true error, estimate,
-// effectivity and observed order.
+// (size_revolved_section; SECTORS ignored): its scale, and per meridian mode its true error, the
+// route's measured section error and their ratio.
 //   build/bin/revolved_modes [--modes N] [--order P] [--ratio S] [--section] TANK MERIDIAN_ACCURACY:SECTORS...
 //   TANK: ring:DEPTH:WIDTH (below the surface, in R; R = 1, depth 1.2, thickness R/50) | cylinder
 //   (R = 1, depth 1) | bundled (data/tanks/baffled_cylinder.yaml, run from the repository root)
@@ -77,25 +77,31 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 // The section's part alone, as the 3-D route sizes it (size_revolved_section for a third of the
-// meridian accuracy, partner ratio `ratio`): the scale found, and per meridian mode the section's
-// true error (the meridian route's modes on it against the reference), the estimate, its
-// effectivity and the observed order.
-void print_section_errors(const TankAnalysis& a, const TankAnalysis& ref, double ratio, int modes) {
-  const RevolvedSection s = size_revolved_section(a, modes, ratio, a.problem.mesh.accuracy / 3.0);
-  const MeridianModes& r = ref.meridian->modes;
-  std::printf("section at %.0e: scale %.3f, %ld triangles, ratio %.3f, %s\n", a.problem.mesh.accuracy, s.scale,
-              long(scaled_meridian_mesh(a, 3, s.scale).triangles.rows()), ratio,
-              s.asymptotic ? "asymptotic" : "NOT asymptotic");
+// meridian accuracy against meridian_reference, partner ratio `ratio`): the scale found, and per
+// meridian mode the section's true error (against the reference at 1e-9), the route's measured
+// section error and its effectivity.
+void print_section_errors(const TankAnalysis& a, const TankAnalysis& truth, double ratio, int modes) {
+  const std::optional<TankAnalysis> reference = meridian_reference(a.problem, modes);
+  if (!reference) {
+    std::printf("section at %.0e: the meridian reference failed\n", a.problem.mesh.accuracy);
+    return;
+  }
+  const RevolvedSection s = size_revolved_section(a, reference->meridian->modes, reference->meridian->estimate, modes,
+                                                  ratio, a.problem.mesh.accuracy / 3.0);
+  const MeridianModes& r = truth.meridian->modes;
+  std::printf("section at %.0e: scale %.3f, %ld triangles, ratio %.3f, reference %s\n", a.problem.mesh.accuracy,
+              s.scale, long(scaled_meridian_mesh(a, 3, s.scale).triangles.rows()), ratio,
+              s.reference_trusted ? "trusted" : "NOT trusted");
   double lo = 1e300, hi = 0;
-  for (Eigen::Index k = 0; k < s.fine.size(); ++k) {
-    Eigen::Index j = -1;  // the reference mode of the same m nearest in eigenvalue
+  for (Eigen::Index k = 0; k < s.covered; ++k) {
+    Eigen::Index j = -1;
     for (Eigen::Index i = 0; i < r.lambda.size(); ++i)
-      if (r.m[i] == s.m[k] && (j < 0 || std::abs(r.lambda[i] - s.fine[k]) < std::abs(r.lambda[j] - s.fine[k]))) j = i;
+      if (r.m[i] == s.m[k] && r.radial_index[i] == s.radial[k]) j = i;
     if (j < 0) continue;
     const double e = s.fine[k] / r.lambda[j] - 1.0;
     if (std::abs(e) > 1e-9) lo = std::min(lo, s.estimate[k] / std::abs(e)), hi = std::max(hi, s.estimate[k] / std::abs(e));
-    std::printf("  m %d: section error %+.3e, estimate %.3e, effectivity %.2f, observed order %.2f\n", int(s.m[k]), e,
-                s.estimate[k], s.estimate[k] / std::abs(e), s.observed_order[k]);
+    std::printf("  m %d: section error %+.3e, measured %.3e, effectivity %.2f\n", int(s.m[k]), e, s.estimate[k],
+                s.estimate[k] / std::abs(e));
   }
   std::printf("  effectivity %.2f - %.2f (errors above 1e-9)\n", lo, hi);
 }

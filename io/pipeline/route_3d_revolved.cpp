@@ -32,17 +32,17 @@ namespace {
 // m = 3 and 4 modes at 12 and 16 (benchmarks/revolved_modes.cpp); the largest, rounded up.
 constexpr double kRevolvedAzimuthalError = 2.5e-5;
 constexpr int kMinRevolvedSectors = 8;
-// The sections's share of mesh.accuracy (the sectors take half, revolved_sectors): the section is
+// The section's share of mesh.accuracy (the sectors take half, revolved_sectors): the section is
 // found for its error, measured on the section alone (size_revolved_section). The meridian options
 // behind the scale are those of mesh.accuracy, at most kLargestMeridianAccuracy.
 constexpr double kSectionShare = 1.0 / 3.0, kLargestMeridianAccuracy = 1e-2;
-// Section estimates: Richardson at each mode's observed order from the three sections (Roache's
-// three-mesh practice): the sizes that are cheap enough for the request sit where the rims' graded
-// zones are still coarse, and the orders come out between 3 and 8 (bundled baffled cylinder at
-// 1e-3: 3.2 to 7.6), not at 2p = 6. Outside [kMinSectionOrder, kMaxSectionOrder] the shifts are no
-// power law and the section is refined. A mode whose shift is below kNegligibleSectionShare of the
-// section's target gets order 2p = 6 unchecked.
-constexpr double kSectionOrder = 6.0, kMinSectionOrder = 3.0, kMaxSectionOrder = 8.0, kNegligibleSectionShare = 1e-2;
+// The section's part of each mode's error is measured: the section's own meridian modes against
+// the meridian route's run on the tank at kReferenceShare of the request (not below
+// kFinestReferenceAccuracy), whose own estimate must be trusted. A Richardson estimate on the
+// section was tried and dropped: Mesh_2's sections at nearby scales are not similar, and the
+// observed orders of one mode scattered from 2.4 to 8.5 between scales 1.9 and 3.3 (bundled
+// baffled cylinder at 1e-3).
+constexpr double kReferenceShare = 1e-3, kFinestReferenceAccuracy = 1e-10;
 // The sectors' part: the P3 interpolation in theta errs like dtheta^6 asymptotically, but the
 // largest m of a request sits at m dtheta of 1 to 1.7 (revolved_sectors at 1e-4 to 1e-3), where the
 // error fell at orders 5.0 to 5.3 (ring baffle, m = 4, 12 to 24 sectors) and 4.2 (the bundled baffled
@@ -50,7 +50,6 @@ constexpr double kSectionOrder = 6.0, kMinSectionOrder = 3.0, kMaxSectionOrder =
 // 1.58 of the error over orders 4.2 to 6 at the ratio 1.5.
 constexpr double kSectorErrorOrder = 5.0;
 constexpr double kMaxScaleStep = 4.0;  // the section's scale from its probe: at most this far from 1
-constexpr double kTargetSlack = 1.25;  // a section whose estimate is within this of its target is kept
 // The estimate's partner: this many times fewer sectors (about; the ratio is the rounded one's),
 // with the section as many times coarser.
 constexpr double kRevolvedCoarsening = 1.5;
@@ -93,35 +92,35 @@ CoarseModes revolved_modes(const TankAnalysis& m, const SurfacePlane& plane, dou
   return out;
 }
 
-// Largest azimuthal number among the first `modes` 3-D modes (m >= 1 counted twice) of a coarse
-// meridian solve (P2 at kAzimuthalProbeAccuracy): a baffle reorders the modes, so the bare free
-// surface's m_max can be one short (ring 0.05:0.1, 10 modes: the tenth is m = 5, not 4). 0 when the
-// solve fails (the caller falls back on revolved_max_azimuthal_number).
-constexpr double kAzimuthalProbeAccuracy = 1e-3;
-int meridian_max_azimuthal_number(const TankProblem& problem, int modes) {
+// How many leading meridian modes make up the first `modes` 3-D modes (m >= 1 counted twice).
+Eigen::Index covering(const Eigen::VectorXi& m, int modes) {
+  Eigen::Index k = 0;
+  for (int count = 0; k < m.size() && count < modes; ++k) count += m[k] == 0 ? 1 : 2;
+  return k;
+}
+
+}  // namespace
+
+std::optional<TankAnalysis> meridian_reference(const TankProblem& problem, int modes) {
   try {
-    TankAnalysis probe;
-    probe.problem = problem;
-    probe.problem.method = AnalysisMethod::axisymmetric;
-    probe.problem.mesh.order = 2;
-    probe.problem.mesh.accuracy = kAzimuthalProbeAccuracy;
-    probe.problem.modes = modes + 2;
-    probe.picture_mesh = false;
-    probe.estimate_errors = false;
-    run_analysis(probe, Stage::modes);
-    const MeridianModes& mm = probe.meridian->modes;
-    int count = 0, m_max = 0;
-    for (Eigen::Index k = 0; k < mm.lambda.size() && count < modes; ++k) {
-      count += mm.m[k] == 0 ? 1 : 2;
-      m_max = std::max(m_max, int(mm.m[k]));
-    }
-    return count >= modes ? m_max : 0;
+    TankAnalysis r;
+    r.problem = problem;
+    r.problem.method = AnalysisMethod::axisymmetric;
+    r.problem.mesh.order = 0;
+    r.problem.mesh.accuracy = std::max(kReferenceShare * problem.mesh.accuracy, kFinestReferenceAccuracy);
+    r.problem.modes = modes + kPartnerExtraModes;
+    r.picture_mesh = false;
+    r.estimate_errors = true;
+    run_analysis(r, Stage::modes);
+    return r;
   } catch (const Cancelled&) {
     throw;
   } catch (const std::exception&) {
-    return 0;
+    return std::nullopt;
   }
 }
+
+namespace {
 
 // The meridian route's modes (P3) on the revolved route's section at `scale`, enough for `modes` 3-D modes.
 MeridianModes section_modes(const TankAnalysis& m, double scale, int modes) {
@@ -130,83 +129,70 @@ MeridianModes section_modes(const TankAnalysis& m, double scale, int modes) {
   return solve_meridian_modes(scaled_meridian_mesh(m, 3, scale), options);
 }
 
-// Eigenvalues of `other` in the order of `like`'s modes, matched by azimuthal number and radial
-// index (NaN where `other` lacks one): the ranks across azimuthal numbers may differ between sections.
-Eigen::VectorXd matched_eigenvalues(const MeridianModes& like, const MeridianModes& other) {
-  Eigen::VectorXd out = Eigen::VectorXd::Constant(like.lambda.size(), std::numeric_limits<double>::quiet_NaN());
-  for (Eigen::Index k = 0; k < like.lambda.size(); ++k)
+// Index in `other` of each mode of `like` by azimuthal number and radial index (-1 where `other`
+// lacks one): the ranks across azimuthal numbers may differ between sections.
+std::vector<Eigen::Index> matching_modes(const Eigen::VectorXi& m, const Eigen::VectorXi& radial, const MeridianModes& other) {
+  std::vector<Eigen::Index> out(std::size_t(m.size()), -1);
+  for (Eigen::Index k = 0; k < m.size(); ++k)
     for (Eigen::Index j = 0; j < other.lambda.size(); ++j)
-      if (other.m[j] == like.m[k] && other.radial_index[j] == like.radial_index[k]) out[k] = other.lambda[j];
+      if (other.m[j] == m[k] && other.radial_index[j] == radial[k]) out[std::size_t(k)] = j;
   return out;
 }
 
-// The section at `scale` with its partner `ratio` times coarser and the section as many times finer.
-// How many leading meridian modes make up the first `modes` 3-D modes (m >= 1 counted twice).
-Eigen::Index covering(const Eigen::VectorXi& m, int modes) {
-  Eigen::Index k = 0;
-  for (int count = 0; k < m.size() && count < modes; ++k) count += m[k] == 0 ? 1 : 2;
-  return k;
-}
-
-RevolvedSection evaluate_section(const TankAnalysis& m, int modes, double scale, double ratio, double target) {
+// The section at `scale` against the reference (the reference's modes, their errors and trust).
+RevolvedSection measure_section(const TankAnalysis& m, const MeridianModes& reference, const MeridianErrorEstimate& ref_error,
+                                int modes, double scale, double ratio) {
   const MeridianModes fine = section_modes(m, scale, modes + kPartnerExtraModes);
   RevolvedSection s;
   s.scale = scale;
   s.ratio = ratio;
   s.m = fine.m;
+  s.radial = fine.radial_index;
   s.fine = fine.lambda;
-  s.coarse = matched_eigenvalues(fine, section_modes(m, scale * ratio, modes + kPartnerExtraModes));
-  s.finer = matched_eigenvalues(fine, section_modes(m, scale / ratio, modes + kPartnerExtraModes));
   s.covered = covering(s.m, modes);
   const Eigen::Index K = s.fine.size();
-  s.estimate.resize(K);
-  s.observed_order.setConstant(K, std::numeric_limits<double>::quiet_NaN());
-  s.asymptotic = true;
+  s.reference.setConstant(K, std::numeric_limits<double>::quiet_NaN());
+  s.estimate = s.reference;
+  s.reference_trusted = true;
+  const std::vector<Eigen::Index> match = matching_modes(s.m, s.radial, reference);
   for (Eigen::Index k = 0; k < K; ++k) {
-    const double shift = (s.coarse[k] - s.fine[k]) / s.fine[k];
-    s.estimate[k] = std::abs(shift) / (std::pow(ratio, kSectionOrder) - 1.0);
-    if (!std::isfinite(s.estimate[k]) || !std::isfinite(s.finer[k])) {
-      s.asymptotic = s.asymptotic && k >= s.covered;
-      continue;
-    }
-    if (s.estimate[k] < kNegligibleSectionShare * target) continue;
-    const double p = std::log((s.coarse[k] - s.fine[k]) / (s.fine[k] - s.finer[k])) / std::log(ratio);
-    s.observed_order[k] = p;
-    if (!(p >= kMinSectionOrder && p <= kMaxSectionOrder)) {
-      s.asymptotic = s.asymptotic && k >= s.covered;
-      continue;
-    }
-    s.estimate[k] = std::abs(shift) / (std::pow(ratio, p) - 1.0);
+    const Eigen::Index j = match[std::size_t(k)];
+    const bool ok = j >= 0 && ref_error.trusted.size() > std::size_t(j) && ref_error.trusted[std::size_t(j)] &&
+                    std::isfinite(ref_error.relative_error[j]);
+    if (k < s.covered && !ok) s.reference_trusted = false;
+    if (j < 0) continue;
+    s.reference[k] = reference.lambda[j];
+    s.estimate[k] = std::abs(s.fine[k] / reference.lambda[j] - 1.0);
   }
   return s;
 }
 
 }  // namespace
 
-RevolvedSection size_revolved_section(const TankAnalysis& m, int modes, double ratio, double target) {
-  const MeridianModes probe = section_modes(m, 1.0, modes);
-  const Eigen::VectorXd coarse = matched_eigenvalues(probe, section_modes(m, ratio, modes));
-  double worst = 0.0;
-  for (Eigen::Index k = 0; k < covering(probe.m, modes); ++k)
-    if (std::isfinite(coarse[k])) worst = std::max(worst, std::abs(coarse[k] / probe.lambda[k] - 1.0));
-  worst /= std::pow(ratio, kSectionOrder) - 1.0;
-  double scale = worst > 0.0 ? std::pow(target / worst, 1.0 / kSectionOrder) : kMaxScaleStep;
+RevolvedSection size_revolved_section(const TankAnalysis& m, const MeridianModes& reference,
+                                      const MeridianErrorEstimate& reference_error, int modes, double ratio,
+                                      double target) {
+  // The probe's error at scale 1 gives the first scale tried (errors go like scale^6 where they
+  // are a power law); each miss steps down by sqrt(ratio), the first scale within the target stays.
+  const RevolvedSection probe = measure_section(m, reference, reference_error, modes, 1.0, ratio);
+  const double worst = probe.worst_estimate();
+  double scale = worst > 0.0 ? std::pow(target / worst, 1.0 / 6.0) : kMaxScaleStep;
   scale = std::clamp(scale, 1.0 / kMaxScaleStep, kMaxScaleStep);
-  constexpr int kRetries = 6;  // down to ratio^-3 of the probe's scale, by half steps
-  RevolvedSection s;
-  for (int attempt = 0;; ++attempt, scale /= std::sqrt(ratio)) {
-    s = evaluate_section(m, modes, scale, ratio, target);
-    if ((s.asymptotic && s.worst_estimate() <= kTargetSlack * target) || attempt == kRetries) break;
+  constexpr int kSteps = 12;
+  RevolvedSection s = probe;
+  for (int step = 0; step < kSteps; ++step, scale /= std::sqrt(ratio)) {
+    if (scale == 1.0) break;
+    s = measure_section(m, reference, reference_error, modes, scale, ratio);
+    if (s.worst_estimate() <= target) break;
   }
-  // The probe's order 6 undershoots where the orders are lower: one step to the target at the
-  // smallest observed order, kept where it stays a power law within the target.
-  double order = kSectionOrder;
-  for (Eigen::Index k = 0; k < s.covered; ++k)
-    if (std::isfinite(s.observed_order[k])) order = std::min(order, s.observed_order[k]);
-  if (!s.asymptotic || !(s.worst_estimate() > 0.0) || s.worst_estimate() > 0.5 * target) return s;
-  const double step = std::min(kMaxScaleStep, std::pow(target / s.worst_estimate(), 1.0 / order));
-  RevolvedSection larger = evaluate_section(m, modes, s.scale * step, ratio, target);
-  return larger.asymptotic && larger.worst_estimate() <= kTargetSlack * target ? larger : s;
+  if (!(s.worst_estimate() <= target) && probe.worst_estimate() <= target) s = probe;
+  // The partner's section, for the shift its coarser section makes.
+  const MeridianModes coarse = section_modes(m, s.scale * s.ratio, modes + kPartnerExtraModes);
+  const std::vector<Eigen::Index> match = matching_modes(s.m, s.radial, coarse);
+  s.coarse.setConstant(s.fine.size(), std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index k = 0; k < s.fine.size(); ++k)
+    if (match[std::size_t(k)] >= 0) s.coarse[k] = coarse.lambda[match[std::size_t(k)]];
+  return s;
 }
 
 int revolved_partner_sectors(int sectors) { return std::max(3, int(std::lround(sectors / kRevolvedCoarsening))); }
@@ -234,12 +220,24 @@ void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&
   const TankAnalysis m = meridian_analysis(a.problem, a.has_free_surface);
   a.plane = m.plane;  // Gamma0 of the coaxial domain, which the meridian mesh has
   const int modes = std::max(a.problem.modes, 1);
-  int m_max = meridian_max_azimuthal_number(a.problem, modes);
+  // The meridian reference gives m_max (a baffle reorders the modes: ring 0.05:0.1's tenth mode
+  // is m = 5, where the bare free surface's rule says 4) and the section's errors.
+  const std::optional<TankAnalysis> reference = meridian_reference(a.problem, modes);
+  int m_max = 0;
+  if (reference) {
+    const MeridianModes& r = reference->meridian->modes;
+    for (Eigen::Index k = 0; k < covering(r.m, modes); ++k) m_max = std::max(m_max, int(r.m[k]));
+  }
   if (m_max == 0) m_max = revolved_max_azimuthal_number(*m.geometry, m.plane, modes);
   a.revolved_sectors = revolved_sectors(a.problem.mesh.accuracy, m_max);
   const double ratio = double(a.revolved_sectors) / revolved_partner_sectors(a.revolved_sectors);
-  auto section = std::make_shared<RevolvedSection>(
-      size_revolved_section(m, modes, ratio, kSectionShare * m.problem.mesh.accuracy));
+  std::shared_ptr<RevolvedSection> section;
+  if (reference)
+    section = std::make_shared<RevolvedSection>(size_revolved_section(m, reference->meridian->modes, reference->meridian->estimate,
+                                                                      modes, ratio, kSectionShare * m.problem.mesh.accuracy));
+  else
+    section = std::make_shared<RevolvedSection>();  // scale 1, no reference: the estimate stays untrusted
+  section->ratio = ratio;
   a.revolved_section = section;
   const MeridianMesh meridian = scaled_meridian_mesh(m, 3, section->scale);
   // Counts before revolving: 3 tetrahedra per triangle and sector (fewer at the axis), 4.7 P3 nodes
@@ -305,7 +303,7 @@ void section_parts(const TankAnalysis& a, const RevolvedSection& s, Eigen::Vecto
     const int m = a.modes.azimuthal ? a.modes.azimuthal->m[n] : -1;
     Eigen::Index best = -1;
     for (Eigen::Index k = 0; k < s.fine.size(); ++k)
-      if ((m < 0 || s.m[k] == m) && std::isfinite(s.coarse[k]) &&
+      if ((m < 0 || s.m[k] == m) && std::isfinite(s.coarse[k]) && std::isfinite(s.estimate[k]) &&
           (best < 0 || std::abs(s.fine[k] - a.modes.lambda[n]) < std::abs(s.fine[best] - a.modes.lambda[n])))
         best = k;
     if (best < 0) {
@@ -328,23 +326,21 @@ void estimate_revolved_errors(TankAnalysis& a) {
   Eigen::VectorXd error, shift;
   bool matched = false;
   section_parts(a, s, error, shift, matched);
-  a.lambda_error_order = kSectionOrder;
+  a.lambda_error_order = kSectorErrorOrder;
   a.lambda_error_estimate = revolved_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, error, shift,
                                                      double(a.revolved_sectors) / partner, kSectorErrorOrder);
-  const bool trusted = s.asymptotic && matched;
+  const bool trusted = s.reference_trusted && matched;
   a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), trusted);
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (double p : s.observed_order)
-    if (std::isfinite(p)) lo = std::min(lo, p), hi = std::max(hi, p);
-  char orders[80] = "all shifts negligible";
-  if (hi >= lo) std::snprintf(orders, sizeof orders, "observed orders %.2f to %.2f", lo, hi);
   char note[400];
   std::snprintf(note, sizeof note,
-                "meridian section revolved over %d sectors: the section's part by Richardson at order 6 on the section "
-                "alone (scale %.3g, ratio %.3g, %s), the sectors' part against %d sectors at order %.1f%s",
-                a.revolved_sectors, s.scale, s.ratio, orders, partner, kSectorErrorOrder,
-                trusted ? "" : matched ? "; not trusted: the section's observed order is outside [3, 8]"
-                                       : "; not trusted: a mode has no meridian mode of its azimuthal number");
+                "meridian section revolved over %d sectors: the section's part measured against the meridian path at "
+                "%.0e (section scale %.3g, largest part %.2g), the sectors' part by Richardson against %d sectors at "
+                "order %.0f%s",
+                a.revolved_sectors, std::max(kReferenceShare * a.problem.mesh.accuracy, kFinestReferenceAccuracy),
+                s.scale, s.worst_estimate(), partner, kSectorErrorOrder,
+                trusted ? ""
+                : matched ? "; not trusted: the meridian reference's own estimate is not trusted, or it failed"
+                          : "; not trusted: a mode has no meridian mode of its azimuthal number");
   a.lambda_error_note = note;
   a.coarse = std::move(coarse);
 }

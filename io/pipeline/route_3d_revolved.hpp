@@ -9,40 +9,45 @@
 #pragma once
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 
 #include "io/pipeline/pipeline.hpp"
+#include "modal/axisymmetric_modes.hpp"
+#include "modal/meridian_estimate.hpp"
 
 namespace sloshfem {
 
 // The revolved mesh's meridian section (scaled_meridian_mesh of io/pipeline/pipeline_axisymmetric.hpp
-// at `scale`) and its part of the eigenvalue error, found on the section alone: the meridian
-// route's modes on it, on the section `ratio` times finer and on the one `ratio` times coarser (the
-// estimate's partner's section). The section's part of the 3-D error is the meridian error of its
-// section (ring baffle: 1.169e-5 on the section, 1.16e-5 revolved over 16 sectors).
+// at `scale`) and its part of the eigenvalue error. That part is the meridian (2-D) error of the
+// section (ring baffle: 1.169e-5 on the section, 1.16e-5 revolved over 16 sectors), so it is
+// measured: the section's meridian modes against the meridian route's run on the tank at a
+// thousandth of the request.
 struct RevolvedSection {
-  double scale = 1.0, ratio = 1.5;
-  Eigen::VectorXi m;                  // azimuthal numbers of the meridian modes, ascending in lambda
-  Eigen::VectorXd finer, fine, coarse;  // their eigenvalues at scale / ratio, scale and scale * ratio
-  // Per meridian mode: the observed order p = log((coarse - fine) / (fine - finer)) / log(ratio)
-  // (NaN where the shifts are negligible: p = 6 is taken) and the relative estimate
-  // (coarse - fine) / (ratio^p - 1) / fine.
-  Eigen::VectorXd estimate, observed_order;
-  // Whether every covered mode whose shift is not negligible has an observed order in
-  // [kMinSectionOrder, kMaxSectionOrder] (3 to 8): its shifts then follow a power law.
-  bool asymptotic = false;
+  double scale = 1.0, ratio = 1.5;  // ratio: the estimate partner's sectors and section scale
+  Eigen::VectorXi m, radial;        // azimuthal numbers and radial indices of the meridian modes, ascending in lambda
+  // Their eigenvalues on the section, on the partner's section (scale * ratio) and in the reference
+  // (NaN where one lacks the mode), and the section's relative errors |fine / reference - 1|.
+  Eigen::VectorXd fine, coarse, reference, estimate;
   // The leading meridian modes that make up the requested 3-D modes (the others, solved for the
-  // partner's extra modes, are neither checked nor aimed at).
+  // partner's extra modes, are not aimed at).
   Eigen::Index covered = 0;
+  bool reference_trusted = false;  // the reference's own estimate is trusted on every covered mode
   double worst_estimate() const { return covered > 0 ? estimate.head(covered).maxCoeff() : 0.0; }
 };
 
-// The section for a section error of `target` on the first `modes` 3-D modes (solved for
-// `modes` + kPartnerExtraModes, the partner's count): a probe at scale 1
-// and `ratio` gives the scale for the target (its error goes like scale^6); a scale whose observed
-// order is off, or whose estimate is over 1.25 target, is reduced by sqrt(ratio) (down to ratio^-3);
-// one below half the target is then stepped up at its smallest observed order where that larger
-// one passes the same checks.
-RevolvedSection size_revolved_section(const TankAnalysis& m, int modes, double ratio, double target);
+// The meridian route's own run on the tank at a thousandth of problem.mesh.accuracy (order auto,
+// with its order-raised estimate) for `modes` 3-D modes and the partner's extra ones; empty when it
+// fails (the mesh stage then takes m_max from revolved_max_azimuthal_number and leaves the estimate
+// untrusted).
+std::optional<TankAnalysis> meridian_reference(const TankProblem& problem, int modes);
+
+// The section for a section error of `target` on the first `modes` 3-D modes, against the meridian
+// route's `reference` modes and their `reference_error` (solved for `modes` + the partner's extra
+// modes): the error at scale 1 gives a first scale (errors go like scale^6), and each scale
+// whose error is over the target steps down by sqrt(ratio); fills `coarse` at scale * ratio.
+RevolvedSection size_revolved_section(const TankAnalysis& m, const MeridianModes& reference,
+                                      const MeridianErrorEstimate& reference_error, int modes, double ratio,
+                                      double target);
 
 // Sectors for the relative eigenvalue error `accuracy` on modes up to azimuthal number m_max (the
 // mesh stage takes it from a coarse meridian solve of the tank, else from
@@ -56,7 +61,8 @@ int revolved_sectors(double accuracy, int max_azimuthal_number);
 // wavenumber of mode `modes` (fem/mesh_sizing.hpp) and R the free surface's equivalent radius.
 int revolved_max_azimuthal_number(const TankGeometry& geometry, const SurfacePlane& plane, int modes);
 
-// The mesh stage of the 3-D route on a.revolved_domain: the sectors for half of mesh.accuracy
+// The mesh stage of the 3-D route on a.revolved_domain: the meridian route's run at a thousandth of
+// mesh.accuracy (m_max and the section's reference), the sectors for half of mesh.accuracy
 // (revolved_sectors), the meridian section for a third of it (size_revolved_section, with the
 // partner's ratio of sectors), the section revolved; fills a.mesh, a.space (P3, built here:
 // TankAnalysis::revolved_sectors tells the FE stage), a.revolved_section, a.mesh_summary (the
@@ -75,9 +81,9 @@ void start_revolved_coarse_modes(TankAnalysis& a);
 
 // The eigenvalues' relative error estimates as the sum of the section's part (a.revolved_section,
 // matched to each 3-D mode by azimuthal number and nearest eigenvalue) and the sectors' part, by
-// Richardson at order kSectorErrorOrder against the partner once the partner's section shift is
-// taken out (revolved_error_estimates, modal/error_estimate.hpp). Trusted where the section's
-// observed orders are asymptotic; throws NumericalError when the partner could not be solved.
+// Richardson at order kSectorErrorOrder (5) against the partner once the partner's section shift is
+// taken out (revolved_error_estimates, modal/error_estimate.hpp). Trusted where the meridian
+// reference's own estimate is; throws NumericalError when the partner could not be solved.
 void estimate_revolved_errors(TankAnalysis& a);
 
 }  // namespace sloshfem
