@@ -44,11 +44,12 @@ constexpr double kSectionShare = 1.0 / 3.0, kLargestMeridianAccuracy = 1e-2;
 // baffled cylinder at 1e-3).
 constexpr double kReferenceShare = 1e-3, kFinestReferenceAccuracy = 1e-10;
 // The sectors' part: the P3 interpolation in theta errs like dtheta^6 asymptotically, but the
-// largest m of a request sits at m dtheta of 1 to 1.7 (revolved_sectors at 1e-4 to 1e-3), where the
-// error fell at orders 5.0 to 5.3 (ring baffle, m = 4, 12 to 24 sectors) and 4.2 (the bundled baffled
-// cylinder's m = 4 and 5 modes at 19 and 13 sectors). Order 5 keeps the estimate within 0.68 to
-// 1.58 of the error over orders 4.2 to 6 at the ratio 1.5.
-constexpr double kSectorErrorOrder = 5.0;
+// largest m of a request sits at m dtheta of 1 to 1.7 (revolved_sectors at 1e-4 to 1e-3), and the
+// partner's at 1.5 times that: there the error fell at orders 5.0 to 5.3 (ring baffle, m = 4, 12 to
+// 24 sectors) and 3.5 (the bundled baffled cylinder's m = 4 modes between 11 and 16 sectors, at
+// 1e-3). Order 4.5 keeps the estimate within 0.62 to 1.95 of the error over orders 3.5 to 6 at the
+// partner's ratio 1.45.
+constexpr double kSectorErrorOrder = 4.5;
 constexpr double kMaxScaleStep = 4.0;  // the section's scale from its probe: at most this far from 1
 // The estimate's partner: this many times fewer sectors (about; the ratio is the rounded one's),
 // with the section as many times coarser.
@@ -335,7 +336,7 @@ void estimate_revolved_errors(TankAnalysis& a) {
   std::snprintf(note, sizeof note,
                 "meridian section revolved over %d sectors: the section's part measured against the meridian path at "
                 "%.0e (section scale %.3g, largest part %.2g), the sectors' part by Richardson against %d sectors at "
-                "order %.0f%s",
+                "order %.1f%s",
                 a.revolved_sectors, std::max(kReferenceShare * a.problem.mesh.accuracy, kFinestReferenceAccuracy),
                 s.scale, s.worst_estimate(), partner, kSectorErrorOrder,
                 trusted ? ""

@@ -81,7 +81,7 @@ void start_revolved_coarse_modes(TankAnalysis& a);
 
 // The eigenvalues' relative error estimates as the sum of the section's part (a.revolved_section,
 // matched to each 3-D mode by azimuthal number and nearest eigenvalue) and the sectors' part, by
-// Richardson at order kSectorErrorOrder (5) against the partner once the partner's section shift is
+// Richardson at order kSectorErrorOrder (4.5) against the partner once the partner's section shift is
 // taken out (revolved_error_estimates, modal/error_estimate.hpp). Trusted where the meridian
 // reference's own estimate is; throws NumericalError when the partner could not be solved.
 void estimate_revolved_errors(TankAnalysis& a);
