@@ -8,7 +8,10 @@
 // the coupling run unchanged.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "io/pipeline/pipeline.hpp"
@@ -32,7 +35,13 @@ struct RevolvedSection {
   // partner's extra modes, are not aimed at).
   Eigen::Index covered = 0;
   bool reference_trusted = false;  // the reference's own estimate is trusted on every covered mode
-  double worst_estimate() const { return covered > 0 ? estimate.head(covered).maxCoeff() : 0.0; }
+  // The largest section error of the covered modes (infinite where one has no reference).
+  double worst_estimate() const {
+    double worst = 0.0;
+    for (Eigen::Index k = 0; k < covered; ++k)
+      worst = std::isfinite(estimate[k]) ? std::max(worst, estimate[k]) : std::numeric_limits<double>::infinity();
+    return worst;
+  }
 };
 
 // The meridian route's own run on the tank at a thousandth of problem.mesh.accuracy (order auto,
