@@ -29,8 +29,12 @@ namespace {
 
 // Relative eigenvalue error per (m dtheta)^6 of the P3 revolved mesh: 1.0e-5 to 1.2e-5 on the
 // bundled baffled cylinder's m = 3 mode at 10 and 14 sectors, 1.2e-5 to 2.2e-5 on a ring baffle's
-// m = 3 and 4 modes at 12 and 16 (benchmarks/revolved_modes.cpp); the largest, rounded up.
-constexpr double kRevolvedAzimuthalError = 2.5e-5;
+// m = 3 and 4 modes at 12 and 16 (benchmarks/revolved_modes.cpp), on sections for 10 times the
+// request. On the sections sized by size_revolved_section (surface sizes up to 0.23 R at 1e-4) the
+// m = 4 modes of the rings 0.5 R deep read 4.7e-5 (0.1 R wide) and 6.8e-5 (0.3 R wide) at 23
+// sectors, the part of the error that mixes the section's size with the sectors'
+// (build/bin/singular_edges); the largest, rounded up.
+constexpr double kRevolvedAzimuthalError = 7.5e-5;
 constexpr int kMinRevolvedSectors = 8;
 // The section's share of mesh.accuracy (the sectors take half, revolved_sectors): the section is
 // found for its error, measured on the section alone (size_revolved_section). The meridian options
