@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <numbers>
 
@@ -27,23 +29,43 @@ namespace {
 
 // Relative eigenvalue error per (m dtheta)^6 of the P3 revolved mesh: 1.0e-5 to 1.2e-5 on the
 // bundled baffled cylinder's m = 3 mode at 10 and 14 sectors, 1.2e-5 to 2.2e-5 on a ring baffle's
-// m = 3 and 4 modes at 12 and 16 (benchmarks/revolved_modes.cpp); the largest, rounded up.
-constexpr double kRevolvedAzimuthalError = 2.5e-5;
+// m = 3 and 4 modes at 12 and 16 (benchmarks/revolved_modes.cpp), on sections for 10 times the
+// request. On the sections sized by size_revolved_section (surface sizes up to 0.23 R at 1e-4) the
+// m = 4 modes of the rings 0.5 R deep read 4.7e-5 (0.1 R wide) and 6.8e-5 (0.3 R wide) at 23
+// sectors, the part of the error that mixes the section's size with the sectors'
+// (build/bin/singular_edges); the largest, rounded up.
+constexpr double kRevolvedAzimuthalError = 7.5e-5;
 constexpr int kMinRevolvedSectors = 8;
-// The meridian mesh for this many times mesh.accuracy: its share of the 3-D error came out about
-// 1/100 of the meridian accuracy (1.1e-5 at 1e-3, 9e-7 at 1e-4 on a ring baffle), so a tenth of the
-// request; at most kLargestMeridianAccuracy (the meridian's bulk size caps it there anyway).
-constexpr double kMeridianAccuracyFactor = 10.0, kLargestMeridianAccuracy = 1e-2;
-// The estimate's coarse partner: sectors and meridian sizes this many times coarser (about; the
-// sectors are rounded and the ratio actually used is theirs).
+// The section's share of mesh.accuracy (the sectors take half, revolved_sectors): the section is
+// found for its error, measured on the section alone (size_revolved_section). The meridian options
+// behind the scale are those of mesh.accuracy, at most kLargestMeridianAccuracy.
+constexpr double kSectionShare = 1.0 / 3.0, kLargestMeridianAccuracy = 1e-2;
+// The section's part of each mode's error is measured: the section's own meridian modes against
+// the meridian route's run on the tank at kReferenceShare of the request (not below
+// kFinestReferenceAccuracy), whose own estimate must be trusted. A Richardson estimate on the
+// section was tried and dropped: Mesh_2's sections at nearby scales are not similar, and the
+// observed orders of one mode scattered from 2.4 to 8.5 between scales 1.9 and 3.3 (bundled
+// baffled cylinder at 1e-3).
+constexpr double kReferenceShare = 1e-3, kFinestReferenceAccuracy = 1e-10;
+// The sectors' part: the P3 interpolation in theta errs like dtheta^6 asymptotically, but the
+// largest m of a request sits at m dtheta of 1 to 1.7 (revolved_sectors at 1e-4 to 1e-3), and the
+// partner's at 1.5 times that: there the error fell at orders 5.0 to 5.3 (ring baffle, m = 4, 12 to
+// 24 sectors) and 3.5 (the bundled baffled cylinder's m = 4 modes between 11 and 16 sectors, at
+// 1e-3). Order 4.5 keeps the estimate within 0.62 to 1.95 of the error over orders 3.5 to 6 at the
+// partner's ratio 1.45.
+constexpr double kSectorErrorOrder = 4.5;
+constexpr double kMaxScaleStep = 4.0;  // the section's scale from its probe: at most this far from 1
+// The estimate's partner: this many times fewer sectors (about; the ratio is the rounded one's),
+// with the section as many times coarser.
 constexpr double kRevolvedCoarsening = 1.5;
 constexpr double kRevolvedNodesPerTetrahedron = 4.7;
+constexpr int kPartnerExtraModes = 6;  // as the CGAL partner: group completion and a margin
 
 // The coaxial analysis whose meridian mesh is revolved: the problem on its coaxial domain.
 TankAnalysis meridian_analysis(const TankProblem& problem, bool has_free_surface) {
   TankAnalysis m;
   m.problem = problem;
-  m.problem.mesh.accuracy = std::min(kMeridianAccuracyFactor * problem.mesh.accuracy, kLargestMeridianAccuracy);
+  m.problem.mesh.accuracy = std::min(problem.mesh.accuracy, kLargestMeridianAccuracy);
   m.geometry = tank_geometry(problem);
   m.plane = tank_free_surface(problem, *m.geometry);
   m.has_free_surface = has_free_surface;
@@ -51,9 +73,9 @@ TankAnalysis meridian_analysis(const TankProblem& problem, bool has_free_surface
 }
 
 // Eigenvalues (with groups and azimuthal numbers) of the revolved space, through the pinned factor.
-CoarseModes revolved_modes(const TankAnalysis& m, const SurfacePlane& plane, double coarsening, int sectors, int modes,
+CoarseModes revolved_modes(const TankAnalysis& m, const SurfacePlane& plane, double scale, int sectors, int modes,
                            bool blas_lock, const std::atomic<bool>* cancel) {
-  const MeridianMesh meridian = scaled_meridian_mesh(m, 3, coarsening);
+  const MeridianMesh meridian = scaled_meridian_mesh(m, 3, scale);
   check_cancelled(cancel, "coarse mesh");
   const RevolvedSpace r = revolved_fe_space(meridian, plane, sectors, 3);
   const Eigen::SparseMatrix<double> A = stiffness_matrix(r.space), B = free_surface_mass(r.space);
@@ -75,37 +97,110 @@ CoarseModes revolved_modes(const TankAnalysis& m, const SurfacePlane& plane, dou
   return out;
 }
 
-// Largest azimuthal number among the first `modes` 3-D modes (m >= 1 counted twice) of a coarse
-// meridian solve (P2 at kAzimuthalProbeAccuracy): a baffle reorders the modes, so the bare free
-// surface's m_max can be one short (ring 0.05:0.1, 10 modes: the tenth is m = 5, not 4). 0 when the
-// solve fails (the caller falls back on revolved_max_azimuthal_number).
-constexpr double kAzimuthalProbeAccuracy = 1e-3;
-int meridian_max_azimuthal_number(const TankProblem& problem, int modes) {
-  try {
-    TankAnalysis probe;
-    probe.problem = problem;
-    probe.problem.method = AnalysisMethod::axisymmetric;
-    probe.problem.mesh.order = 2;
-    probe.problem.mesh.accuracy = kAzimuthalProbeAccuracy;
-    probe.problem.modes = modes + 2;
-    probe.picture_mesh = false;
-    probe.estimate_errors = false;
-    run_analysis(probe, Stage::modes);
-    const MeridianModes& mm = probe.meridian->modes;
-    int count = 0, m_max = 0;
-    for (Eigen::Index k = 0; k < mm.lambda.size() && count < modes; ++k) {
-      count += mm.m[k] == 0 ? 1 : 2;
-      m_max = std::max(m_max, int(mm.m[k]));
-    }
-    return count >= modes ? m_max : 0;
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::exception&) {
-    return 0;
-  }
+// How many leading meridian modes make up the first `modes` 3-D modes (m >= 1 counted twice).
+Eigen::Index covering(const Eigen::VectorXi& m, int modes) {
+  Eigen::Index k = 0;
+  for (int count = 0; k < m.size() && count < modes; ++k) count += m[k] == 0 ? 1 : 2;
+  return k;
 }
 
 }  // namespace
+
+std::optional<TankAnalysis> meridian_reference(const TankProblem& problem, int modes) {
+  try {
+    TankAnalysis r;
+    r.problem = problem;
+    r.problem.method = AnalysisMethod::axisymmetric;
+    r.problem.mesh.order = 0;
+    r.problem.mesh.accuracy = std::max(kReferenceShare * problem.mesh.accuracy, kFinestReferenceAccuracy);
+    r.problem.modes = modes + kPartnerExtraModes;
+    r.picture_mesh = false;
+    r.estimate_errors = true;
+    run_analysis(r, Stage::modes);
+    return r;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+namespace {
+
+// The meridian route's modes (P3) on the revolved route's section at `scale`, enough for `modes` 3-D modes.
+MeridianModes section_modes(const TankAnalysis& m, double scale, int modes) {
+  MeridianModeOptions options;
+  options.count = modes;
+  return solve_meridian_modes(scaled_meridian_mesh(m, 3, scale), options);
+}
+
+// Index in `other` of each mode of `like` by azimuthal number and radial index (-1 where `other`
+// lacks one): the ranks across azimuthal numbers may differ between sections.
+std::vector<Eigen::Index> matching_modes(const Eigen::VectorXi& m, const Eigen::VectorXi& radial, const MeridianModes& other) {
+  std::vector<Eigen::Index> out(std::size_t(m.size()), -1);
+  for (Eigen::Index k = 0; k < m.size(); ++k)
+    for (Eigen::Index j = 0; j < other.lambda.size(); ++j)
+      if (other.m[j] == m[k] && other.radial_index[j] == radial[k]) out[std::size_t(k)] = j;
+  return out;
+}
+
+// The section at `scale` against the reference (the reference's modes, their errors and trust).
+RevolvedSection measure_section(const TankAnalysis& m, const MeridianModes& reference, const MeridianErrorEstimate& ref_error,
+                                int modes, double scale, double ratio) {
+  const MeridianModes fine = section_modes(m, scale, modes + kPartnerExtraModes);
+  RevolvedSection s;
+  s.scale = scale;
+  s.ratio = ratio;
+  s.m = fine.m;
+  s.radial = fine.radial_index;
+  s.fine = fine.lambda;
+  s.covered = covering(s.m, modes);
+  const Eigen::Index K = s.fine.size();
+  s.reference.setConstant(K, std::numeric_limits<double>::quiet_NaN());
+  s.estimate = s.reference;
+  s.reference_trusted = true;
+  const std::vector<Eigen::Index> match = matching_modes(s.m, s.radial, reference);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const Eigen::Index j = match[std::size_t(k)];
+    const bool ok = j >= 0 && ref_error.trusted.size() > std::size_t(j) && ref_error.trusted[std::size_t(j)] &&
+                    std::isfinite(ref_error.relative_error[j]);
+    if (k < s.covered && !ok) s.reference_trusted = false;
+    if (j < 0) continue;
+    s.reference[k] = reference.lambda[j];
+    s.estimate[k] = std::abs(s.fine[k] / reference.lambda[j] - 1.0);
+  }
+  return s;
+}
+
+}  // namespace
+
+RevolvedSection size_revolved_section(const TankAnalysis& m, const MeridianModes& reference,
+                                      const MeridianErrorEstimate& reference_error, int modes, double ratio,
+                                      double target) {
+  // The probe's error at scale 1 gives the first scale tried (errors go like scale^6 where they
+  // are a power law); each miss steps down by sqrt(ratio), the first scale within the target stays.
+  const RevolvedSection probe = measure_section(m, reference, reference_error, modes, 1.0, ratio);
+  const double worst = probe.worst_estimate();
+  double scale = worst > 0.0 ? std::pow(target / worst, 1.0 / 6.0) : kMaxScaleStep;
+  scale = std::clamp(scale, 1.0 / kMaxScaleStep, kMaxScaleStep);
+  constexpr int kSteps = 12;
+  RevolvedSection s = probe;
+  for (int step = 0; step < kSteps; ++step, scale /= std::sqrt(ratio)) {
+    if (scale == 1.0) break;
+    s = measure_section(m, reference, reference_error, modes, scale, ratio);
+    if (s.worst_estimate() <= target) break;
+  }
+  if (!(s.worst_estimate() <= target) && probe.worst_estimate() <= target) s = probe;
+  // The partner's section, for the shift its coarser section makes.
+  const MeridianModes coarse = section_modes(m, s.scale * s.ratio, modes + kPartnerExtraModes);
+  const std::vector<Eigen::Index> match = matching_modes(s.m, s.radial, coarse);
+  s.coarse.setConstant(s.fine.size(), std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index k = 0; k < s.fine.size(); ++k)
+    if (match[std::size_t(k)] >= 0) s.coarse[k] = coarse.lambda[match[std::size_t(k)]];
+  return s;
+}
+
+int revolved_partner_sectors(int sectors) { return std::max(3, int(std::lround(sectors / kRevolvedCoarsening))); }
 
 int revolved_sectors(double accuracy, int max_azimuthal_number) {
   const double step = std::pow(0.5 * accuracy / kRevolvedAzimuthalError, 1.0 / 6.0);  // largest m dtheta
@@ -130,10 +225,26 @@ void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&
   const TankAnalysis m = meridian_analysis(a.problem, a.has_free_surface);
   a.plane = m.plane;  // Gamma0 of the coaxial domain, which the meridian mesh has
   const int modes = std::max(a.problem.modes, 1);
-  int m_max = meridian_max_azimuthal_number(a.problem, modes);
+  // The meridian reference gives m_max (a baffle reorders the modes: ring 0.05:0.1's tenth mode
+  // is m = 5, where the bare free surface's rule says 4) and the section's errors.
+  const std::optional<TankAnalysis> reference = meridian_reference(a.problem, modes);
+  int m_max = 0;
+  if (reference) {
+    const MeridianModes& r = reference->meridian->modes;
+    for (Eigen::Index k = 0; k < covering(r.m, modes); ++k) m_max = std::max(m_max, int(r.m[k]));
+  }
   if (m_max == 0) m_max = revolved_max_azimuthal_number(*m.geometry, m.plane, modes);
   a.revolved_sectors = revolved_sectors(a.problem.mesh.accuracy, m_max);
-  const MeridianMesh meridian = scaled_meridian_mesh(m, 3, 1.0);
+  const double ratio = double(a.revolved_sectors) / revolved_partner_sectors(a.revolved_sectors);
+  std::shared_ptr<RevolvedSection> section;
+  if (reference)
+    section = std::make_shared<RevolvedSection>(size_revolved_section(m, reference->meridian->modes, reference->meridian->estimate,
+                                                                      modes, ratio, kSectionShare * m.problem.mesh.accuracy));
+  else
+    section = std::make_shared<RevolvedSection>();  // scale 1, no reference: the estimate stays untrusted
+  section->ratio = ratio;
+  a.revolved_section = section;
+  const MeridianMesh meridian = scaled_meridian_mesh(m, 3, section->scale);
   // Counts before revolving: 3 tetrahedra per triangle and sector (fewer at the axis), 4.7 P3 nodes
   // per tetrahedron (4.66 to 4.68 measured on ring-baffled cylinders), and on Gamma0 the meridian's
   // surface nodes times 3 per sector (vertices and edge nodes; face nodes left out).
@@ -166,16 +277,15 @@ void mesh_revolved(TankAnalysis& a, const std::function<void(const MeshEstimate&
 }
 
 void start_revolved_coarse_modes(TankAnalysis& a) {
-  const int sectors = std::max(3, int(std::lround(a.revolved_sectors / kRevolvedCoarsening)));
-  const double ratio = double(a.revolved_sectors) / sectors;
-  const int modes = a.problem.modes + 6;  // as the CGAL partner: group completion and a margin
-  a.coarse_modes = CoarseSolve([problem = a.problem,
-                                free = a.has_free_surface, sectors, ratio, modes,
+  const int sectors = revolved_partner_sectors(a.revolved_sectors);
+  const double scale = a.revolved_section->scale * a.revolved_section->ratio;
+  const int modes = a.problem.modes + kPartnerExtraModes;
+  a.coarse_modes = CoarseSolve([problem = a.problem, free = a.has_free_surface, sectors, scale, modes,
                                 lock = a.factor_blas_threads > 1](const std::atomic<bool>* cancel) {
     std::optional<CoarseModes> out;
     try {
       const TankAnalysis m = meridian_analysis(problem, free);
-      out = revolved_modes(m, m.plane, ratio, sectors, modes, lock, cancel);
+      out = revolved_modes(m, m.plane, scale, sectors, modes, lock, cancel);
     } catch (const Cancelled&) {
       throw;
     } catch (const std::exception&) {
@@ -185,25 +295,58 @@ void start_revolved_coarse_modes(TankAnalysis& a) {
   });
 }
 
+namespace {
+
+// Per 3-D mode the section's part of its error and the partner's section shift, from the meridian
+// mode of its azimuthal number (any, without a classification) nearest in eigenvalue.
+void section_parts(const TankAnalysis& a, const RevolvedSection& s, Eigen::VectorXd& error, Eigen::VectorXd& shift,
+                   bool& matched) {
+  const Eigen::Index N = a.modes.lambda.size();
+  error.setZero(N);
+  shift.setZero(N);
+  matched = true;
+  for (Eigen::Index n = 0; n < N; ++n) {
+    const int m = a.modes.azimuthal ? a.modes.azimuthal->m[n] : -1;
+    Eigen::Index best = -1;
+    for (Eigen::Index k = 0; k < s.fine.size(); ++k)
+      if ((m < 0 || s.m[k] == m) && std::isfinite(s.coarse[k]) && std::isfinite(s.estimate[k]) &&
+          (best < 0 || std::abs(s.fine[k] - a.modes.lambda[n]) < std::abs(s.fine[best] - a.modes.lambda[n])))
+        best = k;
+    if (best < 0) {
+      matched = false;
+      continue;
+    }
+    error[n] = s.estimate[best];
+    shift[n] = (s.coarse[best] - s.fine[best]) / s.fine[best];
+  }
+}
+
+}  // namespace
+
 void estimate_revolved_errors(TankAnalysis& a) {
   std::optional<CoarseModes> coarse = a.coarse_modes.valid() ? a.coarse_modes.get() : std::nullopt;
-  if (!coarse || coarse->lambda.size() < a.modes.lambda.size())
+  if (!coarse || coarse->lambda.size() < a.modes.lambda.size() || !a.revolved_section)
     throw NumericalError("error estimate: the coarser revolved mesh of this liquid could not be solved");
-  const double ratio = coarse->surface_size / a.mesh_summary.surface_size;
-  a.lambda_error_order = 6.0;
-  a.lambda_error_estimate =
-      richardson_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, ratio, a.lambda_error_order);
-  // Not trusted: on a ring baffle (benchmarks/revolved_modes.cpp --ratio 1.5) this read 0.64 of the
-  // error of the modes the sectors dominate but 0.03 of those the meridian section dominates (about
-  // 1e-5 at a meridian accuracy of 1e-3, nearly the same on the coarser section): the part of the
-  // error that does not follow the meridian sizes is not yet understood.
-  a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), false);
-  char note[300];
+  const RevolvedSection& s = *a.revolved_section;
+  const int partner = revolved_partner_sectors(a.revolved_sectors);
+  Eigen::VectorXd error, shift;
+  bool matched = false;
+  section_parts(a, s, error, shift, matched);
+  a.lambda_error_order = kSectorErrorOrder;
+  a.lambda_error_estimate = revolved_error_estimates(a.modes.lambda, a.modes.group, coarse->lambda, error, shift,
+                                                     double(a.revolved_sectors) / partner, kSectorErrorOrder);
+  const bool trusted = s.reference_trusted && matched;
+  a.lambda_error_trusted.assign(std::size_t(a.modes.lambda.size()), trusted);
+  char note[400];
   std::snprintf(note, sizeof note,
-                "meridian mesh revolved over %d sectors: Richardson against the revolved mesh %.3g times coarser in "
-                "the meridian and in theta, order 6; not trusted: it reads 0.03 to 0.64 of the true errors on a "
-                "ring baffle",
-                a.revolved_sectors, ratio);
+                "meridian section revolved over %d sectors: the section's part measured against the meridian path at "
+                "%.0e (section scale %.3g, largest part %.2g), the sectors' part by Richardson against %d sectors at "
+                "order %.1f%s",
+                a.revolved_sectors, std::max(kReferenceShare * a.problem.mesh.accuracy, kFinestReferenceAccuracy),
+                s.scale, s.worst_estimate(), partner, kSectorErrorOrder,
+                trusted ? ""
+                : matched ? "; not trusted: the meridian reference's own estimate is not trusted, or it failed"
+                          : "; not trusted: a mode has no meridian mode of its azimuthal number");
   a.lambda_error_note = note;
   a.coarse = std::move(coarse);
 }
