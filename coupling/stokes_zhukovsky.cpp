@@ -114,20 +114,23 @@ StokesZhukovsky compute_stokes_zhukovsky(const FeSpace& space, const Eigen::Spar
   // Residuals of the identities.
   const double L = sz.size_scale, mL = sz.liquid_mass;
   StokesZhukovskyResiduals& r = sz.residuals;
+  Eigen::MatrixXd alpha_beta(space.nodes.rows(), 6);
+  alpha_beta << sz.alpha, sz.beta;
+  const Eigen::Matrix3Xd momenta = integrate_gradients(space, alpha_beta);
+  const Eigen::Matrix3Xd cross_moments = integrate_cross_gradients(space, alpha_beta, xi);
   for (int j = 0; j < 3; ++j) {
     const Eigen::VectorXd d = sz.alpha.col(j) - space.nodes.col(j);
     r.alpha_deviation = std::max(r.alpha_deviation, 0.5 * (d.maxCoeff() - d.minCoeff()) / L);
     const Eigen::Vector3d e = Eigen::Vector3d::Unit(j);
-    const Eigen::VectorXd a = sz.alpha.col(j), bj = sz.beta.col(j);
     // `tech-prop-i`
-    r.translation_momentum = std::max(r.translation_momentum, (rho * integrate_gradient(space, a) - mL * e).norm() / mL);
+    r.translation_momentum = std::max(r.translation_momentum, (rho * momenta.col(j) - mL * e).norm() / mL);
     r.rotation_momentum =
-        std::max(r.rotation_momentum, (rho * integrate_gradient(space, bj) - mL * e.cross(sz.ell0)).norm() / (mL * L));
+        std::max(r.rotation_momentum, (rho * momenta.col(3 + j) - mL * e.cross(sz.ell0)).norm() / (mL * L));
     // `tech-prop-iii`
     r.translation_moment = std::max(
-        r.translation_moment, (rho * integrate_cross_gradient(space, a, xi) - mL * sz.ell0.cross(e)).norm() / (mL * L));
+        r.translation_moment, (rho * cross_moments.col(j) - mL * sz.ell0.cross(e)).norm() / (mL * L));
     r.rotation_moment =
-        std::max(r.rotation_moment, (rho * integrate_cross_gradient(space, bj, xi) - sz.liquid_inertia.col(j)).norm() /
+        std::max(r.rotation_moment, (rho * cross_moments.col(3 + j) - sz.liquid_inertia.col(j)).norm() /
                                         sz.frozen_inertia.norm());
   }
   if (!(r.alpha_deviation <= kAlphaTolerance)) {

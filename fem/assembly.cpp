@@ -441,36 +441,49 @@ Eigen::VectorXd volume_weights(const FeSpace& space) {
   return w;
 }
 
-Eigen::Vector3d integrate_gradient(const FeSpace& space, const Eigen::VectorXd& u) {
-  require_nodal(space, u, "integrate_gradient");
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+Eigen::Matrix3Xd integrate_gradients(const FeSpace& space, const Eigen::MatrixXd& U) {
+  if (U.rows() != space.nodes.rows()) throw std::invalid_argument("integrate_gradients: U must have one row per node");
+  Eigen::Matrix3Xd total = Eigen::Matrix3Xd::Zero(3, U.cols());
   with_element_size(space, [&](auto nl) {
     constexpr int NL = decltype(nl)::value;
-    // int grad u = sum_T sum_q w_q det J sum_i u_i grad phi_i(x_q)
+    // int grad u = sum_T sum_q w_q det J sum_i u_i grad phi_i(x_q); one pass over the elements for
+    // every column, since the element geometry at the quadrature points is the costly part.
     for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
-      const Eigen::Matrix<double, NL, 1> ue = u(P.dofs);
-      for (std::size_t q = 0; q < P.count(); ++q) total += P.dx[q] * (P.grad[q].transpose() * ue);
+      const Eigen::Matrix<double, NL, Eigen::Dynamic> ue = U(P.dofs, Eigen::all);
+      for (std::size_t q = 0; q < P.count(); ++q) total.noalias() += P.dx[q] * (P.grad[q].transpose() * ue);
     });
   });
   return total;
 }
 
-Eigen::Vector3d integrate_cross_gradient(const FeSpace& space, const Eigen::VectorXd& u,
-                                         const Eigen::Vector3d& xi) {
-  require_nodal(space, u, "integrate_cross_gradient");
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+Eigen::Matrix3Xd integrate_cross_gradients(const FeSpace& space, const Eigen::MatrixXd& U, const Eigen::Vector3d& xi) {
+  if (U.rows() != space.nodes.rows())
+    throw std::invalid_argument("integrate_cross_gradients: U must have one row per node");
+  Eigen::Matrix3Xd total = Eigen::Matrix3Xd::Zero(3, U.cols());
   with_element_size(space, [&](auto nl) {
     constexpr int NL = decltype(nl)::value;
     // int (x - xi) x grad u = sum_T sum_q w_q det J (x_q - xi) x grad u(x_q)
     for_each_element<NL>(space, [&](const ElementPoints<NL>& P) {
-      const Eigen::Matrix<double, NL, 1> ue = u(P.dofs);
+      const Eigen::Matrix<double, NL, Eigen::Dynamic> ue = U(P.dofs, Eigen::all);
       for (std::size_t q = 0; q < P.count(); ++q) {
-        const Eigen::Vector3d grad_u = P.grad[q].transpose() * ue;
-        total += P.dx[q] * (P.x[q] - xi).cross(grad_u);
+        const Eigen::Matrix3Xd grad_u = P.grad[q].transpose() * ue;
+        const Eigen::Vector3d r = P.x[q] - xi;
+        for (Eigen::Index c = 0; c < U.cols(); ++c) total.col(c) += P.dx[q] * r.cross(grad_u.col(c));
       }
     });
   });
   return total;
+}
+
+Eigen::Vector3d integrate_gradient(const FeSpace& space, const Eigen::VectorXd& u) {
+  require_nodal(space, u, "integrate_gradient");
+  return integrate_gradients(space, u);
+}
+
+Eigen::Vector3d integrate_cross_gradient(const FeSpace& space, const Eigen::VectorXd& u,
+                                         const Eigen::Vector3d& xi) {
+  require_nodal(space, u, "integrate_cross_gradient");
+  return integrate_cross_gradients(space, u, xi);
 }
 
 double surface_integral(const FeSpace& space, const Eigen::VectorXd& u) {

@@ -57,6 +57,10 @@ Eigen::Vector3d integrate_gradient(const FeSpace& space, const Eigen::VectorXd& 
 Eigen::Vector3d integrate_cross_gradient(const FeSpace& space, const Eigen::VectorXd& u,
                                          const Eigen::Vector3d& xi);
 
+// The same for every column of U (#N x k) in one pass over the elements: 3 x k.
+Eigen::Matrix3Xd integrate_gradients(const FeSpace& space, const Eigen::MatrixXd& U);
+Eigen::Matrix3Xd integrate_cross_gradients(const FeSpace& space, const Eigen::MatrixXd& U, const Eigen::Vector3d& xi);
+
 // Inputs: u  #N nodal values. Output: int_Gamma0 u (the gauge functional of `jauge-psi`).
 double surface_integral(const FeSpace& space, const Eigen::VectorXd& u);
 
